@@ -1,0 +1,92 @@
+cmake_minimum_required(VERSION 3.25)
+project(sting VERSION 0.1.0 DESCRIPTION "Wind-tunnel sting design and analysis" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(STING_BUILD_TESTS "Build the unit and command-line tests" ON)
+option(STING_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(STING_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(STING_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+find_package(Eigen3 3.4 CONFIG REQUIRED)
+find_package(nlohmann_json 3.11 CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(fmt CONFIG REQUIRED)
+# Needed by the optimisation capability; found now so the build is ready.
+find_package(NLopt CONFIG QUIET)
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(IPOPT QUIET IMPORTED_TARGET ipopt)
+endif()
+
+add_library(sting_warnings INTERFACE)
+target_compile_options(sting_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+  -Wconversion -Wno-sign-conversion $<$<BOOL:${STING_WARNINGS_AS_ERRORS}>:-Werror>)
+if(STING_SANITIZE)
+  target_compile_options(sting_warnings INTERFACE -fsanitize=address,undefined
+    -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(sting_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+# The shipped material library is built into the program.
+file(READ ${PROJECT_SOURCE_DIR}/materials/standard.json STING_STANDARD_MATERIALS)
+configure_file(src/sting/io/embedded_materials.h.in
+  ${PROJECT_BINARY_DIR}/generated/sting_embedded_materials.h @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/materials/standard.json)
+
+add_library(sting_core
+  src/sting/model/errors.cc
+  src/sting/model/units.cc
+  src/sting/beam/quadrature.cc
+  src/sting/beam/beam_model.cc
+  src/sting/beam/statics.cc
+  src/sting/beam/rayleigh.cc
+  src/sting/beam/lumping.cc
+  src/sting/beam/influence.cc
+  src/sting/io/json_reader.cc
+  src/sting/io/problem_reader.cc
+  src/sting/io/atomic_file.cc
+  src/sting/io/results.cc
+)
+add_library(sting::core ALIAS sting_core)
+target_include_directories(sting_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
+  PRIVATE ${PROJECT_BINARY_DIR}/generated)
+target_compile_definitions(sting_core PUBLIC JSON_DIAGNOSTICS=1)
+target_link_libraries(sting_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt
+  PRIVATE sting_warnings)
+
+# GCC 12 reports a false -Warray-bounds inside libstdc++'s red-black tree when
+# nlohmann::json objects are built from initializer lists (GCC PR 107138).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(src/sting/io/json_reader.cc src/sting/io/results.cc
+    PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
+endif()
+
+add_executable(sting_cli
+  cli/main.cc
+  cli/common.cc
+  cli/cmd_check.cc
+  cli/cmd_static.cc
+  cli/cmd_influence.cc
+)
+set_target_properties(sting_cli PROPERTIES OUTPUT_NAME sting
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(sting_cli PRIVATE sting::core CLI11::CLI11 sting_warnings)
+
+if(STING_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+  add_subdirectory(examples)
+endif()
+if(STING_BUILD_BENCHMARKS)
+  find_package(benchmark CONFIG REQUIRED)
+  add_subdirectory(tests/bench)
+endif()

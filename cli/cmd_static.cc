@@ -1,0 +1,93 @@
+// sting static PROBLEM: deflection, rotation, moment, stress and strain of
+// every load case, and Rayleigh's first frequency (report Eqs. 1 to 4).
+#include <fmt/format.h>
+
+#include <memory>
+
+#include "common.h"
+#include "sting/beam/beam_model.h"
+#include "sting/beam/rayleigh.h"
+#include "sting/beam/statics.h"
+#include "sting/io/problem_reader.h"
+#include "sting/io/results.h"
+#include "sting/model/errors.h"
+
+namespace sting::cli {
+namespace {
+
+struct StaticCommandOptions {
+  std::string problem;
+  std::string json;
+  std::string csv;
+  std::string stations;
+  std::vector<std::string> cases;
+};
+
+int RunStatic(const StaticCommandOptions& options) {
+  CheckDistinctOutputs({options.json, options.csv});
+  const Problem problem = ReadProblemFile(options.problem);
+  const BeamModel model(problem);
+  StaticOptions static_options;
+  if (!options.stations.empty()) {
+    static_options.extra_stations_m =
+        ParseStations(options.stations, problem.units, "--stations");
+    for (double x : static_options.extra_stations_m)
+      if (x > model.length() * (1 + 1e-12))
+        throw InputError("", "--stations",
+                         fmt::format("station {:.6g} {} lies beyond the root at {:.6g} {}",
+                                     x / SystemUnit(problem.units, QuantityKind::kLength).to_si,
+                                     SystemUnit(problem.units, QuantityKind::kLength).label,
+                                     model.length() / SystemUnit(problem.units, QuantityKind::kLength).to_si,
+                                     SystemUnit(problem.units, QuantityKind::kLength).label));
+  }
+  std::vector<LoadCase> cases = problem.load_cases;
+  if (cases.empty()) cases.push_back(LoadCase{"self weight", true, {}, {}});
+  if (!options.cases.empty()) {
+    std::vector<LoadCase> chosen;
+    for (const auto& name : options.cases) {
+      bool found = false;
+      for (const auto& c : cases)
+        if (c.name == name) {
+          chosen.push_back(c);
+          found = true;
+        }
+      if (!found) {
+        std::string known;
+        for (const auto& c : cases) known += (known.empty() ? "'" : ", '") + c.name + "'";
+        throw InputError(problem.file, "/load_cases",
+                         fmt::format("no load case named '{}' (known: {})", name, known));
+      }
+    }
+    cases = chosen;
+  }
+  std::vector<StaticResult> results;
+  for (const auto& c : cases) results.push_back(SolveLoadCase(problem, model, c, static_options));
+  const RayleighResult rayleigh = RayleighFrequency(problem, model);
+  const nlohmann::json json = StaticJson(problem, model, results, rayleigh);
+  CheckFinite(json, "static");
+  std::vector<std::pair<std::string, std::string>> outputs;
+  if (!options.json.empty()) outputs.emplace_back(options.json, json.dump(2) + "\n");
+  if (!options.csv.empty()) outputs.emplace_back(options.csv, StaticCsv(problem, model, results));
+  if (options.json != "-" && options.csv != "-")
+    outputs.emplace_back("-", StaticTable(problem, model, results, rayleigh));
+  WriteOutputs(outputs);
+  return 0;
+}
+
+}  // namespace
+
+void SetupStatic(CLI::App& app, Runner* runner) {
+  auto options = std::make_shared<StaticCommandOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "static", "Static deflection, rotation, bending moment, stress and strain of "
+                "each load case, and Rayleigh's first frequency.");
+  sub->add_option("problem", options->problem, "Problem JSON file")->required();
+  sub->add_option("--json", options->json, "Write the results as JSON to FILE ('-': stdout)");
+  sub->add_option("--csv", options->csv, "Write the station table as CSV to FILE ('-': stdout)");
+  sub->add_option("--stations", options->stations,
+                  "Extra stations x1,x2,... (file length unit, or with units: '10 in,0.5 m')");
+  sub->add_option("--case", options->cases, "Analyse only the named load case (repeatable)");
+  sub->callback([options, runner] { *runner = [options] { return RunStatic(*options); }; });
+}
+
+}  // namespace sting::cli

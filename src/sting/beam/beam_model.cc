@@ -1,0 +1,166 @@
+#include "sting/beam/beam_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "sting/beam/quadrature.h"
+
+namespace sting {
+namespace {
+constexpr double kPi = std::numbers::pi;
+
+double RadiusAt(const Section& s, double x0, double x) {
+  const double u = (x - x0) / s.length_m;
+  return s.r_start_m + (s.r_end_m - s.r_start_m) * u;
+}
+}  // namespace
+
+BeamModel::BeamModel(const Problem& problem)
+    : sections_(problem.sections),
+      joints_(problem.joints),
+      safety_factor_(problem.safety_factor) {
+  starts_.reserve(sections_.size() + 1);
+  double x = 0.0;
+  for (const auto& s : sections_) {
+    starts_.push_back(x);
+    x += s.length_m;
+  }
+  starts_.push_back(x);
+  length_ = x;
+  std::sort(joints_.begin(), joints_.end(),
+            [](const Joint& a, const Joint& b) { return a.x_m < b.x_m; });
+}
+
+int BeamModel::SectionAt(double x) const {
+  const auto it = std::upper_bound(starts_.begin() + 1, starts_.end() - 1, x);
+  return static_cast<int>(it - (starts_.begin() + 1));
+}
+
+SectionProperties BeamModel::PropertiesAt(int k, double x) const {
+  const Section& s = sections_[k];
+  const double r = RadiusAt(s, starts_[k], x);
+  const double h = s.r_hole_m;
+  SectionProperties p;
+  p.outer_radius_m = r;
+  p.area_m2 = kPi * (r - h) * (r + h);
+  p.second_moment_m4 = kPi / 4.0 * (r * r - h * h) * (r * r + h * h);
+  p.bending_stiffness_Nm2 = s.material.youngs_modulus_Pa * p.second_moment_m4;
+  p.mass_per_length_kg_per_m = s.material.density_kg_per_m3 * p.area_m2;
+  p.rotary_inertia_per_length_kgm =
+      s.material.density_kg_per_m3 * p.second_moment_m4;
+  return p;
+}
+
+double BeamModel::AllowableStress(int k) const {
+  const Material& m = sections_[k].material;
+  return m.yield_stress_Pa / m.safety_factor.value_or(safety_factor_);
+}
+
+double BeamModel::Mass() const {
+  const GaussRule& g = GaussLegendre(4);
+  double total = 0.0;
+  for (int k = 0; k < section_count(); ++k) {
+    const double a = starts_[k], b = starts_[k + 1];
+    for (int q = 0; q < g.n; ++q) {
+      const double x = 0.5 * (a + b) + 0.5 * (b - a) * g.nodes[q];
+      total += 0.5 * (b - a) * g.weights[q] *
+               PropertiesAt(k, x).mass_per_length_kg_per_m;
+    }
+  }
+  return total;
+}
+
+Discretization Discretize(const BeamModel& model,
+                          const std::vector<double>& points, int order) {
+  const double L = model.length();
+  const double tol = 1e-12 * L;
+  std::vector<double> bp;
+  for (int k = 0; k <= model.section_count(); ++k)
+    bp.push_back(model.section_start(k));
+  for (double p : points)
+    if (p >= -tol && p <= L + tol) bp.push_back(std::clamp(p, 0.0, L));
+  for (const auto& j : model.joints()) bp.push_back(j.x_m);
+  std::sort(bp.begin(), bp.end());
+  std::vector<double> unique;
+  for (double p : bp)
+    if (unique.empty() || p - unique.back() > tol) unique.push_back(p);
+  unique.front() = 0.0;
+  unique.back() = L;
+
+  Discretization d;
+  d.order = order;
+  d.breakpoints = unique;
+  const GaussRule& g = GaussLegendre(order);
+  auto make_piece = [&](double a, double b, int k) {
+    Piece p;
+    p.a = a;
+    p.b = b;
+    p.section = k;
+    p.x.resize(g.n);
+    p.weight.resize(g.n);
+    p.inv_EI.resize(g.n);
+    p.mass_per_length.resize(g.n);
+    p.c_over_I.resize(g.n);
+    for (int q = 0; q < g.n; ++q) {
+      const double x = 0.5 * (a + b) + 0.5 * (b - a) * g.nodes[q];
+      const SectionProperties sp = model.PropertiesAt(k, x);
+      p.x[q] = x;
+      p.weight[q] = 0.5 * (b - a) * g.weights[q];
+      p.inv_EI[q] = 1.0 / sp.bending_stiffness_Nm2;
+      p.mass_per_length[q] = sp.mass_per_length_kg_per_m;
+      p.c_over_I[q] = sp.outer_radius_m / sp.second_moment_m4;
+    }
+    d.pieces.push_back(std::move(p));
+  };
+  for (std::size_t i = 0; i + 1 < unique.size(); ++i) {
+    d.first_piece.push_back(static_cast<int>(d.pieces.size()));
+    const double a = unique[i], b = unique[i + 1];
+    const int k = model.SectionAt(0.5 * (a + b));
+    const Section& s = model.section(k);
+    const double slope = (s.r_end_m - s.r_start_m) / s.length_m;
+    const double ra = model.PropertiesAt(k, a).outer_radius_m;
+    const double rb = model.PropertiesAt(k, b).outer_radius_m;
+    if (std::fabs(slope) * (b - a) <= 1e-14 * std::max(ra, rb)) {
+      make_piece(a, b, k);  // cylinder: the integrands are polynomials
+      continue;
+    }
+    // Distance from x to the nearest pole of 1/EI: (r(x) - r_h)/|slope|.
+    const double h = s.r_hole_m;
+    std::vector<std::pair<double, double>> graded;
+    if (slope > 0) {  // radius grows toward the root: pole beyond a
+      double x = a;
+      while (x < b) {
+        const double dist = (model.PropertiesAt(k, x).outer_radius_m - h) / slope;
+        double next = std::min(b, x + dist);
+        if (b - next < 1e-3 * (next - x)) next = b;
+        graded.emplace_back(x, next);
+        x = next;
+      }
+    } else {  // pole beyond b
+      double x = b;
+      while (x > a) {
+        const double dist = (model.PropertiesAt(k, x).outer_radius_m - h) / -slope;
+        double next = std::max(a, x - dist);
+        if (next - a < 1e-3 * (x - next)) next = a;
+        graded.emplace_back(next, x);
+        x = next;
+      }
+      std::reverse(graded.begin(), graded.end());
+    }
+    for (const auto& [pa, pb] : graded) make_piece(pa, pb, k);
+  }
+  d.first_piece.push_back(static_cast<int>(d.pieces.size()));
+  return d;
+}
+
+int FindBreakpoint(const Discretization& d, double x, double length) {
+  const double tol = 1e-12 * length;
+  const auto it = std::lower_bound(d.breakpoints.begin(), d.breakpoints.end(),
+                                   x - tol);
+  if (it != d.breakpoints.end() && std::fabs(*it - x) <= tol)
+    return static_cast<int>(it - d.breakpoints.begin());
+  return -1;
+}
+
+}  // namespace sting

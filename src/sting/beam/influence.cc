@@ -1,0 +1,130 @@
+#include "sting/beam/influence.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "sting/model/errors.h"
+
+namespace sting {
+
+void CheckInfluenceStations(const BeamModel& model,
+                            const std::vector<double>& stations) {
+  const double L = model.length();
+  const double tol = 1e-12 * L;
+  if (stations.empty()) throw std::invalid_argument("no stations");
+  int on_extension = 0;
+  for (std::size_t i = 0; i < stations.size(); ++i) {
+    const double a = stations[i];
+    if (!std::isfinite(a)) throw std::invalid_argument("a station is not finite");
+    if (a > L + tol)
+      throw std::invalid_argument("station " + std::to_string(i + 1) +
+                                  " lies beyond the root");
+    if (a <= tol) ++on_extension;
+    for (std::size_t j = 0; j < i; ++j)
+      if (std::fabs(stations[j] - a) <= 1e-9 * L)
+        throw std::invalid_argument("stations " + std::to_string(j + 1) +
+                                    " and " + std::to_string(i + 1) +
+                                    " coincide");
+    if (a >= L - tol) {
+      bool root_joint = false;
+      for (const auto& j : model.joints())
+        if (j.x_m >= L - tol && std::isfinite(j.k_theta_Nm_per_rad) &&
+            std::isfinite(j.k_z_N_per_m))
+          root_joint = true;
+      if (!root_joint)
+        throw std::invalid_argument(
+            "station " + std::to_string(i + 1) +
+            " is at the clamped root, where nothing deflects");
+    }
+  }
+  if (on_extension > 1)
+    throw std::invalid_argument(
+        "more than one station at or ahead of x = 0: the extension is rigid, "
+        "so their deflections are not independent");
+}
+
+Eigen::MatrixXd FlexibilityMatrix(const BeamModel& model,
+                                  const std::vector<double>& a) {
+  const int n = static_cast<int>(a.size());
+  const Discretization d = Discretize(model, a);
+  const std::size_t np = d.pieces.size();
+  std::vector<double> mu0(np), mu1(np), mu2(np);
+  for (std::size_t p = 0; p < np; ++p) {
+    const Piece& piece = d.pieces[p];
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+    for (std::size_t q = 0; q < piece.x.size(); ++q) {
+      const double u = piece.x[q] - piece.a;
+      const double w = piece.weight[q] * piece.inv_EI[q];
+      s0 += w;
+      s1 += w * u;
+      s2 += w * u * u;
+    }
+    mu0[p] = s0;
+    mu1[p] = s1;
+    mu2[p] = s2;
+  }
+  const double tol = 1e-12 * model.length();
+  Eigen::MatrixXd C(2 * n, 2 * n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const double m = std::max(a[i], a[j]);
+      double ctf = 0.0, ctm = 0.0, caf = 0.0, cam = 0.0;
+      for (std::size_t p = 0; p < np; ++p) {
+        const double xk = d.pieces[p].a;
+        if (xk < m - tol) continue;
+        const double di = xk - a[i], dj = xk - a[j];
+        ctf += mu2[p] + (di + dj) * mu1[p] + di * dj * mu0[p];
+        ctm += mu1[p] + di * mu0[p];
+        caf += mu1[p] + dj * mu0[p];
+        cam += mu0[p];
+      }
+      for (const auto& joint : model.joints()) {
+        if (joint.x_m < m - tol) continue;
+        const double di = joint.x_m - a[i], dj = joint.x_m - a[j];
+        const double ct = 1.0 / joint.k_theta_Nm_per_rad;
+        ctf += di * dj * ct + 1.0 / joint.k_z_N_per_m;
+        ctm += di * ct;
+        caf += dj * ct;
+        cam += ct;
+      }
+      C(i, j) = ctf;
+      C(i, n + j) = ctm;
+      C(n + i, j) = caf;
+      C(n + i, n + j) = cam;
+    }
+  }
+  return C;
+}
+
+InfluenceResult ComputeInfluence(const BeamModel& model,
+                                 const std::vector<double>& stations) {
+  CheckInfluenceStations(model, stations);
+  InfluenceResult r;
+  r.stations_m = stations;
+  r.C = FlexibilityMatrix(model, stations);
+  const int N = static_cast<int>(r.C.rows());
+  // Equilibrate before factorising: z and theta rows differ in scale by the
+  // sting's length squared.
+  const Eigen::VectorXd s = r.C.diagonal().cwiseSqrt().cwiseInverse();
+  const Eigen::MatrixXd scaled = s.asDiagonal() * r.C * s.asDiagonal();
+  const Eigen::LLT<Eigen::MatrixXd> llt(scaled);
+  if (llt.info() != Eigen::Success)
+    throw NumericalError(
+        "the flexibility matrix C is not positive definite (stations too close "
+        "together, or a near-rigid sting)");
+  r.rcond = llt.rcond();
+  r.K = s.asDiagonal() * llt.solve(Eigen::MatrixXd::Identity(N, N)) *
+        s.asDiagonal();
+  const double cmax = r.C.cwiseAbs().maxCoeff();
+  const double kmax = r.K.cwiseAbs().maxCoeff();
+  r.symmetry_error = (r.C - r.C.transpose()).cwiseAbs().maxCoeff() / cmax;
+  r.stiffness_symmetry_error =
+      (r.K - r.K.transpose()).cwiseAbs().maxCoeff() / kmax;
+  r.identity_error =
+      (r.C * r.K - Eigen::MatrixXd::Identity(N, N)).cwiseAbs().maxCoeff();
+  return r;
+}
+
+}  // namespace sting

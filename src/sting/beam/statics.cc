@@ -1,0 +1,343 @@
+#include "sting/beam/statics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "sting/beam/quadrature.h"
+
+namespace sting {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// Bending moment and shear of a load set along the sting, in closed form.
+class MomentField {
+ public:
+  MomentField(const BeamModel& model, const Loads& loads)
+      : model_(model), loads_(loads), g_(loads.self_weight_gravity_m_per_s2) {
+    // Cumulative integrals of mu and s mu from 0 to each section start.
+    double m0 = 0.0, m1 = 0.0;
+    for (int k = 0; k < model.section_count(); ++k) {
+      cum_m0_.push_back(m0);
+      cum_m1_.push_back(m1);
+      const double len = model.section(k).length_m;
+      double a0, a1;
+      SectionIntegrals(k, len, &a0, &a1);
+      m0 += a0;
+      m1 += a1;
+    }
+  }
+
+  // M and V at x; with at_or_before, loads standing exactly at x count
+  // (the value just root-side of x), otherwise they do not (tip side).
+  void At(double x, bool at_or_before, double* moment, double* shear) const {
+    double m = 0.0, v = 0.0;
+    for (const auto& f : loads_.forces) {
+      if (f.x_m < x || (at_or_before && f.x_m == x)) {
+        m += f.fz_N * (x - f.x_m);
+        v += f.fz_N;
+      }
+    }
+    for (const auto& c : loads_.moments)
+      if (c.x_m < x || (at_or_before && c.x_m == x)) m += c.my_Nm;
+    if (g_ != 0.0 && x > 0.0) {
+      const int k = model_.SectionAt(std::min(x, model_.length()));
+      double a0, a1;
+      SectionIntegrals(k, x - model_.section_start(k), &a0, &a1);
+      const double m0 = cum_m0_[k] + a0, m1 = cum_m1_[k] + a1;
+      m += -g_ * (x * m0 - m1);
+      v += -g_ * m0;
+    }
+    *moment = m;
+    *shear = v;
+  }
+
+ private:
+  // int_0^u mu and int_0^u (x_k + t) mu over section k from its start.
+  void SectionIntegrals(int k, double u, double* i0, double* i1) const {
+    const Section& s = model_.section(k);
+    const double xk = model_.section_start(k);
+    const double r0 = s.r_start_m, sl = (s.r_end_m - s.r_start_m) / s.length_m;
+    const double h2 = s.r_hole_m * s.r_hole_m;
+    const double c = s.material.density_kg_per_m3 * kPi;
+    const double u2 = u * u, u3 = u2 * u, u4 = u3 * u;
+    const double base = r0 * r0 * u + r0 * sl * u2 + sl * sl * u3 / 3.0 - h2 * u;
+    *i0 = c * base;
+    *i1 = xk * (*i0) + c * (r0 * r0 * u2 / 2.0 + 2.0 * r0 * sl * u3 / 3.0 +
+                            sl * sl * u4 / 4.0 - h2 * u2 / 2.0);
+  }
+
+  const BeamModel& model_;
+  const Loads& loads_;
+  double g_;
+  std::vector<double> cum_m0_, cum_m1_;
+};
+
+const Joint* JointAt(const BeamModel& model, double x) {
+  const double tol = 1e-12 * model.length();
+  for (const auto& j : model.joints())
+    if (std::fabs(j.x_m - x) <= tol) return &j;
+  return nullptr;
+}
+
+void CheckLoads(const BeamModel& model, const Loads& loads) {
+  const double L = model.length();
+  for (const auto& f : loads.forces)
+    if (!(f.x_m <= L * (1 + 1e-12)))
+      throw std::invalid_argument("a force stands beyond the root");
+  for (const auto& m : loads.moments)
+    if (!(m.x_m <= L * (1 + 1e-12)))
+      throw std::invalid_argument("a moment stands beyond the root");
+}
+
+DeflectionField ComputeField(const BeamModel& model, const Loads& loads,
+                             const std::vector<double>& stations,
+                             bool with_nodes) {
+  CheckLoads(model, loads);
+  std::vector<double> points = stations;
+  for (const auto& f : loads.forces) points.push_back(f.x_m);
+  for (const auto& m : loads.moments) points.push_back(m.x_m);
+  DeflectionField field;
+  field.discretization = Discretize(model, points);
+  const Discretization& d = field.discretization;
+  const GaussRule& g = GaussLegendre(d.order);
+  const MomentField moments(model, loads);
+  const std::size_t nb = d.breakpoints.size();
+  field.z_breakpoint.assign(nb, 0.0);
+  field.theta_breakpoint.assign(nb, 0.0);
+  field.moment_plus.assign(nb, 0.0);
+  field.shear_plus.assign(nb, 0.0);
+  for (std::size_t i = 0; i < nb; ++i)
+    moments.At(d.breakpoints[i], true, &field.moment_plus[i],
+               &field.shear_plus[i]);
+  if (with_nodes) {
+    field.z_node.resize(d.pieces.size());
+    field.theta_node.resize(d.pieces.size());
+    field.moment_node.resize(d.pieces.size());
+  }
+  auto apply_joint = [&](std::size_t i, double* z, double* theta) {
+    if (const Joint* j = JointAt(model, d.breakpoints[i])) {
+      *theta += field.moment_plus[i] / j->k_theta_Nm_per_rad;
+      *z += field.shear_plus[i] / j->k_z_N_per_m;
+    }
+  };
+  double z = 0.0, theta = 0.0;
+  apply_joint(nb - 1, &z, &theta);
+  field.z_breakpoint[nb - 1] = z;
+  field.theta_breakpoint[nb - 1] = theta;
+  std::size_t bp = nb - 1;
+  std::vector<double> f(g.n), m(g.n);
+  for (std::size_t pi = d.pieces.size(); pi-- > 0;) {
+    const Piece& p = d.pieces[pi];
+    double i0 = 0.0, i1 = 0.0;
+    for (int q = 0; q < g.n; ++q) {
+      double v;
+      moments.At(p.x[q], false, &m[q], &v);
+      f[q] = m[q] * p.inv_EI[q];
+      i0 += p.weight[q] * f[q];
+      i1 += p.weight[q] * (p.x[q] - p.a) * f[q];
+    }
+    if (with_nodes) {
+      const double half = 0.5 * (p.b - p.a);
+      auto& zn = field.z_node[pi];
+      auto& tn = field.theta_node[pi];
+      zn.assign(g.n, 0.0);
+      tn.assign(g.n, 0.0);
+      for (int i = 0; i < g.n; ++i) {
+        double ri = 0.0, rm = 0.0;
+        for (int j = 0; j < g.n; ++j) {
+          ri += g.right_integral[i * g.n + j] * f[j];
+          rm += g.right_moment[i * g.n + j] * f[j];
+        }
+        tn[i] = theta + half * ri;
+        zn[i] = z + theta * (p.b - p.x[i]) + half * half * rm;
+      }
+      field.moment_node[pi] = m;
+    }
+    z += (p.b - p.a) * theta + i1;
+    theta += i0;
+    if (static_cast<int>(pi) == d.first_piece[bp - 1]) {
+      --bp;
+      apply_joint(bp, &z, &theta);
+      field.z_breakpoint[bp] = z;
+      field.theta_breakpoint[bp] = theta;
+    }
+  }
+  return field;
+}
+
+// Stress |M| c / I on a piece at x (side: loads at x counted or not).
+double StressAt(const BeamModel& model, const MomentField& moments, int k,
+                double x, bool at_or_before) {
+  double m, v;
+  moments.At(x, at_or_before, &m, &v);
+  const SectionProperties sp = model.PropertiesAt(k, x);
+  return std::fabs(m) * sp.outer_radius_m / sp.second_moment_m4;
+}
+
+StressExtreme Extreme(const BeamModel& model, int k, double stress, double x) {
+  StressExtreme e;
+  e.stress_Pa = stress;
+  e.x_m = x;
+  e.section = k;
+  e.allowable_Pa = model.AllowableStress(k);
+  e.margin = stress > 0.0 ? e.allowable_Pa / stress - 1.0
+                          : std::numeric_limits<double>::infinity();
+  return e;
+}
+
+// Largest stress on each piece, refined by golden section around the best
+// sample; fills the overall maximum and the smallest margin.
+void FindStressExtremes(const BeamModel& model, const Loads& loads,
+                        const Discretization& d, StaticResult* result) {
+  const MomentField moments(model, loads);
+  bool first = true;
+  for (const Piece& p : d.pieces) {
+    std::vector<double> xs, ss;
+    xs.push_back(p.a);
+    ss.push_back(StressAt(model, moments, p.section, p.a, true));
+    for (double x : p.x) {
+      xs.push_back(x);
+      ss.push_back(StressAt(model, moments, p.section, x, false));
+    }
+    xs.push_back(p.b);
+    ss.push_back(StressAt(model, moments, p.section, p.b, false));
+    const auto best = static_cast<std::size_t>(
+        std::max_element(ss.begin(), ss.end()) - ss.begin());
+    double x_best = xs[best], s_best = ss[best];
+    if (best > 0 && best + 1 < xs.size()) {
+      double lo = xs[best - 1], hi = xs[best + 1];
+      const double phi = (std::sqrt(5.0) - 1.0) / 2.0;
+      double x1 = hi - phi * (hi - lo), x2 = lo + phi * (hi - lo);
+      double s1 = StressAt(model, moments, p.section, x1, false);
+      double s2 = StressAt(model, moments, p.section, x2, false);
+      for (int it = 0; it < 60 && hi - lo > 1e-13 * model.length(); ++it) {
+        if (s1 > s2) {
+          hi = x2; x2 = x1; s2 = s1;
+          x1 = hi - phi * (hi - lo);
+          s1 = StressAt(model, moments, p.section, x1, false);
+        } else {
+          lo = x1; x1 = x2; s1 = s2;
+          x2 = lo + phi * (hi - lo);
+          s2 = StressAt(model, moments, p.section, x2, false);
+        }
+      }
+      const double x_mid = 0.5 * (lo + hi);
+      const double s_mid = StressAt(model, moments, p.section, x_mid, false);
+      if (s_mid > s_best) { s_best = s_mid; x_best = x_mid; }
+    }
+    const StressExtreme e = Extreme(model, p.section, s_best, x_best);
+    if (first || e.stress_Pa > result->max_stress.stress_Pa)
+      result->max_stress = e;
+    if (first || e.margin < result->min_margin.margin) result->min_margin = e;
+    first = false;
+  }
+}
+
+}  // namespace
+
+Loads GravityLoads(const Problem& problem, bool include_masses) {
+  Loads loads;
+  loads.self_weight_gravity_m_per_s2 = kStandardGravity;
+  if (include_masses) {
+    for (const auto& m : problem.masses) {
+      const double weight = m.mass_kg * kStandardGravity;
+      loads.forces.push_back({m.x_m, -weight});
+      if (m.cg_dx_m != 0.0) loads.moments.push_back({m.x_m, weight * m.cg_dx_m});
+    }
+  }
+  return loads;
+}
+
+Loads LoadsOf(const Problem& problem, const LoadCase& load_case) {
+  Loads loads;
+  if (load_case.self_weight) loads = GravityLoads(problem, true);
+  loads.forces.insert(loads.forces.end(), load_case.forces.begin(),
+                      load_case.forces.end());
+  loads.moments.insert(loads.moments.end(), load_case.moments.begin(),
+                       load_case.moments.end());
+  return loads;
+}
+
+DeflectionField ComputeDeflectionField(const BeamModel& model,
+                                       const Loads& loads,
+                                       const std::vector<double>& stations) {
+  return ComputeField(model, loads, stations, true);
+}
+
+void EvaluateAt(const DeflectionField& field, double length, double x,
+                double* z, double* theta) {
+  if (x < 0.0) {
+    *theta = field.theta_breakpoint[0];
+    *z = field.z_breakpoint[0] - x * field.theta_breakpoint[0];
+    return;
+  }
+  const int i = FindBreakpoint(field.discretization, x, length);
+  if (i < 0) throw std::invalid_argument("EvaluateAt: x is not a breakpoint");
+  *z = field.z_breakpoint[i];
+  *theta = field.theta_breakpoint[i];
+}
+
+StaticResult SolveStatic(const BeamModel& model, const Loads& loads,
+                         const std::vector<double>& stations_m) {
+  const double L = model.length();
+  for (double x : stations_m)
+    if (!(x <= L * (1 + 1e-12)))
+      throw std::invalid_argument("a station lies beyond the root");
+  const DeflectionField field = ComputeField(model, loads, stations_m, false);
+  const Discretization& d = field.discretization;
+  StaticResult result;
+  result.tip_deflection_m = field.z_breakpoint[0];
+  result.tip_rotation_rad = field.theta_breakpoint[0];
+
+  std::vector<double> xs = stations_m;
+  std::sort(xs.begin(), xs.end());
+  xs.erase(std::unique(xs.begin(), xs.end(),
+                       [&](double a, double b) {
+                         return std::fabs(a - b) <= 1e-12 * L;
+                       }),
+           xs.end());
+  const MomentField moments(model, loads);
+  for (double x : xs) {
+    StationResult s;
+    s.x_m = x;
+    EvaluateAt(field, L, std::min(x, L), &s.deflection_m, &s.rotation_rad);
+    moments.At(x, true, &s.moment_Nm, &s.shear_N);
+    if (x < 0.0) {
+      s.on_sting = false;
+    } else {
+      const double xc = std::min(x, L);
+      s.section = model.SectionAt(xc);
+      const SectionProperties sp = model.PropertiesAt(s.section, xc);
+      s.stress_Pa = std::fabs(s.moment_Nm) * sp.outer_radius_m / sp.second_moment_m4;
+      s.strain = s.stress_Pa / model.section(s.section).material.youngs_modulus_Pa;
+      s.allowable_Pa = model.AllowableStress(s.section);
+    }
+    result.stations.push_back(s);
+  }
+  FindStressExtremes(model, loads, d, &result);
+  return result;
+}
+
+StaticResult SolveLoadCase(const Problem& problem, const BeamModel& model,
+                           const LoadCase& load_case,
+                           const StaticOptions& options) {
+  const Loads loads = LoadsOf(problem, load_case);
+  std::vector<double> stations;
+  for (int k = 0; k <= model.section_count(); ++k)
+    stations.push_back(model.section_start(k));
+  for (const auto& f : loads.forces) stations.push_back(f.x_m);
+  for (const auto& m : loads.moments) stations.push_back(m.x_m);
+  for (const auto& m : problem.masses) stations.push_back(m.x_m);
+  for (const auto& j : problem.joints) stations.push_back(j.x_m);
+  stations.insert(stations.end(), options.extra_stations_m.begin(),
+                  options.extra_stations_m.end());
+  StaticResult result = SolveStatic(model, loads, stations);
+  result.name = load_case.name;
+  return result;
+}
+
+}  // namespace sting

@@ -1,0 +1,72 @@
+// Strict reading of JSON input: every value is addressed by its JSON pointer,
+// unknown keys are errors (with the nearest valid key suggested), and
+// dimensional values are numbers in the file's unit system or strings with a
+// unit of their own. Every failure throws InputError(file, pointer, reason).
+#pragma once
+
+#include <initializer_list>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "sting/model/units.h"
+
+namespace sting {
+
+// Parses JSON text; a syntax error names the line and column.
+nlohmann::json ParseJsonText(const std::string& text, const std::string& file);
+// Reads and parses a file.
+nlohmann::json ReadJsonFile(const std::string& path);
+
+// Escapes a key for a JSON pointer (RFC 6901).
+std::string EscapePointerToken(std::string_view key);
+
+class JsonNode {
+ public:
+  JsonNode(const nlohmann::json& value, std::string file, std::string pointer,
+           UnitSystem units)
+      : value_(&value), file_(std::move(file)), pointer_(std::move(pointer)),
+        units_(units) {}
+
+  const nlohmann::json& value() const { return *value_; }
+  const std::string& file() const { return file_; }
+  const std::string& pointer() const { return pointer_; }
+  UnitSystem units() const { return units_; }
+  void set_units(UnitSystem units) { units_ = units; }
+
+  [[noreturn]] void Fail(const std::string& message) const;
+
+  // Requires an object whose keys are all in `allowed`.
+  void ExpectObject(std::initializer_list<std::string_view> allowed) const;
+  bool Has(std::string_view key) const;
+  JsonNode At(std::string_view key) const;  // required member
+  std::optional<JsonNode> Find(std::string_view key) const;
+
+  // Requires an array (non-empty when so asked) and gives its elements.
+  std::vector<JsonNode> Elements(bool non_empty = false) const;
+
+  // A dimensional value in SI (number in the file's units, or "<v> <unit>").
+  double Quantity(QuantityKind kind) const;
+  double PositiveQuantity(QuantityKind kind) const;     // > 0
+  double NonNegativeQuantity(QuantityKind kind) const;  // >= 0
+  double Number() const;  // plain finite number
+  long Integer(long min, long max) const;
+  bool Bool() const;
+  std::string String() const;
+
+  // "2.6 in": an SI value written in the file's unit of its kind.
+  std::string Describe(double si_value, QuantityKind kind) const;
+
+ private:
+  const nlohmann::json* value_;
+  std::string file_;
+  std::string pointer_;
+  UnitSystem units_;
+};
+
+// "2.6 in" for an SI value in the given system.
+std::string DescribeValue(double si_value, QuantityKind kind, UnitSystem units);
+
+}  // namespace sting

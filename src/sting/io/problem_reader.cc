@@ -1,0 +1,399 @@
+#include "sting/io/problem_reader.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "sting/io/json_reader.h"
+#include "sting/model/errors.h"
+#include "sting_embedded_materials.h"
+
+namespace sting {
+namespace {
+
+using QK = QuantityKind;
+
+UnitSystem ReadUnits(const JsonNode& root) {
+  const JsonNode u = root.At("units");
+  const std::string text = u.String();
+  try {
+    return UnitSystemFromString(text);
+  } catch (const std::invalid_argument& e) {
+    u.Fail(e.what());
+  }
+}
+
+// Reads the fields of a material entry into `m`; with `partial`, absent
+// fields keep their values (an override of a library material).
+void ReadMaterialFields(const JsonNode& node, Material* m, bool partial) {
+  node.ExpectObject({"name", "E", "specific_weight", "density", "yield_stress",
+                     "brittle", "safety_factor", "source", "description"});
+  if (node.Has("specific_weight") && node.Has("density"))
+    node.At("density").Fail("give either specific_weight or density, not both");
+  if (auto v = node.Find("E"))
+    m->youngs_modulus_Pa = v->PositiveQuantity(QK::kStress);
+  else if (!partial)
+    node.At("E");
+  if (auto v = node.Find("specific_weight"))
+    m->density_kg_per_m3 =
+        v->PositiveQuantity(QK::kSpecificWeight) / kStandardGravity;
+  else if (auto d = node.Find("density"))
+    m->density_kg_per_m3 = d->PositiveQuantity(QK::kDensity);
+  else if (!partial)
+    node.At("specific_weight");
+  if (auto v = node.Find("yield_stress"))
+    m->yield_stress_Pa = v->PositiveQuantity(QK::kStress);
+  else if (!partial)
+    node.At("yield_stress");
+  if (auto v = node.Find("brittle")) m->brittle = v->Bool();
+  if (auto v = node.Find("safety_factor")) {
+    const double sf = v->Number();
+    if (!(sf > 0.0)) v->Fail(fmt::format("safety factor must be positive, found {}", sf));
+    m->safety_factor = sf;
+  }
+  if (auto v = node.Find("source")) m->source = v->String();
+  if (auto v = node.Find("description")) v->String();
+}
+
+std::string MaterialName(const JsonNode& node) {
+  const JsonNode n = node.At("name");
+  const std::string name = n.String();
+  if (name.empty()) n.Fail("a material name must not be empty");
+  return name;
+}
+
+std::vector<Material> ReadLibrary(const JsonNode& root) {
+  root.ExpectObject({"units", "materials", "description"});
+  JsonNode with_units = root;
+  with_units.set_units(ReadUnits(root));
+  if (auto d = root.Find("description")) d->String();
+  std::vector<Material> out;
+  std::set<std::string> names;
+  for (const JsonNode& entry : with_units.At("materials").Elements(true)) {
+    Material m;
+    m.name = MaterialName(entry);
+    if (!names.insert(m.name).second)
+      entry.At("name").Fail(fmt::format("material '{}' is defined twice", m.name));
+    ReadMaterialFields(entry, &m, false);
+    out.push_back(m);
+  }
+  return out;
+}
+
+std::map<std::string, Material> ReadMaterials(const JsonNode& root,
+                                              const std::string& file) {
+  std::vector<Material> library;
+  std::optional<JsonNode> block = root.Find("materials");
+  if (block) block->ExpectObject({"library", "define"});
+  if (block && block->Has("library")) {
+    const JsonNode lib = block->At("library");
+    std::filesystem::path path(lib.String());
+    if (path.is_relative())
+      path = std::filesystem::path(file).parent_path() / path;
+    nlohmann::json json;
+    try {
+      json = ReadJsonFile(path.string());
+    } catch (const InputError& e) {
+      if (e.pointer().empty())
+        lib.Fail(fmt::format("material library '{}': {}", path.string(), e.message()));
+      throw;
+    }
+    library = ReadMaterialLibrary(json, path.string());
+  } else {
+    library = ReadMaterialLibrary(
+        ParseJsonText(StandardMaterialsText(), kStandardMaterialsName),
+        kStandardMaterialsName);
+  }
+  std::map<std::string, Material> materials;
+  for (auto& m : library) materials[m.name] = m;
+  if (block && block->Has("define")) {
+    std::set<std::string> defined;
+    for (const JsonNode& entry : block->At("define").Elements()) {
+      const std::string name = MaterialName(entry);
+      if (!defined.insert(name).second)
+        entry.At("name").Fail(fmt::format("material '{}' is defined twice", name));
+      auto it = materials.find(name);
+      if (it != materials.end()) {
+        Material m = it->second;
+        ReadMaterialFields(entry, &m, true);
+        m.source = entry.Has("source") ? m.source : "override in " + file;
+        it->second = m;
+      } else {
+        Material m;
+        m.name = name;
+        ReadMaterialFields(entry, &m, false);
+        if (m.source.empty()) m.source = "defined in " + file;
+        materials[name] = m;
+      }
+    }
+  }
+  return materials;
+}
+
+Section ReadSection(const JsonNode& node,
+                    const std::map<std::string, Material>& materials) {
+  node.ExpectObject({"length", "r_start", "r_end", "r_hole", "material", "name"});
+  Section s;
+  s.length_m = node.At("length").PositiveQuantity(QK::kLength);
+  s.r_start_m = node.At("r_start").PositiveQuantity(QK::kLength);
+  s.r_end_m = node.At("r_end").PositiveQuantity(QK::kLength);
+  if (auto h = node.Find("r_hole")) {
+    s.r_hole_m = h->NonNegativeQuantity(QK::kLength);
+    if (!(s.r_hole_m < s.r_start_m))
+      h->Fail(fmt::format("{} is not smaller than r_start {}",
+                          node.Describe(s.r_hole_m, QK::kLength),
+                          node.Describe(s.r_start_m, QK::kLength)));
+    if (!(s.r_hole_m < s.r_end_m))
+      h->Fail(fmt::format("{} is not smaller than r_end {}",
+                          node.Describe(s.r_hole_m, QK::kLength),
+                          node.Describe(s.r_end_m, QK::kLength)));
+  }
+  if (auto n = node.Find("name")) n->String();
+  const JsonNode mat = node.At("material");
+  const std::string name = mat.String();
+  const auto it = materials.find(name);
+  if (it == materials.end()) {
+    std::string known;
+    for (const auto& [k, v] : materials) known += (known.empty() ? "" : ", ") + k;
+    mat.Fail(fmt::format("unknown material '{}' (known: {})", name, known));
+  }
+  s.material = it->second;
+  return s;
+}
+
+std::vector<Joint> ReadJoints(const JsonNode& node, double length) {
+  std::vector<Joint> joints;
+  for (const JsonNode& e : node.Elements()) {
+    e.ExpectObject({"x", "k_theta", "k_z", "name"});
+    Joint j;
+    const JsonNode xn = e.At("x");
+    j.x_m = xn.Quantity(QK::kLength);
+    if (j.x_m < 0.0 || j.x_m > length * (1 + 1e-12))
+      xn.Fail(fmt::format("a joint must lie on the sting, 0 to {}; found {}",
+                          e.Describe(length, QK::kLength),
+                          e.Describe(j.x_m, QK::kLength)));
+    if (auto k = e.Find("k_theta"))
+      j.k_theta_Nm_per_rad = k->PositiveQuantity(QK::kRotationalStiffness);
+    if (auto k = e.Find("k_z"))
+      j.k_z_N_per_m = k->PositiveQuantity(QK::kTranslationalStiffness);
+    if (!e.Has("k_theta") && !e.Has("k_z"))
+      e.Fail("a joint needs k_theta, k_z or both (omit the joint for a rigid one)");
+    if (auto n = e.Find("name")) n->String();
+    for (const auto& other : joints)
+      if (std::fabs(other.x_m - j.x_m) <= 1e-9 * length)
+        xn.Fail(fmt::format("two joints at {}", e.Describe(j.x_m, QK::kLength)));
+    joints.push_back(j);
+  }
+  return joints;
+}
+
+void CheckStation(const JsonNode& node, double x, double length,
+                  const char* what) {
+  if (x > length * (1 + 1e-12))
+    node.Fail(fmt::format("{} at {} stands beyond the root at {}", what,
+                          node.Describe(x, QK::kLength),
+                          node.Describe(length, QK::kLength)));
+}
+
+std::vector<Mass> ReadMasses(const JsonNode& node, double length) {
+  std::vector<Mass> masses;
+  std::set<std::string> names;
+  const auto elements = node.Elements();
+  for (std::size_t i = 0; i < elements.size(); ++i) {
+    const JsonNode& e = elements[i];
+    e.ExpectObject({"name", "x", "weight", "mass", "Iy", "Iy_cg", "cg"});
+    Mass m;
+    if (auto n = e.Find("name")) {
+      m.name = n->String();
+      if (m.name.empty()) n->Fail("a name must not be empty");
+    } else {
+      m.name = i == 0 ? "model" : fmt::format("mass {}", i + 1);
+    }
+    if (!names.insert(m.name).second)
+      e.At("name").Fail(fmt::format("two masses are named '{}'", m.name));
+    const JsonNode xn = e.At("x");
+    m.x_m = xn.Quantity(QK::kLength);
+    CheckStation(xn, m.x_m, length, "the mass station");
+    if (e.Has("weight") && e.Has("mass"))
+      e.At("mass").Fail("give either weight or mass, not both");
+    if (auto w = e.Find("weight"))
+      m.mass_kg = w->PositiveQuantity(QK::kForce) / kStandardGravity;
+    else if (auto ms = e.Find("mass"))
+      m.mass_kg = ms->PositiveQuantity(QK::kMass);
+    else
+      e.At("weight");
+    if (auto cg = e.Find("cg")) {
+      const auto xz = cg->Elements();
+      if (xz.size() != 2) cg->Fail("cg must be [dx, dz]");
+      m.cg_dx_m = xz[0].Quantity(QK::kLength);
+      m.cg_dz_m = xz[1].Quantity(QK::kLength);
+      CheckStation(xz[0], m.x_m + m.cg_dx_m, length, "the mass centre");
+    }
+    if (e.Has("Iy") && e.Has("Iy_cg"))
+      e.At("Iy_cg").Fail("give either Iy (about the station) or Iy_cg, not both");
+    if (auto iy = e.Find("Iy_cg")) {
+      m.inertia_cg_kgm2 = iy->NonNegativeQuantity(QK::kMassInertia);
+    } else if (auto iys = e.Find("Iy")) {
+      const double about_station = iys->NonNegativeQuantity(QK::kMassInertia);
+      const double offset = m.mass_kg * (m.cg_dx_m * m.cg_dx_m + m.cg_dz_m * m.cg_dz_m);
+      if (about_station < offset * (1 - 1e-12))
+        iys->Fail(fmt::format(
+            "Iy about the station, {}, is less than m (dx^2 + dz^2) = {}: the "
+            "inertia about the mass centre would be negative",
+            iys->Describe(about_station, QK::kMassInertia),
+            iys->Describe(offset, QK::kMassInertia)));
+      m.inertia_cg_kgm2 = std::max(0.0, about_station - offset);
+    }
+    masses.push_back(m);
+  }
+  return masses;
+}
+
+std::vector<LoadCase> ReadLoadCases(const JsonNode& node, double length) {
+  std::vector<LoadCase> cases;
+  std::set<std::string> names;
+  const auto elements = node.Elements();
+  for (std::size_t i = 0; i < elements.size(); ++i) {
+    const JsonNode& e = elements[i];
+    e.ExpectObject({"name", "self_weight", "forces", "moments"});
+    LoadCase c;
+    if (auto n = e.Find("name")) {
+      c.name = n->String();
+      if (c.name.empty()) n->Fail("a name must not be empty");
+    } else {
+      c.name = fmt::format("case {}", i + 1);
+    }
+    if (!names.insert(c.name).second)
+      e.At("name").Fail(fmt::format("two load cases are named '{}'", c.name));
+    if (auto sw = e.Find("self_weight")) c.self_weight = sw->Bool();
+    if (auto forces = e.Find("forces")) {
+      for (const JsonNode& f : forces->Elements()) {
+        f.ExpectObject({"x", "fz"});
+        PointForce pf;
+        const JsonNode xn = f.At("x");
+        pf.x_m = xn.Quantity(QK::kLength);
+        CheckStation(xn, pf.x_m, length, "the force");
+        pf.fz_N = f.At("fz").Quantity(QK::kForce);
+        c.forces.push_back(pf);
+      }
+    }
+    if (auto moments = e.Find("moments")) {
+      for (const JsonNode& m : moments->Elements()) {
+        m.ExpectObject({"x", "my"});
+        PointMoment pm;
+        const JsonNode xn = m.At("x");
+        pm.x_m = xn.Quantity(QK::kLength);
+        CheckStation(xn, pm.x_m, length, "the moment");
+        pm.my_Nm = m.At("my").Quantity(QK::kMoment);
+        c.moments.push_back(pm);
+      }
+    }
+    cases.push_back(c);
+  }
+  return cases;
+}
+
+std::vector<double> ReadLumping(const std::optional<JsonNode>& node,
+                                double length) {
+  std::vector<double> b;
+  long segments = kDefaultLumpSegments;
+  if (node) {
+    node->ExpectObject({"segments", "boundaries"});
+    if (node->Has("segments") && node->Has("boundaries"))
+      node->At("boundaries").Fail("give either segments or boundaries, not both");
+    if (auto bn = node->Find("boundaries")) {
+      const auto elements = bn->Elements();
+      if (elements.size() < 2)
+        bn->Fail("boundaries need at least two values, 0 and the sting length");
+      if (static_cast<long>(elements.size()) > kMaxLumpSegments + 1)
+        bn->Fail(fmt::format("at most {} segments", kMaxLumpSegments));
+      const double tol = 1e-9 * length;
+      for (std::size_t i = 0; i < elements.size(); ++i) {
+        const double x = elements[i].Quantity(QK::kLength);
+        if (i == 0 && std::fabs(x) > tol)
+          elements[i].Fail(fmt::format("the first boundary must be 0, found {}",
+                                       elements[i].Describe(x, QK::kLength)));
+        if (i + 1 == elements.size() && std::fabs(x - length) > tol)
+          elements[i].Fail(fmt::format(
+              "the last boundary must be the sting length {}, found {}",
+              elements[i].Describe(length, QK::kLength),
+              elements[i].Describe(x, QK::kLength)));
+        if (x < -tol || x > length + tol)
+          elements[i].Fail(fmt::format("{} lies outside the sting, 0 to {}",
+                                       elements[i].Describe(x, QK::kLength),
+                                       elements[i].Describe(length, QK::kLength)));
+        if (i > 0 && !(x > b.back() + tol))
+          elements[i].Fail(fmt::format(
+              "boundaries must increase: {} follows {}",
+              elements[i].Describe(x, QK::kLength),
+              elements[i].Describe(b.back(), QK::kLength)));
+        b.push_back(x);
+      }
+      b.front() = 0.0;
+      b.back() = length;
+      return b;
+    }
+    if (auto sn = node->Find("segments")) segments = sn->Integer(1, kMaxLumpSegments);
+  }
+  for (long i = 0; i <= segments; ++i)
+    b.push_back(length * static_cast<double>(i) / static_cast<double>(segments));
+  b.back() = length;
+  return b;
+}
+
+}  // namespace
+
+const std::string& StandardMaterialsText() {
+  static const std::string text(kEmbeddedStandardMaterials);
+  return text;
+}
+
+std::vector<Material> ReadMaterialLibrary(const nlohmann::json& json,
+                                          const std::string& file) {
+  return ReadLibrary(JsonNode(json, file, "", UnitSystem::kUS));
+}
+
+Problem ReadProblemFile(const std::string& path) {
+  return ReadProblem(ReadJsonFile(path), path);
+}
+
+Problem ReadProblem(const nlohmann::json& json, const std::string& file) {
+  JsonNode root(json, file, "", UnitSystem::kSI);
+  root.ExpectObject({"name", "description", "units", "materials", "sting",
+                     "joints", "masses", "load_cases", "lumping",
+                     "safety_factor"});
+  Problem p;
+  p.file = file;
+  p.units = ReadUnits(root);
+  root.set_units(p.units);
+  if (auto n = root.Find("name")) p.name = n->String();
+  if (auto d = root.Find("description")) d->String();
+  const auto materials = ReadMaterials(root, file);
+
+  const JsonNode sting = root.At("sting");
+  sting.ExpectObject({"sections", "pitch_center", "joints"});
+  for (const JsonNode& s : sting.At("sections").Elements(true))
+    p.sections.push_back(ReadSection(s, materials));
+  const double L = p.Length();
+  if (auto pc = sting.Find("pitch_center")) p.pitch_center_m = pc->Quantity(QK::kLength);
+  if (sting.Has("joints") && root.Has("joints"))
+    root.At("joints").Fail("joints are given both here and in /sting/joints");
+  if (auto j = sting.Find("joints")) p.joints = ReadJoints(*j, L);
+  if (auto j = root.Find("joints")) p.joints = ReadJoints(*j, L);
+  if (auto m = root.Find("masses")) p.masses = ReadMasses(*m, L);
+  if (auto c = root.Find("load_cases")) p.load_cases = ReadLoadCases(*c, L);
+  p.lump_boundaries_m = ReadLumping(root.Find("lumping"), L);
+  if (auto sf = root.Find("safety_factor")) {
+    p.safety_factor = sf->Number();
+    if (!(p.safety_factor > 0.0))
+      sf->Fail(fmt::format("the safety factor must be positive, found {}",
+                           p.safety_factor));
+  }
+  return p;
+}
+
+}  // namespace sting

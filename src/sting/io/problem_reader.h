@@ -1,0 +1,32 @@
+// Reading a problem file (interface.md, "Problem file") into a validated
+// Problem in SI units. Every rule of README.md's "Validation" list is
+// enforced here; a violation throws InputError naming the file and the JSON
+// pointer of the offending value.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "sting/model/problem.h"
+
+namespace sting {
+
+// The shipped materials/standard.json, built into the program.
+const std::string& StandardMaterialsText();
+inline constexpr const char* kStandardMaterialsName = "<built-in materials/standard.json>";
+
+// A material library file: {"units": "US"|"SI", "materials": [...]}.
+std::vector<Material> ReadMaterialLibrary(const nlohmann::json& json,
+                                          const std::string& file);
+
+Problem ReadProblemFile(const std::string& path);
+// `file` names the source in messages and anchors relative paths.
+Problem ReadProblem(const nlohmann::json& json, const std::string& file);
+
+// Default lumping when the file has none: 14 equal segments (the report's
+// n = 15 with the model).
+inline constexpr int kDefaultLumpSegments = 14;
+inline constexpr long kMaxLumpSegments = 2000;
+
+}  // namespace sting

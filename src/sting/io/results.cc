@@ -1,0 +1,482 @@
+#include "sting/io/results.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "sting/model/errors.h"
+
+namespace sting {
+namespace {
+
+using QK = QuantityKind;
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+struct Out {
+  UnitSystem units;
+  double operator()(double si, QK kind) const {
+    return si / SystemUnit(units, kind).to_si;
+  }
+  std::string label(QK kind) const { return SystemUnit(units, kind).label; }
+};
+
+nlohmann::json NumberOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+const std::string& MaterialOf(const BeamModel& model, int section) {
+  return model.section(section).material.name;
+}
+
+void FindNonFinite(const nlohmann::json& j, const std::string& path,
+                   std::string* found) {
+  if (!found->empty()) return;
+  if (j.is_number_float() && !std::isfinite(j.get<double>())) {
+    *found = path.empty() ? "/" : path;
+  } else if (j.is_object()) {
+    for (const auto& [k, v] : j.items()) FindNonFinite(v, path + "/" + k, found);
+  } else if (j.is_array()) {
+    for (std::size_t i = 0; i < j.size(); ++i)
+      FindNonFinite(j[i], path + "/" + std::to_string(i), found);
+  }
+}
+
+}  // namespace
+
+void CheckFinite(const nlohmann::json& document, const std::string& what) {
+  std::string found;
+  FindNonFinite(document, "", &found);
+  if (!found.empty())
+    throw NumericalError(what + ": the result " + found +
+                         " is not a finite number");
+}
+
+nlohmann::json UnitsJson(UnitSystem units) {
+  const Out o{units};
+  const std::string f = o.label(QK::kForce), l = o.label(QK::kLength),
+                    m = o.label(QK::kMoment);
+  return {{"system", ToString(units)},
+          {"length", l},
+          {"deflection", l},
+          {"rotation", "deg"},
+          {"force", f},
+          {"weight", f},
+          {"moment", m},
+          {"shear", f},
+          {"stress", o.label(QK::kStress)},
+          {"strain", "1"},
+          {"mass", o.label(QK::kMass)},
+          {"inertia", o.label(QK::kMassInertia)},
+          {"frequency", "Hz"},
+          {"CTF", l + "/" + f},
+          {"CTM", "1/" + f},
+          {"CAF", "rad/" + f},
+          {"CAM", "rad/(" + m + ")"},
+          {"K_zz", f + "/" + l},
+          {"K_ztheta", f + "/rad"},
+          {"K_thetatheta", m + "/rad"}};
+}
+
+// ---------------------------------------------------------------- check
+
+nlohmann::json CheckJson(const Problem& problem, const BeamModel& model,
+                         const std::vector<Lump>& lumps) {
+  const Out o{problem.units};
+  nlohmann::json sections = nlohmann::json::array();
+  for (int k = 0; k < model.section_count(); ++k) {
+    const Section& s = model.section(k);
+    const double mass =
+        IntegrateSegment(model, model.section_start(k), model.section_start(k + 1))
+            .mass_kg;
+    sections.push_back({{"x_start", o(model.section_start(k), QK::kLength)},
+                        {"x_end", o(model.section_start(k + 1), QK::kLength)},
+                        {"length", o(s.length_m, QK::kLength)},
+                        {"r_start", o(s.r_start_m, QK::kLength)},
+                        {"r_end", o(s.r_end_m, QK::kLength)},
+                        {"r_hole", o(s.r_hole_m, QK::kLength)},
+                        {"material", s.material.name},
+                        {"E", o(s.material.youngs_modulus_Pa, QK::kStress)},
+                        {"yield_stress", o(s.material.yield_stress_Pa, QK::kStress)},
+                        {"allowable", o(model.AllowableStress(k), QK::kStress)},
+                        {"brittle", s.material.brittle},
+                        {"mass", o(mass, QK::kMass)},
+                        {"weight", o(mass * kStandardGravity, QK::kForce)}});
+  }
+  nlohmann::json masses = nlohmann::json::array();
+  for (const auto& m : problem.masses)
+    masses.push_back({{"name", m.name},
+                      {"x", o(m.x_m, QK::kLength)},
+                      {"mass", o(m.mass_kg, QK::kMass)},
+                      {"weight", o(m.mass_kg * kStandardGravity, QK::kForce)},
+                      {"Iy_cg", o(m.inertia_cg_kgm2, QK::kMassInertia)},
+                      {"Iy", o(m.InertiaAboutStation(), QK::kMassInertia)},
+                      {"cg", {o(m.cg_dx_m, QK::kLength), o(m.cg_dz_m, QK::kLength)}}});
+  nlohmann::json lump_json = nlohmann::json::array();
+  for (const auto& l : lumps)
+    lump_json.push_back({{"x", o(l.x_m, QK::kLength)},
+                         {"mass", o(l.mass_kg, QK::kMass)},
+                         {"Iy", o(l.inertia_station_kgm2, QK::kMassInertia)},
+                         {"Iy_cg", o(l.InertiaAboutCg(), QK::kMassInertia)},
+                         {"cg", {o(l.cg_dx_m, QK::kLength), o(l.cg_dz_m, QK::kLength)}},
+                         {"label", l.label}});
+  nlohmann::json cases = nlohmann::json::array();
+  for (const auto& c : problem.load_cases)
+    cases.push_back({{"name", c.name},
+                     {"self_weight", c.self_weight},
+                     {"forces", c.forces.size()},
+                     {"moments", c.moments.size()}});
+  nlohmann::json joints = nlohmann::json::array();
+  for (const auto& j : problem.joints)
+    joints.push_back({{"x", o(j.x_m, QK::kLength)},
+                      {"k_theta", NumberOrNull(o(j.k_theta_Nm_per_rad, QK::kRotationalStiffness))},
+                      {"k_z", NumberOrNull(o(j.k_z_N_per_m, QK::kTranslationalStiffness))}});
+  const double mass = model.Mass();
+  return {{"name", problem.name},
+          {"units", UnitsJson(problem.units)},
+          {"sting", {{"length", o(model.length(), QK::kLength)},
+                     {"mass", o(mass, QK::kMass)},
+                     {"weight", o(mass * kStandardGravity, QK::kForce)},
+                     {"sections", sections}}},
+          {"joints", joints},
+          {"masses", masses},
+          {"load_cases", cases},
+          {"lumps", lump_json},
+          {"safety_factor", problem.safety_factor}};
+}
+
+std::string CheckTable(const Problem& problem, const BeamModel& model,
+                       const std::vector<Lump>& lumps) {
+  const Out o{problem.units};
+  const std::string L = o.label(QK::kLength), S = o.label(QK::kStress),
+                    W = o.label(QK::kForce);
+  std::string t;
+  t += fmt::format("Problem: {}\nFile: {}\nUnits: {}\n\n",
+                   problem.name.empty() ? "(unnamed)" : problem.name,
+                   problem.file, ToString(problem.units));
+  const double mass = model.Mass();
+  t += fmt::format("Sting: length {:.6g} {}, weight {:.6g} {}, {} section(s)\n",
+                   o(model.length(), QK::kLength), L,
+                   o(mass * kStandardGravity, QK::kForce), W,
+                   model.section_count());
+  t += fmt::format("  {:>3} {:>10} {:>10} {:>9} {:>9} {:>9}  {:<22} {:>11} {:>11} {:>10}\n",
+                   "#", "x0 [" + L + "]", "x1 [" + L + "]", "r_start", "r_end",
+                   "r_hole", "material", "E [" + S + "]", "allow [" + S + "]",
+                   "weight");
+  for (int k = 0; k < model.section_count(); ++k) {
+    const Section& s = model.section(k);
+    const double m = IntegrateSegment(model, model.section_start(k),
+                                      model.section_start(k + 1)).mass_kg;
+    t += fmt::format("  {:>3} {:>10.4f} {:>10.4f} {:>9.4f} {:>9.4f} {:>9.4f}  {:<22} {:>11.4g} {:>11.4g} {:>10.4g}\n",
+                     k + 1, o(model.section_start(k), QK::kLength),
+                     o(model.section_start(k + 1), QK::kLength),
+                     o(s.r_start_m, QK::kLength), o(s.r_end_m, QK::kLength),
+                     o(s.r_hole_m, QK::kLength),
+                     s.material.name + (s.material.brittle ? " (brittle)" : ""),
+                     o(s.material.youngs_modulus_Pa, QK::kStress),
+                     o(model.AllowableStress(k), QK::kStress),
+                     o(m * kStandardGravity, QK::kForce));
+  }
+  if (!problem.joints.empty()) {
+    t += "\nJoints:\n";
+    for (const auto& j : problem.joints)
+      t += fmt::format("  x = {:.6g} {}  k_theta = {}  k_z = {}\n", o(j.x_m, QK::kLength), L,
+                       std::isfinite(j.k_theta_Nm_per_rad)
+                           ? fmt::format("{:.6g} {}", o(j.k_theta_Nm_per_rad, QK::kRotationalStiffness),
+                                         o.label(QK::kRotationalStiffness))
+                           : "rigid",
+                       std::isfinite(j.k_z_N_per_m)
+                           ? fmt::format("{:.6g} {}", o(j.k_z_N_per_m, QK::kTranslationalStiffness),
+                                         o.label(QK::kTranslationalStiffness))
+                           : "rigid");
+  }
+  t += fmt::format("\nMasses: {}\n", problem.masses.size());
+  for (const auto& m : problem.masses)
+    t += fmt::format("  {:<16} x = {:.6g} {}  weight {:.6g} {}  Iy_cg {:.6g} {}  cg ({:.6g}, {:.6g}) {}\n",
+                     m.name, o(m.x_m, QK::kLength), L,
+                     o(m.mass_kg * kStandardGravity, QK::kForce), W,
+                     o(m.inertia_cg_kgm2, QK::kMassInertia), o.label(QK::kMassInertia),
+                     o(m.cg_dx_m, QK::kLength), o(m.cg_dz_m, QK::kLength), L);
+  t += fmt::format("\nLoad cases: {}\n", problem.load_cases.size());
+  for (const auto& c : problem.load_cases)
+    t += fmt::format("  {:<24} self weight: {:<3}  forces: {}  moments: {}\n", c.name,
+                     c.self_weight ? "yes" : "no", c.forces.size(), c.moments.size());
+  t += fmt::format("\nLumps: {} ({} segments + masses)\n", lumps.size(),
+                   problem.lump_boundaries_m.size() - 1);
+  t += fmt::format("  {:>3} {:>12} {:>14} {:>14}  {}\n", "#", "x [" + L + "]",
+                   "mass", "Iy", "from");
+  for (std::size_t i = 0; i < lumps.size(); ++i)
+    t += fmt::format("  {:>3} {:>12.6g} {:>14.6g} {:>14.6g}  {}\n", i + 1,
+                     o(lumps[i].x_m, QK::kLength), o(lumps[i].mass_kg, QK::kMass),
+                     o(lumps[i].inertia_station_kgm2, QK::kMassInertia), lumps[i].label);
+  t += fmt::format("  (mass in {}, Iy about the station in {})\n", o.label(QK::kMass),
+                   o.label(QK::kMassInertia));
+  return t;
+}
+
+// ---------------------------------------------------------------- static
+
+namespace {
+nlohmann::json ExtremeJson(const Out& o, const BeamModel& model,
+                           const StressExtreme& e, bool with_stress) {
+  nlohmann::json j = {{"x", o(e.x_m, QK::kLength)},
+                      {"material", MaterialOf(model, e.section)}};
+  if (with_stress) {
+    j["value"] = o(e.stress_Pa, QK::kStress);
+    j["allowable"] = o(e.allowable_Pa, QK::kStress);
+    j["margin"] = NumberOrNull(e.margin);
+  } else {
+    j["value"] = NumberOrNull(e.margin);
+    j["stress"] = o(e.stress_Pa, QK::kStress);
+    j["allowable"] = o(e.allowable_Pa, QK::kStress);
+  }
+  return j;
+}
+}  // namespace
+
+nlohmann::json StaticJson(const Problem& problem, const BeamModel& model,
+                          const std::vector<StaticResult>& cases,
+                          const RayleighResult& rayleigh) {
+  const Out o{problem.units};
+  nlohmann::json out_cases = nlohmann::json::array();
+  for (const auto& c : cases) {
+    nlohmann::json stations = nlohmann::json::array();
+    for (const auto& s : c.stations) {
+      nlohmann::json row = {{"x", o(s.x_m, QK::kLength)},
+                            {"deflection", o(s.deflection_m, QK::kLength)},
+                            {"rotation_deg", s.rotation_rad * kRadToDeg},
+                            {"moment", o(s.moment_Nm, QK::kMoment)},
+                            {"shear", o(s.shear_N, QK::kForce)}};
+      if (s.on_sting) {
+        row["stress"] = o(s.stress_Pa, QK::kStress);
+        row["strain"] = s.strain;
+        row["material"] = MaterialOf(model, s.section);
+        row["allowable"] = o(s.allowable_Pa, QK::kStress);
+        row["margin"] = NumberOrNull(s.stress_Pa > 0 ? s.allowable_Pa / s.stress_Pa - 1.0
+                                                     : INFINITY);
+      } else {
+        row["stress"] = nullptr;
+        row["strain"] = nullptr;
+        row["material"] = nullptr;
+        row["allowable"] = nullptr;
+        row["margin"] = nullptr;
+      }
+      stations.push_back(row);
+    }
+    out_cases.push_back(
+        {{"name", c.name},
+         {"tip", {{"deflection", o(c.tip_deflection_m, QK::kLength)},
+                  {"rotation_deg", c.tip_rotation_rad * kRadToDeg}}},
+         {"max_stress", ExtremeJson(o, model, c.max_stress, true)},
+         {"min_margin", ExtremeJson(o, model, c.min_margin, false)},
+         {"stations", stations}});
+  }
+  const double mass = model.Mass();
+  return {{"units", UnitsJson(problem.units)},
+          {"sting", {{"length", o(model.length(), QK::kLength)},
+                     {"mass", o(mass, QK::kMass)},
+                     {"weight", o(mass * kStandardGravity, QK::kForce)}}},
+          {"load_cases", out_cases},
+          {"rayleigh", {{"frequency_hz", rayleigh.frequency_Hz},
+                        {"frequency_hz_without_masses",
+                         rayleigh.frequency_without_masses_Hz}}}};
+}
+
+std::string StaticTable(const Problem& problem, const BeamModel& model,
+                        const std::vector<StaticResult>& cases,
+                        const RayleighResult& rayleigh) {
+  const Out o{problem.units};
+  const std::string L = o.label(QK::kLength), S = o.label(QK::kStress),
+                    M = o.label(QK::kMoment);
+  std::string t = fmt::format("{}: static analysis ({} units)\n",
+                              problem.name.empty() ? problem.file : problem.name,
+                              ToString(problem.units));
+  for (const auto& c : cases) {
+    t += fmt::format("\nLoad case '{}'\n", c.name);
+    t += fmt::format("  tip deflection {:.6g} {}, tip rotation {:.6g} deg\n",
+                     o(c.tip_deflection_m, QK::kLength), L,
+                     c.tip_rotation_rad * kRadToDeg);
+    const auto& ms = c.max_stress;
+    t += fmt::format("  max stress     {:.6g} {} at x = {:.6g} {} ({}), allowable {:.6g} {}, margin {}\n",
+                     o(ms.stress_Pa, QK::kStress), S, o(ms.x_m, QK::kLength), L,
+                     MaterialOf(model, ms.section), o(ms.allowable_Pa, QK::kStress), S,
+                     std::isfinite(ms.margin) ? fmt::format("{:+.4f}", ms.margin) : "none");
+    const auto& mm = c.min_margin;
+    t += fmt::format("  min margin     {} at x = {:.6g} {} ({})\n",
+                     std::isfinite(mm.margin) ? fmt::format("{:+.4f}", mm.margin) : "none",
+                     o(mm.x_m, QK::kLength), L, MaterialOf(model, mm.section));
+    if (mm.margin < 0.0)
+      t += "  WARNING: the stress exceeds the allowable (negative margin)\n";
+    t += fmt::format("  {:>11} {:>13} {:>12} {:>14} {:>12} {:>11} {:>9}  {}\n",
+                     "x [" + L + "]", "z [" + L + "]", "theta [deg]",
+                     "M [" + M + "]", "stress [" + S + "]", "strain", "margin",
+                     "material");
+    for (const auto& s : c.stations) {
+      if (s.on_sting) {
+        const double margin = s.stress_Pa > 0 ? s.allowable_Pa / s.stress_Pa - 1.0 : INFINITY;
+        t += fmt::format("  {:>11.5g} {:>13.6g} {:>12.6g} {:>14.6g} {:>12.6g} {:>11.4e} {:>9}  {}\n",
+                         o(s.x_m, QK::kLength), o(s.deflection_m, QK::kLength),
+                         s.rotation_rad * kRadToDeg, o(s.moment_Nm, QK::kMoment),
+                         o(s.stress_Pa, QK::kStress), s.strain,
+                         std::isfinite(margin) ? fmt::format("{:.3f}", margin) : "-",
+                         MaterialOf(model, s.section));
+      } else {
+        t += fmt::format("  {:>11.5g} {:>13.6g} {:>12.6g} {:>14.6g} {:>12} {:>11} {:>9}  {}\n",
+                         o(s.x_m, QK::kLength), o(s.deflection_m, QK::kLength),
+                         s.rotation_rad * kRadToDeg, o(s.moment_Nm, QK::kMoment), "-",
+                         "-", "-", "(rigid extension)");
+      }
+    }
+  }
+  t += fmt::format("\nRayleigh first frequency (Eq. 4, self-weight curve): {:.6g} Hz with the masses, {:.6g} Hz bare sting\n",
+                   rayleigh.frequency_Hz, rayleigh.frequency_without_masses_Hz);
+  return t;
+}
+
+std::string StaticCsv(const Problem& problem, const BeamModel& model,
+                      const std::vector<StaticResult>& cases) {
+  const Out o{problem.units};
+  std::string t = fmt::format(
+      "case,x_{0},deflection_{0},rotation_deg,moment_{1},shear_{2},stress_{3},strain,allowable_{3},margin,material\n",
+      o.label(QK::kLength), o.label(QK::kMoment), o.label(QK::kForce), o.label(QK::kStress));
+  auto quote = [](const std::string& s) {
+    std::string q = "\"";
+    for (char ch : s) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+    return q + "\"";
+  };
+  for (const auto& c : cases) {
+    for (const auto& s : c.stations) {
+      t += fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}", quote(c.name),
+                       o(s.x_m, QK::kLength), o(s.deflection_m, QK::kLength),
+                       s.rotation_rad * kRadToDeg, o(s.moment_Nm, QK::kMoment),
+                       o(s.shear_N, QK::kForce));
+      if (s.on_sting) {
+        const double margin = s.stress_Pa > 0 ? s.allowable_Pa / s.stress_Pa - 1.0 : INFINITY;
+        t += fmt::format(",{:.17g},{:.17g},{:.17g},{},{}\n", o(s.stress_Pa, QK::kStress),
+                         s.strain, o(s.allowable_Pa, QK::kStress),
+                         std::isfinite(margin) ? fmt::format("{:.17g}", margin) : "",
+                         quote(MaterialOf(model, s.section)));
+      } else {
+        t += ",,,,,\n";
+      }
+    }
+  }
+  return t;
+}
+
+// ---------------------------------------------------------------- influence
+
+namespace {
+// Diagonal conversion factors: generalised displacement (z: length, theta:
+// rad) and generalised force (force, moment) from SI to the system's units.
+void Scales(int n, UnitSystem units, Eigen::VectorXd* disp, Eigen::VectorXd* force) {
+  const double L = SystemUnit(units, QK::kLength).to_si;
+  const double F = SystemUnit(units, QK::kForce).to_si;
+  disp->resize(2 * n);
+  force->resize(2 * n);
+  for (int i = 0; i < n; ++i) {
+    (*disp)(i) = L;
+    (*disp)(n + i) = 1.0;
+    (*force)(i) = F;
+    (*force)(n + i) = F * L;
+  }
+}
+}  // namespace
+
+Eigen::MatrixXd FlexibilityInUnits(const Eigen::MatrixXd& C, UnitSystem units) {
+  Eigen::VectorXd d, f;
+  Scales(static_cast<int>(C.rows() / 2), units, &d, &f);
+  return d.cwiseInverse().asDiagonal() * C * f.asDiagonal();
+}
+
+Eigen::MatrixXd StiffnessInUnits(const Eigen::MatrixXd& K, UnitSystem units) {
+  Eigen::VectorXd d, f;
+  Scales(static_cast<int>(K.rows() / 2), units, &d, &f);
+  return f.cwiseInverse().asDiagonal() * K * d.asDiagonal();
+}
+
+nlohmann::json InfluenceJson(const Problem& problem, const InfluenceResult& r,
+                             const std::vector<Lump>& lumps) {
+  const Out o{problem.units};
+  auto matrix = [](const Eigen::MatrixXd& m) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (Eigen::Index i = 0; i < m.rows(); ++i) {
+      nlohmann::json row = nlohmann::json::array();
+      for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+      rows.push_back(row);
+    }
+    return rows;
+  };
+  nlohmann::json stations = nlohmann::json::array();
+  for (double x : r.stations_m) stations.push_back(o(x, QK::kLength));
+  nlohmann::json j = {{"units", UnitsJson(problem.units)},
+                      {"stations", stations},
+                      {"C", matrix(FlexibilityInUnits(r.C, problem.units))},
+                      {"K", matrix(StiffnessInUnits(r.K, problem.units))},
+                      {"symmetry_error", r.symmetry_error},
+                      {"stiffness_symmetry_error", r.stiffness_symmetry_error},
+                      {"identity_error", r.identity_error},
+                      {"rcond", r.rcond}};
+  if (!lumps.empty()) {
+    nlohmann::json lj = nlohmann::json::array();
+    for (const auto& l : lumps)
+      lj.push_back({{"x", o(l.x_m, QK::kLength)},
+                    {"mass", o(l.mass_kg, QK::kMass)},
+                    {"Iy", o(l.inertia_station_kgm2, QK::kMassInertia)},
+                    {"Iy_cg", o(l.InertiaAboutCg(), QK::kMassInertia)},
+                    {"cg", {o(l.cg_dx_m, QK::kLength), o(l.cg_dz_m, QK::kLength)}},
+                    {"label", l.label}});
+    j["lumps"] = lj;
+  }
+  return j;
+}
+
+std::string InfluenceTable(const Problem& problem, const InfluenceResult& r,
+                           const std::vector<Lump>& lumps) {
+  const Out o{problem.units};
+  const int n = static_cast<int>(r.stations_m.size());
+  const Eigen::MatrixXd C = FlexibilityInUnits(r.C, problem.units);
+  const Eigen::MatrixXd K = StiffnessInUnits(r.K, problem.units);
+  const auto u = UnitsJson(problem.units);
+  std::string t = fmt::format("{}: influence coefficients at {} station(s) ({} units)\n\n",
+                              problem.name.empty() ? problem.file : problem.name, n,
+                              ToString(problem.units));
+  t += fmt::format("  {:>3} {:>11} {:>13} {:>13} {:>13} {:>13} {:>13}  {}\n", "i",
+                   "x [" + o.label(QK::kLength) + "]", "CTF_ii", "CTM_ii", "CAM_ii",
+                   "K_zz,ii", "K_tt,ii", lumps.empty() ? "" : "lump");
+  for (int i = 0; i < n; ++i)
+    t += fmt::format("  {:>3} {:>11.6g} {:>13.6e} {:>13.6e} {:>13.6e} {:>13.6e} {:>13.6e}  {}\n",
+                     i + 1, o(r.stations_m[i], QK::kLength), C(i, i), C(i, n + i),
+                     C(n + i, n + i), K(i, i), K(n + i, n + i),
+                     lumps.empty() ? "" : lumps[i].label);
+  t += fmt::format("\n  units: CTF {}, CTM {}, CAM {}, K_zz {}, K_tt {}\n",
+                   u["CTF"].get<std::string>(), u["CTM"].get<std::string>(),
+                   u["CAM"].get<std::string>(), u["K_zz"].get<std::string>(),
+                   u["K_thetatheta"].get<std::string>());
+  t += fmt::format("  symmetry error of C {:.3e}, of K {:.3e}; max |C K - I| {:.3e}; rcond(C) {:.3e}\n",
+                   r.symmetry_error, r.stiffness_symmetry_error, r.identity_error, r.rcond);
+  t += "  (the full 2n x 2n C and K are in the --json output)\n";
+  return t;
+}
+
+std::string InfluenceCsv(const Problem& problem, const InfluenceResult& r,
+                         const std::vector<Lump>& lumps) {
+  const Out o{problem.units};
+  const int n = static_cast<int>(r.stations_m.size());
+  const Eigen::MatrixXd C = FlexibilityInUnits(r.C, problem.units);
+  std::string t = fmt::format("i,x_{},mass_{},Iy_{},CTF_ii,CTM_ii,CAF_ii,CAM_ii,label\n",
+                              o.label(QK::kLength), o.label(QK::kMass),
+                              o.label(QK::kMassInertia));
+  for (int i = 0; i < n; ++i) {
+    const bool has_lump = static_cast<int>(lumps.size()) == n;
+    t += fmt::format("{},{:.17g},{},{},{:.17g},{:.17g},{:.17g},{:.17g},\"{}\"\n", i + 1,
+                     o(r.stations_m[i], QK::kLength),
+                     has_lump ? fmt::format("{:.17g}", o(lumps[i].mass_kg, QK::kMass)) : "",
+                     has_lump ? fmt::format("{:.17g}", o(lumps[i].inertia_station_kgm2, QK::kMassInertia)) : "",
+                     C(i, i), C(i, n + i), C(n + i, i), C(n + i, n + i),
+                     has_lump ? lumps[i].label : "");
+  }
+  return t;
+}
+
+}  // namespace sting

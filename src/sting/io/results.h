@@ -1,0 +1,56 @@
+// Results in the problem file's unit system: the JSON documents of
+// interface.md ("Results"), the CSV station tables and the readable tables.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "sting/beam/beam_model.h"
+#include "sting/beam/influence.h"
+#include "sting/beam/lumping.h"
+#include "sting/beam/rayleigh.h"
+#include "sting/beam/statics.h"
+#include "sting/model/problem.h"
+
+namespace sting {
+
+// {"system": "US", "length": "in", ...}: the unit of each kind of result.
+nlohmann::json UnitsJson(UnitSystem units);
+
+// `sting check`.
+nlohmann::json CheckJson(const Problem& problem, const BeamModel& model,
+                         const std::vector<Lump>& lumps);
+std::string CheckTable(const Problem& problem, const BeamModel& model,
+                       const std::vector<Lump>& lumps);
+
+// `sting static`.
+nlohmann::json StaticJson(const Problem& problem, const BeamModel& model,
+                          const std::vector<StaticResult>& cases,
+                          const RayleighResult& rayleigh);
+std::string StaticTable(const Problem& problem, const BeamModel& model,
+                        const std::vector<StaticResult>& cases,
+                        const RayleighResult& rayleigh);
+std::string StaticCsv(const Problem& problem, const BeamModel& model,
+                      const std::vector<StaticResult>& cases);
+
+// `sting influence`. Lumps may be empty (user-chosen stations).
+nlohmann::json InfluenceJson(const Problem& problem,
+                             const InfluenceResult& influence,
+                             const std::vector<Lump>& lumps);
+std::string InfluenceTable(const Problem& problem,
+                           const InfluenceResult& influence,
+                           const std::vector<Lump>& lumps);
+std::string InfluenceCsv(const Problem& problem,
+                         const InfluenceResult& influence,
+                         const std::vector<Lump>& lumps);
+
+// C and K converted from SI to the unit system (rows and columns z..., theta...).
+Eigen::MatrixXd FlexibilityInUnits(const Eigen::MatrixXd& C, UnitSystem units);
+Eigen::MatrixXd StiffnessInUnits(const Eigen::MatrixXd& K, UnitSystem units);
+
+// Throws NumericalError naming the first non-finite number in a result
+// document (a JSON null produced from NaN or infinity where a number was due).
+void CheckFinite(const nlohmann::json& document, const std::string& what);
+
+}  // namespace sting

@@ -1,0 +1,41 @@
+// Error types. Bad input is an exception (InputError) carrying the file, the
+// JSON pointer of the offending value and the rule it broke; only cli/main.cc
+// and tests catch it. Numerical outcomes are results, not exceptions.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace sting {
+
+class InputError : public std::runtime_error {
+ public:
+  // file: the file the value came from ("" for command-line input);
+  // pointer: RFC 6901 JSON pointer of the value ("" when the whole file);
+  // message: what is wrong, with the offending value in the file's units.
+  InputError(std::string file, std::string pointer, std::string message);
+
+  const std::string& file() const { return file_; }
+  const std::string& pointer() const { return pointer_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  std::string file_;
+  std::string pointer_;
+  std::string message_;
+};
+
+// An output file could not be written (bad path, full disk).
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A numerical failure that makes a requested result unusable (singular
+// flexibility matrix, non-finite value). Reported as such, never as NaN.
+class NumericalError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace sting

@@ -1,0 +1,285 @@
+#include "sting/model/units.h"
+
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace sting {
+namespace {
+
+constexpr double kInch = 0.0254;
+constexpr double kFoot = 0.3048;
+constexpr double kPoundForce = 4.4482216152605;  // lbm * g_n, exact
+constexpr double kPoundMass = 0.45359237;
+constexpr double kDegree = std::numbers::pi / 180.0;
+
+Dimension Dim(int mass, int length, int time, int angle) {
+  return Dimension{{mass, length, time, angle}};
+}
+
+Dimension Multiply(Dimension a, const Dimension& b, int power) {
+  for (int i = 0; i < 4; ++i) a.exponent[i] += power * b.exponent[i];
+  return a;
+}
+
+struct NamedUnit {
+  std::string_view name;
+  Dimension dimension;
+  double to_si;
+};
+
+const NamedUnit* FindUnit(std::string_view name) {
+  static const NamedUnit kUnits[] = {
+      // length
+      {"m", Dim(0, 1, 0, 0), 1.0},
+      {"mm", Dim(0, 1, 0, 0), 1e-3},
+      {"cm", Dim(0, 1, 0, 0), 1e-2},
+      {"in", Dim(0, 1, 0, 0), kInch},
+      {"ft", Dim(0, 1, 0, 0), kFoot},
+      // mass
+      {"kg", Dim(1, 0, 0, 0), 1.0},
+      {"g", Dim(1, 0, 0, 0), 1e-3},
+      {"lbm", Dim(1, 0, 0, 0), kPoundMass},
+      {"slug", Dim(1, 0, 0, 0), kPoundForce / kFoot},
+      {"slinch", Dim(1, 0, 0, 0), kPoundForce / kInch},
+      // time
+      {"s", Dim(0, 0, 1, 0), 1.0},
+      {"ms", Dim(0, 0, 1, 0), 1e-3},
+      // force ("lb" is force, as in the report)
+      {"N", Dim(1, 1, -2, 0), 1.0},
+      {"kN", Dim(1, 1, -2, 0), 1e3},
+      {"MN", Dim(1, 1, -2, 0), 1e6},
+      {"lbf", Dim(1, 1, -2, 0), kPoundForce},
+      {"lb", Dim(1, 1, -2, 0), kPoundForce},
+      {"kip", Dim(1, 1, -2, 0), 1e3 * kPoundForce},
+      // stress
+      {"Pa", Dim(1, -1, -2, 0), 1.0},
+      {"kPa", Dim(1, -1, -2, 0), 1e3},
+      {"MPa", Dim(1, -1, -2, 0), 1e6},
+      {"GPa", Dim(1, -1, -2, 0), 1e9},
+      {"psi", Dim(1, -1, -2, 0), kPoundForce / (kInch * kInch)},
+      {"ksi", Dim(1, -1, -2, 0), 1e3 * kPoundForce / (kInch * kInch)},
+      {"Msi", Dim(1, -1, -2, 0), 1e6 * kPoundForce / (kInch * kInch)},
+      {"psf", Dim(1, -1, -2, 0), kPoundForce / (kFoot * kFoot)},
+      // angle
+      {"rad", Dim(0, 0, 0, 1), 1.0},
+      {"deg", Dim(0, 0, 0, 1), kDegree},
+      // frequency
+      {"Hz", Dim(0, 0, -1, 0), 1.0},
+  };
+  for (const auto& unit : kUnits) {
+    if (unit.name == name) return &unit;
+  }
+  return nullptr;
+}
+
+std::string KnownUnitList() {
+  return "m, mm, cm, in, ft, kg, g, lbm, slug, slinch, s, ms, N, kN, MN, lbf, "
+         "lb, kip, Pa, kPa, MPa, GPa, psi, ksi, Msi, psf, rad, deg, Hz";
+}
+
+std::string DescribeDimension(const Dimension& d) {
+  static const char* kBase[] = {"kg", "m", "s", "rad"};
+  std::string text;
+  for (int i = 0; i < 4; ++i) {
+    if (d.exponent[i] == 0) continue;
+    if (!text.empty()) text += "*";
+    text += kBase[i];
+    if (d.exponent[i] != 1) text += "^" + std::to_string(d.exponent[i]);
+  }
+  return text.empty() ? "dimensionless" : text;
+}
+
+std::string_view Trim(std::string_view s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front())))
+    s.remove_prefix(1);
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back())))
+    s.remove_suffix(1);
+  return s;
+}
+
+}  // namespace
+
+std::string ToString(UnitSystem system) {
+  return system == UnitSystem::kUS ? "US" : "SI";
+}
+
+UnitSystem UnitSystemFromString(std::string_view text) {
+  if (text == "US") return UnitSystem::kUS;
+  if (text == "SI") return UnitSystem::kSI;
+  throw std::invalid_argument("unknown unit system '" + std::string(text) +
+                              "' (valid: \"US\", \"SI\")");
+}
+
+Dimension DimensionOf(QuantityKind kind) {
+  switch (kind) {
+    case QuantityKind::kDimensionless: return Dim(0, 0, 0, 0);
+    case QuantityKind::kLength: return Dim(0, 1, 0, 0);
+    case QuantityKind::kArea: return Dim(0, 2, 0, 0);
+    case QuantityKind::kForce: return Dim(1, 1, -2, 0);
+    case QuantityKind::kMoment: return Dim(1, 2, -2, 0);
+    case QuantityKind::kStress: return Dim(1, -1, -2, 0);
+    case QuantityKind::kSpecificWeight: return Dim(1, -2, -2, 0);
+    case QuantityKind::kDensity: return Dim(1, -3, 0, 0);
+    case QuantityKind::kMass: return Dim(1, 0, 0, 0);
+    case QuantityKind::kMassInertia: return Dim(1, 2, 0, 0);
+    case QuantityKind::kAngle: return Dim(0, 0, 0, 1);
+    case QuantityKind::kFrequency: return Dim(0, 0, -1, 0);
+    case QuantityKind::kRotationalStiffness: return Dim(1, 2, -2, -1);
+    case QuantityKind::kTranslationalStiffness: return Dim(1, 0, -2, 0);
+    case QuantityKind::kAcceleration: return Dim(0, 1, -2, 0);
+  }
+  return Dim(0, 0, 0, 0);
+}
+
+std::string KindName(QuantityKind kind) {
+  switch (kind) {
+    case QuantityKind::kDimensionless: return "dimensionless number";
+    case QuantityKind::kLength: return "length";
+    case QuantityKind::kArea: return "area";
+    case QuantityKind::kForce: return "force";
+    case QuantityKind::kMoment: return "moment";
+    case QuantityKind::kStress: return "stress";
+    case QuantityKind::kSpecificWeight: return "specific weight";
+    case QuantityKind::kDensity: return "density";
+    case QuantityKind::kMass: return "mass";
+    case QuantityKind::kMassInertia: return "mass moment of inertia";
+    case QuantityKind::kAngle: return "angle";
+    case QuantityKind::kFrequency: return "frequency";
+    case QuantityKind::kRotationalStiffness: return "rotational stiffness";
+    case QuantityKind::kTranslationalStiffness:
+      return "translational stiffness";
+    case QuantityKind::kAcceleration: return "acceleration";
+  }
+  return "quantity";
+}
+
+UnitInfo SystemUnit(UnitSystem system, QuantityKind kind) {
+  const bool us = system == UnitSystem::kUS;
+  const double L = us ? kInch : 1.0;
+  const double F = us ? kPoundForce : 1.0;
+  const double M = F / L;  // lbf*s^2/in or kg
+  switch (kind) {
+    case QuantityKind::kDimensionless: return {1.0, "1"};
+    case QuantityKind::kLength: return {L, us ? "in" : "m"};
+    case QuantityKind::kArea: return {L * L, us ? "in^2" : "m^2"};
+    case QuantityKind::kForce: return {F, us ? "lbf" : "N"};
+    case QuantityKind::kMoment: return {F * L, us ? "lbf*in" : "N*m"};
+    case QuantityKind::kStress: return {F / (L * L), us ? "psi" : "Pa"};
+    case QuantityKind::kSpecificWeight:
+      return {F / (L * L * L), us ? "lbf/in^3" : "N/m^3"};
+    case QuantityKind::kDensity:
+      return {M / (L * L * L), us ? "lbf*s^2/in^4" : "kg/m^3"};
+    case QuantityKind::kMass: return {M, us ? "lbf*s^2/in" : "kg"};
+    case QuantityKind::kMassInertia:
+      return {M * L * L, us ? "lbf*in*s^2" : "kg*m^2"};
+    case QuantityKind::kAngle: return {kDegree, "deg"};
+    case QuantityKind::kFrequency: return {1.0, "Hz"};
+    case QuantityKind::kRotationalStiffness:
+      return {F * L, us ? "lbf*in/rad" : "N*m/rad"};
+    case QuantityKind::kTranslationalStiffness:
+      return {F / L, us ? "lbf/in" : "N/m"};
+    case QuantityKind::kAcceleration: return {L, us ? "in/s^2" : "m/s^2"};
+  }
+  return {1.0, ""};
+}
+
+ParsedUnit ParseUnit(std::string_view text) {
+  ParsedUnit result;
+  text = Trim(text);
+  if (text.empty()) throw std::invalid_argument("empty unit");
+  int sign = 1;  // +1 numerator, -1 after '/'
+  std::size_t i = 0;
+  bool expect_term = true;
+  while (i < text.size()) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (std::isspace(c) || c == '*') {
+      ++i;
+      continue;
+    }
+    // U+00B7 middle dot, UTF-8 0xC2 0xB7.
+    if (c == 0xC2 && i + 1 < text.size() &&
+        static_cast<unsigned char>(text[i + 1]) == 0xB7) {
+      i += 2;
+      continue;
+    }
+    if (c == '/') {
+      if (expect_term && i == 0)
+        throw std::invalid_argument("unit '" + std::string(text) +
+                                    "' starts with '/'");
+      sign = -1;
+      expect_term = true;
+      ++i;
+      continue;
+    }
+    if (!std::isalpha(c))
+      throw std::invalid_argument("unexpected character '" +
+                                  std::string(1, static_cast<char>(c)) +
+                                  "' in unit '" + std::string(text) + "'");
+    std::size_t start = i;
+    while (i < text.size() &&
+           std::isalpha(static_cast<unsigned char>(text[i])))
+      ++i;
+    const std::string_view name = text.substr(start, i - start);
+    const NamedUnit* unit = FindUnit(name);
+    if (unit == nullptr)
+      throw std::invalid_argument("unknown unit '" + std::string(name) +
+                                  "' (known: " + KnownUnitList() + ")");
+    int power = 1;
+    if (i < text.size() && text[i] == '^') {
+      ++i;
+      std::size_t pstart = i;
+      if (i < text.size() && (text[i] == '-' || text[i] == '+')) ++i;
+      while (i < text.size() &&
+             std::isdigit(static_cast<unsigned char>(text[i])))
+        ++i;
+      const std::string digits(text.substr(pstart, i - pstart));
+      if (digits.empty() || digits == "-" || digits == "+" ||
+          digits.size() > 3)
+        throw std::invalid_argument("bad exponent in unit '" +
+                                    std::string(text) + "'");
+      power = std::stoi(digits);
+    }
+    result.dimension = Multiply(result.dimension, unit->dimension, sign * power);
+    result.to_si *= std::pow(unit->to_si, sign * power);
+    sign = 1;
+    expect_term = false;
+  }
+  if (expect_term)
+    throw std::invalid_argument("unit '" + std::string(text) +
+                                "' ends with '/'");
+  return result;
+}
+
+double ParseQuantity(std::string_view text, QuantityKind kind,
+                     UnitSystem system) {
+  const std::string buffer(Trim(text));
+  if (buffer.empty()) throw std::invalid_argument("empty value");
+  const char* begin = buffer.c_str();
+  char* end = nullptr;
+  const double number = std::strtod(begin, &end);
+  if (end == begin)
+    throw std::invalid_argument("'" + buffer +
+                                "' does not start with a number");
+  if (!std::isfinite(number))
+    throw std::invalid_argument("'" + buffer + "' is not a finite number");
+  const std::string_view rest = Trim(std::string_view(end));
+  if (rest.empty()) return number * SystemUnit(system, kind).to_si;
+  const ParsedUnit unit = ParseUnit(rest);
+  if (!(unit.dimension == DimensionOf(kind))) {
+    throw std::invalid_argument(
+        "unit '" + std::string(rest) + "' is " +
+        DescribeDimension(unit.dimension) + ", but a " + KindName(kind) +
+        " is expected (" + DescribeDimension(DimensionOf(kind)) + ", e.g. '" +
+        SystemUnit(system, kind).label + "')");
+  }
+  const double value = number * unit.to_si;
+  if (!std::isfinite(value))
+    throw std::invalid_argument("'" + buffer + "' overflows");
+  return value;
+}
+
+}  // namespace sting
