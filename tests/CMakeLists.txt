@@ -1,1 +1,22 @@
+find_package(GTest CONFIG REQUIRED)
+include(GoogleTest)
 
+function(sting_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE sting::core GTest::gtest GTest::gtest_main sting_warnings)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    STING_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    STING_BINARY="$<TARGET_FILE:sting_cli>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+sting_test(units_test model/units_test.cc)
+sting_test(quadrature_test beam/quadrature_test.cc)
+sting_test(statics_test beam/statics_test.cc)
+sting_test(rayleigh_test beam/rayleigh_test.cc)
+sting_test(lumping_test beam/lumping_test.cc)
+sting_test(influence_test beam/influence_test.cc)
+sting_test(problem_reader_test io/problem_reader_test.cc)
+sting_test(cli_test cli/cli_test.cc cli/validation_test.cc cli/problems_test.cc)
+add_dependencies(cli_test sting_cli)

@@ -90,10 +90,10 @@ std::string EscapePointerToken(std::string_view key) {
   return out;
 }
 
-std::string DescribeValue(double si_value, QuantityKind kind, UnitSystem units) {
+std::string DescribeValue(double value_si, QuantityKind kind, UnitSystem units) {
   const UnitInfo u = SystemUnit(units, kind);
-  if (kind == QuantityKind::kDimensionless) return fmt::format("{:.6g}", si_value);
-  return fmt::format("{:.6g} {}", si_value / u.to_si, u.label);
+  if (kind == QuantityKind::kDimensionless) return fmt::format("{:.6g}", value_si);
+  return fmt::format("{:.6g} {}", value_si / u.to_si, u.label);
 }
 
 void JsonNode::Fail(const std::string& message) const {
@@ -223,8 +223,8 @@ std::string JsonNode::String() const {
   return value_->get<std::string>();
 }
 
-std::string JsonNode::Describe(double si_value, QuantityKind kind) const {
-  return DescribeValue(si_value, kind, units_);
+std::string JsonNode::Describe(double value_si, QuantityKind kind) const {
+  return DescribeValue(value_si, kind, units_);
 }
 
 }  // namespace sting

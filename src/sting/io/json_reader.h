@@ -57,7 +57,7 @@ class JsonNode {
   std::string String() const;
 
   // "2.6 in": an SI value written in the file's unit of its kind.
-  std::string Describe(double si_value, QuantityKind kind) const;
+  std::string Describe(double value_si, QuantityKind kind) const;
 
  private:
   const nlohmann::json* value_;
@@ -67,6 +67,6 @@ class JsonNode {
 };
 
 // "2.6 in" for an SI value in the given system.
-std::string DescribeValue(double si_value, QuantityKind kind, UnitSystem units);
+std::string DescribeValue(double value_si, QuantityKind kind, UnitSystem units);
 
 }  // namespace sting

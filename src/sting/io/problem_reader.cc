@@ -134,13 +134,24 @@ std::map<std::string, Material> ReadMaterials(const JsonNode& root,
   return materials;
 }
 
+// A positive sting dimension below a bound that no wind tunnel reaches, so
+// that absurd inputs (1e308) fail here rather than as overflow later.
+constexpr double kMaxDimension_m = 1000.0;
+double Dimension(const JsonNode& node) {
+  const double v = node.PositiveQuantity(QK::kLength);
+  if (v > kMaxDimension_m)
+    node.Fail(fmt::format("{} is implausibly large (at most {})", node.Describe(v, QK::kLength),
+                          node.Describe(kMaxDimension_m, QK::kLength)));
+  return v;
+}
+
 Section ReadSection(const JsonNode& node,
                     const std::map<std::string, Material>& materials) {
   node.ExpectObject({"length", "r_start", "r_end", "r_hole", "material", "name"});
   Section s;
-  s.length_m = node.At("length").PositiveQuantity(QK::kLength);
-  s.r_start_m = node.At("r_start").PositiveQuantity(QK::kLength);
-  s.r_end_m = node.At("r_end").PositiveQuantity(QK::kLength);
+  s.length_m = Dimension(node.At("length"));
+  s.r_start_m = Dimension(node.At("r_start"));
+  s.r_end_m = Dimension(node.At("r_end"));
   if (auto h = node.Find("r_hole")) {
     s.r_hole_m = h->NonNegativeQuantity(QK::kLength);
     if (!(s.r_hole_m < s.r_start_m))

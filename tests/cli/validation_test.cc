@@ -1,0 +1,180 @@
+// Every validation rule through the command line: exit status 2, a message
+// naming the file and the JSON pointer, and no output file written.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_support.h"
+
+namespace sting::test {
+namespace {
+
+using nlohmann::json;
+
+json BaseProblem() {
+  return json::parse(R"({
+    "name": "base", "units": "US",
+    "sting": {"sections": [
+        {"length": 48.5, "r_start": 1.5, "r_end": 2.25, "r_hole": 0.375, "material": "carbide"},
+        {"length": 51.5, "r_start": 2.25, "r_end": 2.75, "r_hole": 0.375, "material": "steel"}],
+      "joints": [{"x": 48.5, "k_theta": 1e9}]},
+    "masses": [{"name": "model", "x": 0.0, "weight": 400.0, "Iy_cg": 120.0, "cg": [-6.0, 0.0]},
+               {"name": "clamp", "x": 20.0, "weight": 10.0}],
+    "load_cases": [{"name": "c7", "self_weight": false, "forces": [{"x": 0.0, "fz": 24000.0}],
+                    "moments": [{"x": 0.0, "my": 100.0}]},
+                   {"name": "gravity", "self_weight": true}],
+    "lumping": {"boundaries": [0, 20, 48.5, 100]},
+    "materials": {"define": [{"name": "ti", "E": 16e6, "specific_weight": 0.17, "yield_stress": 170e3}]},
+    "safety_factor": 1.5
+  })");
+}
+
+struct Rule {
+  const char* what;
+  json patch;            // RFC 6902 operations on the base problem
+  const char* pointer;   // expected in the message ("" for a file-level error)
+  const char* command = "static";
+};
+
+json Op(const char* op, const char* path, json value = nullptr) {
+  json o = {{"op", op}, {"path", path}};
+  if (std::string(op) != "remove") o["value"] = value;
+  return json::array({o});
+}
+
+const std::vector<Rule>& Rules() {
+  static const std::vector<Rule> rules = {
+      {"missing units", Op("remove", "/units"), "/units"},
+      {"unknown unit system", Op("replace", "/units", "metric"), "/units"},
+      {"unknown top-level key", Op("add", "/stting", 1), "/stting"},
+      {"typo in a section key", Op("add", "/sting/sections/0/r_strat", 1), "/sting/sections/0/r_strat"},
+      {"negative length", Op("replace", "/sting/sections/0/length", -1), "/sting/sections/0/length"},
+      {"zero length", Op("replace", "/sting/sections/1/length", 0), "/sting/sections/1/length"},
+      {"zero radius", Op("replace", "/sting/sections/1/r_start", 0), "/sting/sections/1/r_start"},
+      {"negative radius", Op("replace", "/sting/sections/1/r_end", -2), "/sting/sections/1/r_end"},
+      {"negative hole", Op("replace", "/sting/sections/0/r_hole", -0.1), "/sting/sections/0/r_hole"},
+      {"hole not smaller than r_start", Op("replace", "/sting/sections/0/r_hole", 1.5), "/sting/sections/0/r_hole"},
+      {"hole larger than r_end", Op("replace", "/sting/sections/1/r_start", 0.3), "/sting/sections/1/r_hole"},
+      {"unknown material", Op("replace", "/sting/sections/0/material", "unobtainium"), "/sting/sections/0/material"},
+      {"no sections", Op("replace", "/sting/sections", json::array()), "/sting/sections"},
+      {"sections not an array", Op("replace", "/sting/sections", 3), "/sting/sections"},
+      {"missing sting", Op("remove", "/sting"), "/sting"},
+      {"length is an array", Op("replace", "/sting/sections/0/length", json::array({1})), "/sting/sections/0/length"},
+      {"wrong dimension", Op("replace", "/sting/sections/0/length", "48.5 psi"), "/sting/sections/0/length"},
+      {"unknown unit", Op("replace", "/sting/sections/0/length", "3 furlong"), "/sting/sections/0/length"},
+      {"not a number", Op("replace", "/sting/sections/0/length", "nan in"), "/sting/sections/0/length"},
+      {"overflowing number", Op("replace", "/sting/sections/0/length", 1e308), "/sting/sections/0/length"},
+      {"mass beyond the root", Op("replace", "/masses/1/x", 100.5), "/masses/1/x"},
+      {"mass centre beyond the root", Op("replace", "/masses/1/x", 99.0),
+       "/masses/1/cg/0"},  // with the patch below adding a cg
+      {"weight and mass", Op("add", "/masses/0/mass", 1.0), "/masses/0/mass"},
+      {"neither weight nor mass", Op("remove", "/masses/1/weight"), "/masses/1/weight"},
+      {"zero weight", Op("replace", "/masses/1/weight", 0), "/masses/1/weight"},
+      {"Iy and Iy_cg", Op("add", "/masses/0/Iy", 5000.0), "/masses/0/Iy_cg"},
+      {"Iy below m d^2", json::array({{{"op", "remove"}, {"path", "/masses/0/Iy_cg"}},
+                                      {{"op", "add"}, {"path", "/masses/0/Iy"}, {"value", 1.0}}}),
+       "/masses/0/Iy"},
+      {"cg of wrong size", Op("replace", "/masses/0/cg", json::array({1})), "/masses/0/cg"},
+      {"duplicated mass names", Op("replace", "/masses/1/name", "model"), "/masses/1/name"},
+      {"typo in a mass key", Op("add", "/masses/0/wieght", 1), "/masses/0/wieght"},
+      {"force beyond the root", Op("replace", "/load_cases/0/forces/0/x", 101), "/load_cases/0/forces/0/x"},
+      {"moment beyond the root", Op("replace", "/load_cases/0/moments/0/x", 200), "/load_cases/0/moments/0/x"},
+      {"force without fz", Op("remove", "/load_cases/0/forces/0/fz"), "/load_cases/0/forces/0/fz"},
+      {"self_weight not a boolean", Op("replace", "/load_cases/1/self_weight", "yes"), "/load_cases/1/self_weight"},
+      {"duplicated load case names", Op("replace", "/load_cases/1/name", "c7"), "/load_cases/1/name"},
+      {"typo in a load case key", Op("add", "/load_cases/0/force", json::array()), "/load_cases/0/force"},
+      {"boundaries not from 0", Op("replace", "/lumping/boundaries/0", 1), "/lumping/boundaries/0"},
+      {"boundaries not increasing", Op("replace", "/lumping/boundaries/2", 10), "/lumping/boundaries/2"},
+      {"boundaries beyond the root", Op("replace", "/lumping/boundaries/2", 120), "/lumping/boundaries/2"},
+      {"boundaries not ending at L", Op("replace", "/lumping/boundaries/3", 90), "/lumping/boundaries/3"},
+      {"segments and boundaries", Op("add", "/lumping/segments", 4), "/lumping/boundaries"},
+      {"zero segments", Op("replace", "/lumping", json{{"segments", 0}}), "/lumping/segments"},
+      {"fractional segments", Op("replace", "/lumping", json{{"segments", 2.5}}), "/lumping/segments"},
+      {"huge segment count", Op("replace", "/lumping", json{{"segments", 100000000}}), "/lumping/segments"},
+      {"joint beyond the root", Op("replace", "/sting/joints/0/x", 150), "/sting/joints/0/x"},
+      {"joint without springs", Op("remove", "/sting/joints/0/k_theta"), "/sting/joints/0"},
+      {"negative joint stiffness", Op("replace", "/sting/joints/0/k_theta", -5), "/sting/joints/0/k_theta"},
+      {"joint stiffness in wrong unit", Op("replace", "/sting/joints/0/k_theta", "1e9 lbf*in"), "/sting/joints/0/k_theta"},
+      {"joints in two places", Op("add", "/joints", json::array()), "/joints"},
+      {"material without E", Op("remove", "/materials/define/0/E"), "/materials/define/0/E"},
+      {"material with density and specific weight", Op("add", "/materials/define/0/density", 1.0),
+       "/materials/define/0/density"},
+      {"material defined twice", Op("add", "/materials/define/-", json{{"name", "ti"}, {"E", 1}}),
+       "/materials/define/1/name"},
+      {"missing library", Op("add", "/materials/library", "no_such_library.json"), "/materials/library"},
+      {"zero safety factor", Op("replace", "/safety_factor", 0), "/safety_factor"},
+      {"check validates too", Op("replace", "/sting/sections/0/r_hole", 2.0), "/sting/sections/0/r_hole", "check"},
+      {"influence validates too", Op("replace", "/masses/0/x", 120), "/masses/0/x", "influence"},
+  };
+  return rules;
+}
+
+class ValidationRule : public ::testing::TestWithParam<std::size_t> {};
+
+TEST_P(ValidationRule, ExitsTwoWithPointerAndWritesNothing) {
+  const Rule& rule = Rules()[GetParam()];
+  json problem = BaseProblem();
+  if (std::string(rule.what) == "mass centre beyond the root")
+    problem["masses"][1]["cg"] = json::array({2.0, 0.0});
+  problem = problem.patch(rule.patch);
+  ScratchDir dir;
+  WriteText(dir.path() / "p.json", problem.dump(2));
+  const CliResult r = RunSting(std::string(rule.command) + " p.json --json out.json", dir.path());
+  EXPECT_EQ(r.exit_code, 2) << rule.what << "\n" << r.err;
+  const std::string expected = std::string("p.json: ") + rule.pointer + ":";
+  EXPECT_NE(r.err.find(expected), std::string::npos) << rule.what << ": '" << r.err << "'";
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "out.json")) << rule.what;
+  EXPECT_TRUE(r.out.empty()) << rule.what;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllRules, ValidationRule, ::testing::Range<std::size_t>(0, Rules().size()),
+                         [](const auto& info) {
+                           std::string name = Rules()[info.param].what;
+                           for (char& c : name)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return name;
+                         });
+
+TEST(Validation, TheBaseProblemIsValid) {
+  ScratchDir dir;
+  WriteText(dir.path() / "p.json", BaseProblem().dump(2));
+  for (const char* cmd : {"check", "static", "influence"}) {
+    const CliResult r = RunSting(std::string(cmd) + " p.json", dir.path());
+    EXPECT_EQ(r.exit_code, 0) << cmd << ": " << r.err;
+  }
+}
+
+TEST(Validation, SyntaxErrorsNameTheLine) {
+  ScratchDir dir;
+  WriteText(dir.path() / "p.json", "{\n  \"units\": \"US\",\n  \"sting\": {\n}\n  oops\n");
+  const CliResult r = RunSting("static p.json --json out.json", dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("p.json: line 5"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "out.json"));
+  WriteText(dir.path() / "q.json", "{\"units\": \"US\", \"sting\": ");
+  EXPECT_EQ(RunSting("check q.json", dir.path()).exit_code, 2);
+}
+
+TEST(Validation, UnknownKeysSuggestTheNearestOne) {
+  ScratchDir dir;
+  json p = BaseProblem();
+  p["sting"]["sections"][0]["r_strat"] = 1.0;
+  WriteText(dir.path() / "p.json", p.dump());
+  const CliResult r = RunSting("check p.json", dir.path());
+  EXPECT_NE(r.err.find("did you mean 'r_start'"), std::string::npos) << r.err;
+}
+
+TEST(Validation, StationsBeyondTheRoot) {
+  ScratchDir dir;
+  WriteText(dir.path() / "p.json", BaseProblem().dump());
+  const CliResult r = RunSting("static p.json --stations 50,150 --json out.json", dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--stations"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "out.json"));
+  EXPECT_EQ(RunSting("static p.json --stations 5,abc", dir.path()).exit_code, 2);
+  EXPECT_EQ(RunSting("influence p.json --stations 0,-3", dir.path()).exit_code, 2);
+  EXPECT_EQ(RunSting("static p.json --case nosuch", dir.path()).exit_code, 2);
+}
+
+}  // namespace
+}  // namespace sting::test
