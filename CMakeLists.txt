@@ -27,7 +27,11 @@ endif()
 
 add_library(sting_warnings INTERFACE)
 target_compile_options(sting_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
-  -Wconversion -Wno-sign-conversion $<$<BOOL:${STING_WARNINGS_AS_ERRORS}>:-Werror>)
+  -Wconversion -Wno-sign-conversion $<$<BOOL:${STING_WARNINGS_AS_ERRORS}>:-Werror>
+  # GCC 12 reports a false -Warray-bounds inside libstdc++'s red-black tree
+  # wherever nlohmann::json objects are built from initializer lists (GCC PR
+  # 107138); the sanitizer build checks bounds at run time instead.
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds>)
 if(STING_SANITIZE)
   target_compile_options(sting_warnings INTERFACE -fsanitize=address,undefined
     -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -62,13 +66,6 @@ target_include_directories(sting_core PUBLIC
 target_compile_definitions(sting_core PUBLIC JSON_DIAGNOSTICS=1)
 target_link_libraries(sting_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE sting_warnings)
-
-# GCC 12 reports a false -Warray-bounds inside libstdc++'s red-black tree when
-# nlohmann::json objects are built from initializer lists (GCC PR 107138).
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_source_files_properties(src/sting/io/json_reader.cc src/sting/io/results.cc
-    PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
-endif()
 
 add_executable(sting_cli
   cli/main.cc

@@ -51,4 +51,31 @@ inline void SetSegments(Problem* p, int segments) {
 
 inline double Relative(double a, double b) { return std::fabs(a - b) / std::fabs(b); }
 
+// int_{r0}^{r1} r^m / (r^4 - h^4) dr by partial fractions, for m = 0, 1, 2
+// (1/(r^4 - h^4) = [1/(r^2 - h^2) - 1/(r^2 + h^2)] / (2 h^2)).
+inline long double PartialFractions(int m, long double r0, long double r1, long double h) {
+  auto F = [&](long double r) -> long double {
+    const long double lg = std::log((r - h) / (r + h));
+    const long double at = std::atan(r / h);
+    if (m == 0) return (lg / (2 * h) - at / h) / (2 * h * h);
+    if (m == 1) return std::log((r * r - h * h) / (r * r + h * h)) / (4 * h * h);
+    return 0.5L * (lg / (2 * h) + at / h);
+  };
+  return F(r1) - F(r0);
+}
+
+// Tip flexibilities of a single hollow frustum: int_0^l x^k / (E I) dx.
+inline long double HollowFrustumMoment(int k, double l, double r0, double r1, double h, double E) {
+  const long double s = (static_cast<long double>(r1) - r0) / l;
+  // x = (r - r0)/s: x^k = s^-k sum_m C(k,m) r^m (-r0)^(k-m).
+  long double total = 0;
+  const long double binom[3][3] = {{1, 0, 0}, {1, 1, 0}, {1, 2, 1}};
+  for (int m = 0; m <= k; ++m)
+    total += binom[k][m] * std::pow(-static_cast<long double>(r0), k - m) *
+             PartialFractions(m, r0, r1, h);
+  return total / std::pow(s, k + 1) * 4 / (E * std::numbers::pi_v<long double>);
+}
+
+
+
 }  // namespace sting::test

@@ -1,1 +1,2 @@
-
+add_executable(bench_beam bench_beam.cc)
+target_link_libraries(bench_beam PRIVATE sting::core benchmark::benchmark sting_warnings)

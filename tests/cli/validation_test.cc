@@ -128,8 +128,8 @@ TEST_P(ValidationRule, ExitsTwoWithPointerAndWritesNothing) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllRules, ValidationRule, ::testing::Range<std::size_t>(0, Rules().size()),
-                         [](const auto& info) {
-                           std::string name = Rules()[info.param].what;
+                         [](const auto& param_info) {
+                           std::string name = Rules()[param_info.param].what;
                            for (char& c : name)
                              if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
                            return name;

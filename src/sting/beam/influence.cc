@@ -108,22 +108,28 @@ InfluenceResult ComputeInfluence(const BeamModel& model,
   // Equilibrate before factorising: z and theta rows differ in scale by the
   // sting's length squared.
   const Eigen::VectorXd s = r.C.diagonal().cwiseSqrt().cwiseInverse();
-  const Eigen::MatrixXd scaled = s.asDiagonal() * r.C * s.asDiagonal();
+  Eigen::MatrixXd scaled = r.C;
+  for (int j = 0; j < N; ++j)
+    for (int i = 0; i < N; ++i) scaled(i, j) *= s(i) * s(j);
   const Eigen::LLT<Eigen::MatrixXd> llt(scaled);
   if (llt.info() != Eigen::Success)
     throw NumericalError(
         "the flexibility matrix C is not positive definite (stations too close "
         "together, or a near-rigid sting)");
   r.rcond = llt.rcond();
-  r.K = s.asDiagonal() * llt.solve(Eigen::MatrixXd::Identity(N, N)) *
-        s.asDiagonal();
+  r.K = Eigen::MatrixXd::Identity(N, N);
+  llt.solveInPlace(r.K);
+  for (int j = 0; j < N; ++j)
+    for (int i = 0; i < N; ++i) r.K(i, j) *= s(i) * s(j);
   const double cmax = r.C.cwiseAbs().maxCoeff();
   const double kmax = r.K.cwiseAbs().maxCoeff();
   r.symmetry_error = (r.C - r.C.transpose()).cwiseAbs().maxCoeff() / cmax;
   r.stiffness_symmetry_error =
       (r.K - r.K.transpose()).cwiseAbs().maxCoeff() / kmax;
-  r.identity_error =
-      (r.C * r.K - Eigen::MatrixXd::Identity(N, N)).cwiseAbs().maxCoeff();
+  Eigen::MatrixXd product(N, N);
+  product.noalias() = r.C * r.K;
+  product.diagonal().array() -= 1.0;
+  r.identity_error = product.cwiseAbs().maxCoeff();
   return r;
 }
 
