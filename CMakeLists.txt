@@ -54,10 +54,14 @@ add_library(sting_core
   src/sting/beam/rayleigh.cc
   src/sting/beam/lumping.cc
   src/sting/beam/influence.cc
+  src/sting/beam/modes.cc
+  src/sting/beam/fem.cc
   src/sting/io/json_reader.cc
   src/sting/io/problem_reader.cc
   src/sting/io/atomic_file.cc
   src/sting/io/results.cc
+  src/sting/io/plot.cc
+  src/sting/io/modes_results.cc
 )
 add_library(sting::core ALIAS sting_core)
 target_include_directories(sting_core PUBLIC
@@ -73,6 +77,7 @@ add_executable(sting_cli
   cli/cmd_check.cc
   cli/cmd_static.cc
   cli/cmd_influence.cc
+  cli/cmd_modes.cc
 )
 set_target_properties(sting_cli PROPERTIES OUTPUT_NAME sting
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

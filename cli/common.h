@@ -18,6 +18,7 @@ using Runner = std::function<int()>;
 void SetupCheck(CLI::App& app, Runner* runner);
 void SetupStatic(CLI::App& app, Runner* runner);
 void SetupInfluence(CLI::App& app, Runner* runner);
+void SetupModes(CLI::App& app, Runner* runner);
 
 // Parses "x1,x2,..." (numbers in the file's length unit, or with units:
 // "10 in,0.5 m"). Throws InputError naming the option.

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   sting::cli::SetupCheck(app, &runner);
   sting::cli::SetupStatic(app, &runner);
   sting::cli::SetupInfluence(app, &runner);
+  sting::cli::SetupModes(app, &runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

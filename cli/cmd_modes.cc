@@ -1,0 +1,97 @@
+// sting modes PROBLEM: natural frequencies and mode shapes three ways (the
+// lumped 2n-DOF model, the report's Eq. 11 translational form and a converged
+// finite-element reference), their errors, and Rayleigh's estimate.
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <memory>
+
+#include "common.h"
+#include "sting/beam/beam_model.h"
+#include "sting/beam/lumping.h"
+#include "sting/io/modes_results.h"
+#include "sting/io/problem_reader.h"
+#include "sting/io/results.h"
+#include "sting/model/errors.h"
+
+namespace sting::cli {
+namespace {
+
+struct ModesCommandOptions {
+  std::string problem;
+  int count = 6;
+  std::string json, csv, plot;
+  std::string theory = "rayleigh";
+  double tolerance = 1e-6;
+};
+
+int RunModes(const ModesCommandOptions& options) {
+  CheckDistinctOutputs({options.json, options.csv});
+  if (options.count < 1 || options.count > 50)
+    throw InputError("", "--count", fmt::format("{} is out of range [1, 50]", options.count));
+  if (!(options.tolerance >= 1e-10 && options.tolerance <= 1e-2))
+    throw InputError("", "--tolerance", fmt::format("{} is out of range [1e-10, 1e-2]", options.tolerance));
+  BeamTheory theory;
+  try {
+    theory = BeamTheoryFromString(options.theory);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("", "--theory", e.what());
+  }
+  const Problem problem = ReadProblemFile(options.problem);
+  const BeamModel model(problem);
+  ModesReport report;
+  report.count = options.count;
+  report.tolerance = options.tolerance;
+  report.lump_count = static_cast<int>(BuildLumps(problem, model).size());
+  report.lumped = LumpedModes(problem, model, options.count);
+  report.translational = TranslationalModes(problem, model, options.count);
+  ReferenceOptions ref;
+  ref.count = options.count;
+  ref.tolerance = options.tolerance;
+  ref.theory = theory;
+  report.reference = ConvergedReference(problem, model, ref);
+  report.rayleigh = RayleighFrequency(problem, model);
+  const nlohmann::json json = ModesJson(problem, report);
+  CheckFinite(json, "modes");
+  std::vector<std::pair<std::string, std::string>> outputs;
+  if (!options.json.empty()) outputs.emplace_back(options.json, json.dump(2) + "\n");
+  if (!options.csv.empty()) outputs.emplace_back(options.csv, ModesCsv(problem, report));
+  if (options.json != "-" && options.csv != "-")
+    outputs.emplace_back("-", ModesTable(problem, report));
+  WriteOutputs(outputs);
+  if (!options.plot.empty()) {
+    const PlotOutcome plot = PlotModeShapes(options.plot, problem, report);
+    if (!plot.message.empty()) fmt::print(stderr, "note: {}\n", plot.message);
+  }
+  if (!report.reference.converged) {
+    fmt::print(stderr,
+               "numerical failure: the finite-element reference did not converge to {:.0e} "
+               "(last change {:.2e} at {} elements)\n",
+               options.tolerance, report.reference.relative_change,
+               report.reference.solution.elements);
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+void SetupModes(CLI::App& app, Runner* runner) {
+  auto options = std::make_shared<ModesCommandOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "modes", "Natural frequencies and mode shapes: lumped 2n-DOF model, the report's "
+               "Eq. 11 form and a converged finite-element reference, with their errors.");
+  sub->add_option("problem", options->problem, "Problem JSON file")->required();
+  sub->add_option("--count", options->count, "Number of modes (1 to 50, default 6)");
+  sub->add_option("--json", options->json, "Write the results as JSON to FILE ('-': stdout)");
+  sub->add_option("--csv", options->csv, "Write the mode table as CSV to FILE ('-': stdout)");
+  sub->add_option("--plot", options->plot, "Write mode-shape plots (CSV, PNG, SVG) into DIR");
+  sub->add_option("--theory", options->theory,
+                  "Reference beam theory: rayleigh (bending + rotary inertia, default) or "
+                  "euler-bernoulli");
+  sub->add_option("--tolerance", options->tolerance,
+                  "Reference convergence: relative change of every frequency (default 1e-6)");
+  sub->callback([options, runner] { *runner = [options] { return RunModes(*options); }; });
+}
+
+}  // namespace sting::cli

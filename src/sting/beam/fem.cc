@@ -1,0 +1,306 @@
+#include "sting/beam/fem.h"
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <stdexcept>
+
+#include "sting/beam/quadrature.h"
+#include "sting/model/errors.h"
+
+namespace sting {
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+using Triplets = std::vector<Eigen::Triplet<double>>;
+
+struct NodeDofs {
+  int w_model = -1, s_model = -1;  // model side (elements ahead of the node)
+  int w_root = -1, s_root = -1;    // root side (elements behind the node)
+};
+
+struct Mesh {
+  std::vector<double> x;       // nodes
+  std::vector<NodeDofs> dofs;
+  int ndof = 0;
+};
+
+Mesh BuildMesh(const Problem& problem, const BeamModel& model, double h) {
+  const double L = model.length();
+  const double tol = 1e-12 * L;
+  std::vector<double> points;
+  for (int k = 0; k <= model.section_count(); ++k) points.push_back(model.section_start(k));
+  for (const auto& m : problem.masses)
+    if (m.x_m > 0.0) points.push_back(m.x_m);
+  for (const auto& j : model.joints()) points.push_back(j.x_m);
+  std::sort(points.begin(), points.end());
+  std::vector<double> unique;
+  for (double p : points)
+    if (unique.empty() || p - unique.back() > tol) unique.push_back(p);
+  unique.back() = L;
+  Mesh mesh;
+  for (std::size_t i = 0; i + 1 < unique.size(); ++i) {
+    const double a = unique[i], b = unique[i + 1];
+    const int n = std::max(1, static_cast<int>(std::ceil((b - a) / h - 1e-9)));
+    for (int e = 0; e < n; ++e) mesh.x.push_back(a + (b - a) * e / n);
+  }
+  mesh.x.push_back(L);
+  mesh.dofs.resize(mesh.x.size());
+  int next = 0;
+  for (std::size_t i = 0; i < mesh.x.size(); ++i) {
+    NodeDofs& d = mesh.dofs[i];
+    const bool root = i + 1 == mesh.x.size();
+    const Joint* joint = nullptr;
+    for (const auto& j : model.joints())
+      if (std::fabs(j.x_m - mesh.x[i]) <= tol) joint = &j;
+    if (root && joint == nullptr) continue;  // clamped: all fixed
+    d.w_model = next++;
+    d.s_model = next++;
+    if (root) continue;  // joint at the root: the root side is clamped
+    const bool split_w = joint != nullptr && std::isfinite(joint->k_z_N_per_m);
+    const bool split_s = joint != nullptr && std::isfinite(joint->k_theta_Nm_per_rad);
+    d.w_root = split_w ? next++ : d.w_model;
+    d.s_root = split_s ? next++ : d.s_model;
+  }
+  mesh.ndof = next;
+  return mesh;
+}
+
+void Add(Triplets* t, int i, int j, double v) {
+  if (i >= 0 && j >= 0 && v != 0.0) t->emplace_back(i, j, v);
+}
+
+void AssembleElement(const BeamModel& model, double a, double b, const int dof[4],
+                     BeamTheory theory, Triplets* kt, Triplets* mt) {
+  const GaussRule& g = GaussLegendre(6);
+  const double l = b - a;
+  const int section = model.SectionAt(0.5 * (a + b));
+  double k[4][4] = {}, m[4][4] = {};
+  for (int q = 0; q < g.n; ++q) {
+    const double xi = 0.5 * (1.0 + g.nodes[q]);
+    const double w = 0.5 * l * g.weights[q];
+    const SectionProperties p = model.PropertiesAt(section, a + xi * l);
+    const double xi2 = xi * xi, xi3 = xi2 * xi;
+    const double N[4] = {1 - 3 * xi2 + 2 * xi3, l * (xi - 2 * xi2 + xi3), 3 * xi2 - 2 * xi3,
+                         l * (xi3 - xi2)};
+    const double d1[4] = {(-6 * xi + 6 * xi2) / l, 1 - 4 * xi + 3 * xi2, (6 * xi - 6 * xi2) / l,
+                          3 * xi2 - 2 * xi};
+    const double d2[4] = {(-6 + 12 * xi) / (l * l), (-4 + 6 * xi) / l, (6 - 12 * xi) / (l * l),
+                          (-2 + 6 * xi) / l};
+    for (int i = 0; i < 4; ++i) {
+      for (int j = 0; j < 4; ++j) {
+        k[i][j] += w * p.bending_stiffness_Nm2 * d2[i] * d2[j];
+        m[i][j] += w * p.mass_per_length_kg_per_m * N[i] * N[j];
+        if (theory == BeamTheory::kRayleigh)
+          m[i][j] += w * p.rotary_inertia_per_length_kgm * d1[i] * d1[j];
+      }
+    }
+  }
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) {
+      Add(kt, dof[i], dof[j], k[i][j]);
+      Add(mt, dof[i], dof[j], m[i][j]);
+    }
+}
+
+// Number of eigenvalues of K x = mu M x below sigma: the negative pivots of
+// the LDL^T factorisation of K - sigma M (Sylvester's law of inertia; the
+// Sturm sequence check of Bathe, Section 11.4.3).
+int EigenvaluesBelow(const Eigen::SparseMatrix<double>& K,
+                     const Eigen::SparseMatrix<double>& M, double sigma) {
+  const Eigen::SparseMatrix<double> shifted = K - sigma * M;
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(shifted);
+  if (ldlt.info() != Eigen::Success) return -1;
+  return static_cast<int>((ldlt.vectorD().array() < 0.0).count());
+}
+
+// Subspace iteration for the `count` lowest eigenpairs of K x = mu M x,
+// with a Sturm-sequence check that none was missed.
+void Subspace(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<double>& M,
+              int count, Eigen::VectorXd* mu, Eigen::MatrixXd* X) {
+  const int n = static_cast<int>(K.rows());
+  if (n <= 40) {  // small: dense
+    const Eigen::MatrixXd Kd(K), Md(M);
+    const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(Kd, Md);
+    if (eig.info() != Eigen::Success)
+      throw NumericalError("finite-element modes: the stiffness matrix is not positive definite");
+    *mu = eig.eigenvalues().head(count);
+    *X = eig.eigenvectors().leftCols(count);
+    return;
+  }
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(K);
+  if (solver.info() != Eigen::Success || (solver.vectorD().array() <= 0.0).any())
+    throw NumericalError("finite-element modes: the stiffness matrix is not positive definite");
+  for (int extra = 8; extra <= 64; extra *= 2) {
+    const int p = std::min(n, std::max(2 * count, count + extra));
+    std::mt19937 rng(12345);
+    std::uniform_real_distribution<double> uni(-1.0, 1.0);
+    Eigen::MatrixXd x(n, p);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < p; ++j) x(i, j) = j == 0 ? 1.0 : uni(rng);
+    Eigen::VectorXd ritz = Eigen::VectorXd::Constant(p, -1.0);
+    bool converged = false;
+    for (int iter = 0; iter < 300 && !converged; ++iter) {
+      const Eigen::MatrixXd y = M * x;
+      const Eigen::MatrixXd xb = solver.solve(y);
+      Eigen::MatrixXd kr = xb.transpose() * y;
+      Eigen::MatrixXd mr = xb.transpose() * (M * xb);
+      kr = 0.5 * (kr + kr.transpose()).eval();
+      mr = 0.5 * (mr + mr.transpose()).eval();
+      const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(kr, mr);
+      if (eig.info() != Eigen::Success)
+        throw NumericalError("finite-element modes: subspace iteration broke down");
+      x = xb * eig.eigenvectors();
+      const Eigen::VectorXd current = eig.eigenvalues();
+      // Round-off bounds the attainable agreement near 1e-12 for stiff meshes.
+      converged = ((current.head(count) - ritz.head(count)).array().abs() /
+                   current.head(count).array())
+                      .maxCoeff() < 1e-11;
+      ritz = current;
+    }
+    if (!converged) continue;
+    const double upper = p > count ? ritz(count) : 2.0 * ritz(count - 1);
+    const double sigma = 0.5 * (ritz(count - 1) + upper);
+    if (EigenvaluesBelow(K, M, sigma) == count) {
+      *mu = ritz.head(count);
+      *X = x.leftCols(count);
+      return;
+    }
+  }
+  throw NumericalError("finite-element modes: subspace iteration did not converge to the lowest modes");
+}
+
+}  // namespace
+
+std::string ToString(BeamTheory theory) {
+  return theory == BeamTheory::kEulerBernoulli ? "euler-bernoulli" : "rayleigh";
+}
+
+BeamTheory BeamTheoryFromString(const std::string& text) {
+  if (text == "euler-bernoulli") return BeamTheory::kEulerBernoulli;
+  if (text == "rayleigh") return BeamTheory::kRayleigh;
+  throw std::invalid_argument("unknown beam theory '" + text +
+                              "' (valid: euler-bernoulli, rayleigh)");
+}
+
+FiniteElementSolution SolveFiniteElement(const Problem& problem, const BeamModel& model,
+                                         double h, int count, BeamTheory theory) {
+  const Mesh mesh = BuildMesh(problem, model, h);
+  Triplets kt, mt;
+  for (std::size_t i = 0; i + 1 < mesh.x.size(); ++i) {
+    const int dof[4] = {mesh.dofs[i].w_root, mesh.dofs[i].s_root, mesh.dofs[i + 1].w_model,
+                        mesh.dofs[i + 1].s_model};
+    AssembleElement(model, mesh.x[i], mesh.x[i + 1], dof, theory, &kt, &mt);
+  }
+  const double tol = 1e-12 * model.length();
+  for (std::size_t i = 0; i < mesh.x.size(); ++i) {
+    for (const auto& j : model.joints()) {
+      if (std::fabs(j.x_m - mesh.x[i]) > tol) continue;
+      const NodeDofs& d = mesh.dofs[i];
+      auto spring = [&](int a, int b, double k) {
+        if (!std::isfinite(k) || a == b) return;
+        Add(&kt, a, a, k);
+        Add(&kt, b, b, k);
+        Add(&kt, a, b, -k);
+        Add(&kt, b, a, -k);
+      };
+      spring(d.w_model, d.w_root, j.k_z_N_per_m);
+      spring(d.s_model, d.s_root, j.k_theta_Nm_per_rad);
+    }
+  }
+  for (const auto& m : problem.masses) {
+    std::size_t node = 0;
+    double dx = m.cg_dx_m;
+    if (m.x_m > 0.0) {
+      node = static_cast<std::size_t>(
+          std::lower_bound(mesh.x.begin(), mesh.x.end(), m.x_m - tol) - mesh.x.begin());
+    } else {
+      dx = m.x_m + m.cg_dx_m;
+    }
+    const NodeDofs& d = mesh.dofs[node];
+    const double iy = m.inertia_cg_kgm2 + m.mass_kg * (dx * dx + m.cg_dz_m * m.cg_dz_m);
+    Add(&mt, d.w_model, d.w_model, m.mass_kg);
+    Add(&mt, d.w_model, d.s_model, m.mass_kg * dx);
+    Add(&mt, d.s_model, d.w_model, m.mass_kg * dx);
+    Add(&mt, d.s_model, d.s_model, iy);
+  }
+  Eigen::SparseMatrix<double> K(mesh.ndof, mesh.ndof), M(mesh.ndof, mesh.ndof);
+  K.setFromTriplets(kt.begin(), kt.end());
+  M.setFromTriplets(mt.begin(), mt.end());
+  const int modes = std::min(count, mesh.ndof);
+  Eigen::VectorXd mu;
+  Eigen::MatrixXd X;
+  Subspace(K, M, modes, &mu, &X);
+
+  FiniteElementSolution s;
+  s.elements = static_cast<int>(mesh.x.size()) - 1;
+  s.dofs = mesh.ndof;
+  s.node_x_m = mesh.x;
+  Eigen::VectorXd r = Eigen::VectorXd::Zero(mesh.ndof);
+  for (const auto& d : mesh.dofs) {
+    if (d.w_model >= 0) r(d.w_model) = 1.0;
+    if (d.w_root >= 0) r(d.w_root) = 1.0;
+  }
+  s.total_mass_kg = r.dot(M * r);
+  s.z_shapes.resize(static_cast<Eigen::Index>(mesh.x.size()), modes);
+  s.theta_shapes.resize(static_cast<Eigen::Index>(mesh.x.size()), modes);
+  for (int k = 0; k < modes; ++k) {
+    if (!(mu(k) > 0.0)) throw NumericalError("finite-element modes: a non-positive eigenvalue");
+    s.frequencies_Hz.push_back(std::sqrt(mu(k)) / kTwoPi);
+    Eigen::VectorXd phi = X.col(k);
+    phi /= std::sqrt(phi.dot(M * phi));
+    Eigen::Index imax = 0;
+    double zmax = 0.0;
+    for (std::size_t i = 0; i < mesh.x.size(); ++i) {
+      const int w = mesh.dofs[i].w_model;
+      if (w >= 0 && std::fabs(phi(w)) > zmax) {
+        zmax = std::fabs(phi(w));
+        imax = w;
+      }
+    }
+    if (phi(imax) < 0) phi = -phi;
+    for (std::size_t i = 0; i < mesh.x.size(); ++i) {
+      const NodeDofs& d = mesh.dofs[i];
+      s.z_shapes(static_cast<Eigen::Index>(i), k) = d.w_model >= 0 ? phi(d.w_model) : 0.0;
+      s.theta_shapes(static_cast<Eigen::Index>(i), k) = d.s_model >= 0 ? -phi(d.s_model) : 0.0;
+    }
+    const double gamma = phi.dot(M * r);
+    s.participation.push_back(gamma);
+    s.effective_mass_kg.push_back(gamma * gamma);
+  }
+  return s;
+}
+
+ReferenceModes ConvergedReference(const Problem& problem, const BeamModel& model,
+                                  const ReferenceOptions& options) {
+  ReferenceModes ref;
+  ref.theory = options.theory;
+  double h = model.length() / options.initial_elements;
+  FiniteElementSolution previous =
+      SolveFiniteElement(problem, model, h, options.count, options.theory);
+  for (;;) {
+    h /= 2;
+    FiniteElementSolution current =
+        SolveFiniteElement(problem, model, h, options.count, options.theory);
+    ++ref.refinements;
+    double change = 0.0;
+    const std::size_t n = std::min(current.frequencies_Hz.size(), previous.frequencies_Hz.size());
+    for (std::size_t k = 0; k < n; ++k)
+      change = std::max(change, std::fabs(current.frequencies_Hz[k] - previous.frequencies_Hz[k]) /
+                                    current.frequencies_Hz[k]);
+    ref.relative_change = change;
+    ref.solution = std::move(current);
+    if (change < options.tolerance) {
+      ref.converged = true;
+      break;
+    }
+    if (ref.solution.elements * 2 > options.max_elements) break;
+    previous = ref.solution;
+  }
+  return ref;
+}
+
+}  // namespace sting

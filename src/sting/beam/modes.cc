@@ -1,0 +1,145 @@
+#include "sting/beam/modes.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "sting/beam/influence.h"
+#include "sting/model/errors.h"
+
+namespace sting {
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+// Normalises columns to phi^T M phi = 1 with the largest |z| positive, and
+// fills participation and effective mass for the translation vector r.
+void Finish(const Eigen::MatrixXd& M, const Eigen::VectorXd& r, int n_z,
+            ModalResult* result) {
+  for (Eigen::Index k = 0; k < result->shapes.cols(); ++k) {
+    Eigen::VectorXd phi = result->shapes.col(k);
+    phi /= std::sqrt(phi.dot(M * phi));
+    Eigen::Index imax = 0;
+    phi.head(n_z).cwiseAbs().maxCoeff(&imax);
+    if (phi(imax) < 0) phi = -phi;
+    result->shapes.col(k) = phi;
+    const double gamma = phi.dot(M * r);
+    result->participation.push_back(gamma);
+    result->effective_mass_kg.push_back(gamma * gamma);
+  }
+  result->total_mass_kg = r.dot(M * r);
+}
+
+}  // namespace
+
+Eigen::MatrixXd LumpedMassMatrix(const std::vector<Lump>& lumps) {
+  const int n = static_cast<int>(lumps.size());
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  for (int i = 0; i < n; ++i) {
+    const Lump& l = lumps[i];
+    M(i, i) = l.mass_kg;
+    M(i, n + i) = M(n + i, i) = -l.mass_kg * l.cg_dx_m;
+    M(n + i, n + i) = l.inertia_station_kgm2;
+  }
+  return M;
+}
+
+ModalResult SolveLumpedModes(const Eigen::MatrixXd& K, const Eigen::MatrixXd& M,
+                             const std::vector<double>& stations, int count) {
+  const int N = static_cast<int>(K.rows());
+  const int n = N / 2;
+  // M phi = lambda K phi, lambda = 1/omega^2, K positive definite.
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(
+      M, K, Eigen::ComputeEigenvectors | Eigen::Ax_lBx);
+  if (eig.info() != Eigen::Success)
+    throw NumericalError("lumped modes: the stiffness matrix K is not positive definite");
+  ModalResult result;
+  result.stations_m = stations;
+  const Eigen::VectorXd& lambda = eig.eigenvalues();  // ascending
+  const double lambda_max = lambda(N - 1);
+  std::vector<int> modes;
+  for (int k = N - 1; k >= 0 && static_cast<int>(modes.size()) < count; --k) {
+    if (!(lambda(k) > 1e-12 * lambda_max)) break;  // massless direction
+    modes.push_back(k);
+  }
+  result.shapes.resize(N, static_cast<Eigen::Index>(modes.size()));
+  for (std::size_t j = 0; j < modes.size(); ++j) {
+    result.frequencies_Hz.push_back(1.0 / std::sqrt(lambda(modes[j])) / kTwoPi);
+    result.shapes.col(static_cast<Eigen::Index>(j)) = eig.eigenvectors().col(modes[j]);
+  }
+  Eigen::VectorXd r = Eigen::VectorXd::Zero(N);
+  r.head(n).setOnes();
+  Finish(M, r, n, &result);
+  return result;
+}
+
+ModalResult LumpedModes(const Problem& problem, const BeamModel& model, int count) {
+  const std::vector<Lump> lumps = BuildLumps(problem, model);
+  std::vector<double> stations;
+  for (const auto& l : lumps) stations.push_back(l.x_m);
+  const InfluenceResult influence = ComputeInfluence(model, stations);
+  return SolveLumpedModes(influence.K, LumpedMassMatrix(lumps), stations, count);
+}
+
+std::vector<PointMass> TranslationalMasses(const std::vector<Lump>& lumps,
+                                           double length) {
+  std::vector<PointMass> points;
+  PointMass extension;
+  double extension_moment = 0.0;
+  for (const auto& l : lumps) {
+    const double x = l.x_m + l.cg_dx_m;
+    if (x <= 0.0) {
+      extension.mass_kg += l.mass_kg;
+      extension_moment += l.mass_kg * x;
+    } else if (x < length * (1 - 1e-12)) {
+      points.push_back({x, l.mass_kg});
+    }  // a mass centre at the clamped root does not move
+  }
+  if (extension.mass_kg > 0.0) {
+    extension.x_m = extension_moment / extension.mass_kg;
+    points.push_back(extension);
+  }
+  std::sort(points.begin(), points.end(),
+            [](const PointMass& a, const PointMass& b) { return a.x_m < b.x_m; });
+  std::vector<PointMass> merged;
+  for (const auto& p : points) {
+    if (!merged.empty() && p.x_m - merged.back().x_m <= 1e-9 * length) {
+      merged.back().mass_kg += p.mass_kg;
+    } else {
+      merged.push_back(p);
+    }
+  }
+  return merged;
+}
+
+ModalResult TranslationalModes(const Problem& problem, const BeamModel& model,
+                               int count) {
+  const auto points = TranslationalMasses(BuildLumps(problem, model), model.length());
+  const int n = static_cast<int>(points.size());
+  std::vector<double> stations;
+  Eigen::VectorXd m(n);
+  for (int i = 0; i < n; ++i) {
+    stations.push_back(points[i].x_m);
+    m(i) = points[i].mass_kg;
+  }
+  const Eigen::MatrixXd ctf = FlexibilityMatrix(model, stations).topLeftCorner(n, n);
+  const Eigen::VectorXd s = m.cwiseSqrt();
+  const Eigen::MatrixXd sym = s.asDiagonal() * ctf * s.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(sym);
+  if (eig.info() != Eigen::Success || !(eig.eigenvalues().maxCoeff() > 0.0))
+    throw NumericalError("translational modes: the eigenproblem of [CTF m] failed");
+  ModalResult result;
+  result.stations_m = stations;
+  const int available = std::min(count, n);
+  result.shapes.resize(n, available);
+  for (int j = 0; j < available; ++j) {
+    const double lambda = eig.eigenvalues()(n - 1 - j);  // Lambda = 1/omega^2
+    result.frequencies_Hz.push_back(1.0 / std::sqrt(lambda) / kTwoPi);
+    result.shapes.col(j) = s.cwiseInverse().asDiagonal() * eig.eigenvectors().col(n - 1 - j);
+  }
+  const Eigen::MatrixXd M = m.asDiagonal();
+  Finish(M, Eigen::VectorXd::Ones(n), n, &result);
+  return result;
+}
+
+}  // namespace sting

@@ -1,0 +1,111 @@
+#include "sting/io/plot.h"
+
+#include <fmt/format.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+#include "sting/io/atomic_file.h"
+#include "sting/model/errors.h"
+
+namespace sting {
+namespace {
+
+std::string Quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string GnuplotString(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+std::string FindGnuplot() {
+  if (const char* env = std::getenv("STING_GNUPLOT")) return env;
+  const char* path = std::getenv("PATH");
+  if (path == nullptr) return "";
+  std::stringstream dirs(path);
+  std::string dir;
+  while (std::getline(dirs, dir, ':')) {
+    if (dir.empty()) continue;
+    const std::string candidate = dir + "/gnuplot";
+    if (::access(candidate.c_str(), X_OK) == 0) return candidate;
+  }
+  return "";
+}
+
+PlotOutcome WritePlot(const std::string& directory, const PlotSpec& spec) {
+  std::error_code ec;
+  std::filesystem::create_directories(directory, ec);
+  if (ec) throw OutputError(directory + ": cannot create the plot directory: " + ec.message());
+  const std::filesystem::path base = std::filesystem::path(directory) / spec.name;
+  PlotOutcome outcome;
+
+  std::string csv = "series,x,y\n", dat;
+  for (std::size_t s = 0; s < spec.series.size(); ++s) {
+    const PlotSeries& series = spec.series[s];
+    for (std::size_t i = 0; i < series.x.size(); ++i) {
+      csv += fmt::format("\"{}\",{:.10g},{:.10g}\n", series.title, series.x[i], series.y[i]);
+      dat += fmt::format("{:.10g} {:.10g}\n", series.x[i], series.y[i]);
+    }
+    dat += "\n\n";
+  }
+  WriteFileAtomically(base.string() + ".csv", csv);
+  outcome.files.push_back(base.string() + ".csv");
+
+  const std::string gnuplot = FindGnuplot();
+  outcome.gnuplot_found = !gnuplot.empty();
+  if (!outcome.gnuplot_found) {
+    outcome.message = "gnuplot is not installed (Debian package gnuplot-nox): wrote " +
+                      base.string() + ".csv only";
+    return outcome;
+  }
+  const std::string data_file = base.string() + ".dat.tmp";
+  WriteFileAtomically(data_file, dat);
+  std::string plot;
+  for (std::size_t s = 0; s < spec.series.size(); ++s) {
+    plot += fmt::format("{}{} index {} using 1:2 with {} title {}", s == 0 ? "plot " : ", ",
+                        GnuplotString(data_file), s,
+                        spec.series[s].points ? "points pt 7 ps 1.2" : "lines lw 2",
+                        GnuplotString(spec.series[s].title));
+  }
+  for (const auto& [terminal, extension] :
+       {std::pair<std::string, std::string>{"pngcairo size 1000,600 font \"Sans,11\"", "png"},
+        {"svg size 1000,600 dynamic", "svg"}}) {
+    const std::string target = base.string() + "." + extension;
+    const std::string tmp = target + ".tmp";
+    std::string script = fmt::format(
+        "set terminal {}\nset output {}\nset title {}\nset xlabel {}\nset ylabel {}\n"
+        "set grid\nset key outside right\nset zeroaxis\n{}\nset output\n",
+        terminal, GnuplotString(tmp), GnuplotString(spec.title), GnuplotString(spec.x_label),
+        GnuplotString(spec.y_label), plot);
+    const std::string script_file = base.string() + ".gp.tmp";
+    WriteFileAtomically(script_file, script);
+    const std::string command = Quote(gnuplot) + " " + Quote(script_file) + " 2>/dev/null";
+    const int status = std::system(command.c_str());
+    std::remove(script_file.c_str());
+    if (status != 0 || !std::filesystem::exists(tmp)) {
+      std::remove(tmp.c_str());
+      outcome.message = "gnuplot failed to draw " + target;
+      continue;
+    }
+    if (std::rename(tmp.c_str(), target.c_str()) != 0) throw OutputError(target + ": cannot write");
+    outcome.files.push_back(target);
+  }
+  std::remove(data_file.c_str());
+  return outcome;
+}
+
+}  // namespace sting

@@ -1,0 +1,37 @@
+// Line plots through gnuplot (a Debian package): every plot writes its data
+// as CSV (series,x,y), then, when gnuplot is on the PATH, a PNG and an SVG
+// beside it. Without gnuplot the CSV is still written and the outcome says
+// so. Each file is written atomically.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace sting {
+
+struct PlotSeries {
+  std::string title;
+  std::vector<double> x, y;
+  bool points = false;  // markers only (lumped stations) instead of a line
+};
+
+struct PlotSpec {
+  std::string name;  // file stem: DIR/name.csv, .png, .svg
+  std::string title, x_label, y_label;
+  std::vector<PlotSeries> series;
+};
+
+struct PlotOutcome {
+  bool gnuplot_found = false;
+  std::vector<std::string> files;  // written
+  std::string message;             // why no picture, if none
+};
+
+// Creates `directory` if needed. Throws OutputError if a file cannot be
+// written; a gnuplot failure is reported in the outcome, not thrown.
+PlotOutcome WritePlot(const std::string& directory, const PlotSpec& spec);
+
+// The gnuplot executable on the PATH, or "" (STING_GNUPLOT overrides).
+std::string FindGnuplot();
+
+}  // namespace sting

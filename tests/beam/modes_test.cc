@@ -1,0 +1,167 @@
+// Natural frequencies against textbook values (Blevins, Formulas for Natural
+// Frequency and Mode Shape, Tables 8-1 and 8-8 and Section 8.5; the values
+// quoted in the issue), convergence of the reference and of the lumped model,
+// and orthonormality.
+#include "sting/beam/modes.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sting/beam/fem.h"
+#include "sting/beam/influence.h"
+#include "sting/beam/rayleigh.h"
+#include "test_support.h"
+
+namespace sting {
+namespace {
+
+using test::Frustum;
+using test::kPi;
+using test::OneSection;
+using test::Relative;
+
+struct Uniform {
+  double L = 2.0, r = 0.03;
+  Problem problem = OneSection(Frustum(L, r, r));
+  double EI() const { return problem.sections[0].material.youngs_modulus_Pa * kPi * std::pow(r, 4) / 4; }
+  double mu() const { return problem.sections[0].material.density_kg_per_m3 * kPi * r * r; }
+  // Omega = omega L^2 sqrt(mu / EI).
+  double Omega(double f_hz) const { return 2 * kPi * f_hz * L * L * std::sqrt(mu() / EI()); }
+};
+
+ReferenceOptions EulerBernoulli(int count) {
+  ReferenceOptions o;
+  o.count = count;
+  o.theory = BeamTheory::kEulerBernoulli;
+  return o;
+}
+
+TEST(Reference, UniformCantilever) {
+  Uniform u;
+  const ReferenceModes ref = ConvergedReference(u.problem, BeamModel(u.problem), EulerBernoulli(3));
+  ASSERT_TRUE(ref.converged);
+  // (beta L)^2 from cos(bL) cosh(bL) = -1.
+  const double exact[3] = {3.51601527, 22.0344916, 61.6972144};
+  for (int k = 0; k < 3; ++k)
+    EXPECT_LT(Relative(u.Omega(ref.solution.frequencies_Hz[k]), exact[k]), 1e-6) << k;
+}
+
+TEST(Reference, HermiteElementsConvergeAtFourthOrder) {
+  Uniform u;
+  const BeamModel model(u.problem);
+  const double exact = 22.0344916;  // mode 2 has a clear asymptotic range
+  const auto coarse = SolveFiniteElement(u.problem, model, u.L / 4, 2, BeamTheory::kEulerBernoulli);
+  const auto fine = SolveFiniteElement(u.problem, model, u.L / 8, 2, BeamTheory::kEulerBernoulli);
+  const double ratio = (u.Omega(coarse.frequencies_Hz[1]) - exact) / (u.Omega(fine.frequencies_Hz[1]) - exact);
+  EXPECT_GT(ratio, 13.0);
+  EXPECT_LT(ratio, 19.0);
+}
+
+TEST(Reference, SolidConeFrustumHalfRadius) {
+  const double L = 1.5, r_root = 0.06;
+  const Problem p = OneSection(Frustum(L, 0.5 * r_root, r_root));
+  const ReferenceModes ref = ConvergedReference(p, BeamModel(p), EulerBernoulli(2));
+  const Material& m = p.sections[0].material;
+  const double A0 = kPi * r_root * r_root, I0 = kPi * std::pow(r_root, 4) / 4;
+  auto omega = [&](double f) { return 2 * kPi * f * L * L * std::sqrt(m.density_kg_per_m3 * A0 / (m.youngs_modulus_Pa * I0)); };
+  EXPECT_LT(Relative(omega(ref.solution.frequencies_Hz[0]), 4.625), 1e-3);
+  EXPECT_LT(Relative(omega(ref.solution.frequencies_Hz[1]), 19.548), 1e-3);
+}
+
+TEST(Reference, TipMassAndTipRotaryInertia) {
+  for (double j : {0.0, 0.1}) {
+    Uniform u;
+    Mass tip;
+    tip.name = "tip";
+    tip.mass_kg = u.mu() * u.L;
+    tip.inertia_cg_kgm2 = j * u.mu() * std::pow(u.L, 3);
+    u.problem.masses.push_back(tip);
+    const ReferenceModes ref = ConvergedReference(u.problem, BeamModel(u.problem), EulerBernoulli(3));
+    ASSERT_TRUE(ref.converged);
+    const double expected[2][3] = {{1.5573, 16.250, 50.896}, {1.4297, 6.2753, 24.752}};
+    for (int k = 0; k < 3; ++k)
+      EXPECT_LT(Relative(u.Omega(ref.solution.frequencies_Hz[k]), expected[j > 0][k]), 1e-4)
+          << "J=" << j << " mode " << k;
+  }
+}
+
+TEST(Lumped, ConvergesTowardTheReferenceAndRayleighBoundsIt) {
+  Uniform u;
+  Mass tip;
+  tip.name = "model";
+  tip.mass_kg = 0.5 * u.mu() * u.L;
+  tip.cg_dx_m = -0.1;
+  tip.inertia_cg_kgm2 = 0.02 * u.mu() * std::pow(u.L, 3);
+  u.problem.masses.push_back(tip);
+  ReferenceOptions o;
+  o.count = 3;
+  const BeamModel model(u.problem);
+  const ReferenceModes ref = ConvergedReference(u.problem, model, o);
+  double previous = 1.0;
+  for (int segments : {1, 2, 4, 8, 16, 32}) {
+    test::SetSegments(&u.problem, segments);
+    const ModalResult lumped = LumpedModes(u.problem, BeamModel(u.problem), 3);
+    const double error = std::fabs(lumped.frequencies_Hz[0] / ref.solution.frequencies_Hz[0] - 1);
+    EXPECT_LT(error, previous) << segments;
+    previous = error;
+  }
+  EXPECT_LT(previous, 1e-4);
+  const double rayleigh = RayleighFrequency(u.problem, model).frequency_Hz;
+  EXPECT_GE(rayleigh, ref.solution.frequencies_Hz[0]);
+}
+
+TEST(Lumped, ShapesAreMassOrthonormal) {
+  Uniform u;
+  Mass tip;
+  tip.name = "model";
+  tip.mass_kg = 3.0;
+  tip.cg_dx_m = -0.1;  // no inertia: its rotation alone would be massless
+  u.problem.masses.push_back(tip);
+  test::SetSegments(&u.problem, 14);
+  const BeamModel model(u.problem);
+  const auto lumps = BuildLumps(u.problem, model);
+  std::vector<double> stations;
+  for (const auto& l : lumps) stations.push_back(l.x_m);
+  const InfluenceResult inf = ComputeInfluence(model, stations);
+  const Eigen::MatrixXd M = LumpedMassMatrix(lumps);
+  const ModalResult modes = SolveLumpedModes(inf.K, M, stations, 30);
+  const auto n = static_cast<Eigen::Index>(modes.frequencies_Hz.size());
+  EXPECT_EQ(n, 29);  // the point mass off its station leaves one direction massless
+  const Eigen::MatrixXd gram = modes.shapes.transpose() * M * modes.shapes;
+  EXPECT_LT((gram - Eigen::MatrixXd::Identity(n, n)).cwiseAbs().maxCoeff(), 1e-10);
+  // K-orthogonal with omega^2 on the diagonal.
+  const Eigen::MatrixXd kk = modes.shapes.transpose() * inf.K * modes.shapes;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double w2 = std::pow(2 * kPi * modes.frequencies_Hz[k], 2);
+    EXPECT_LT(std::fabs(kk(k, k) / w2 - 1), 1e-9);
+  }
+  // The effective masses of all modes add up to the total mass.
+  double sum = 0.0;
+  for (double m : modes.effective_mass_kg) sum += m;
+  EXPECT_LT(Relative(sum, modes.total_mass_kg), 1e-9);
+}
+
+TEST(Translational, TwoPointMassesAgainstTheirOwnEigenproblem) {
+  // One segment (a point at the beam's mid-length) and a tip mass: the 2 x 2
+  // [CTF m] from closed-form flexibilities.
+  Uniform u;
+  Mass tip;
+  tip.name = "model";
+  tip.mass_kg = 7.0;
+  u.problem.masses.push_back(tip);
+  test::SetSegments(&u.problem, 1);
+  const ModalResult t = TranslationalModes(u.problem, BeamModel(u.problem), 2);
+  const double L = u.L, EI = u.EI(), m1 = 7.0, m2 = u.mu() * L;
+  const double c11 = L * L * L / (3 * EI), u2 = L / 2;
+  const double c22 = u2 * u2 * u2 / (3 * EI), c12 = u2 * u2 * (3 * L - u2) / (6 * EI);
+  // Lambda^2 - (c11 m1 + c22 m2) Lambda + m1 m2 (c11 c22 - c12^2) = 0.
+  const double b = c11 * m1 + c22 * m2, c = m1 * m2 * (c11 * c22 - c12 * c12);
+  const double lambda1 = 0.5 * (b + std::sqrt(b * b - 4 * c));
+  const double lambda2 = 0.5 * (b - std::sqrt(b * b - 4 * c));
+  EXPECT_LT(Relative(t.frequencies_Hz[0], 1 / std::sqrt(lambda1) / (2 * kPi)), 1e-12);
+  EXPECT_LT(Relative(t.frequencies_Hz[1], 1 / std::sqrt(lambda2) / (2 * kPi)), 1e-12);
+}
+
+}  // namespace
+}  // namespace sting
