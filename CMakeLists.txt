@@ -30,8 +30,9 @@ target_compile_options(sting_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshado
   -Wconversion -Wno-sign-conversion $<$<BOOL:${STING_WARNINGS_AS_ERRORS}>:-Werror>
   # GCC 12 reports a false -Warray-bounds inside libstdc++'s red-black tree
   # wherever nlohmann::json objects are built from initializer lists (GCC PR
-  # 107138); the sanitizer build checks bounds at run time instead.
-  $<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds>)
+  # 107138), and a false -Wrestrict in std::string concatenation at -O3 (GCC
+  # PR 105329); the sanitizer build checks bounds at run time instead.
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds -Wno-restrict>)
 if(STING_SANITIZE)
   target_compile_options(sting_warnings INTERFACE -fsanitize=address,undefined
     -fno-omit-frame-pointer -fno-sanitize-recover=all)

@@ -44,6 +44,10 @@ int RunStatic(const StaticCommandOptions& options) {
   if (cases.empty()) cases.push_back(LoadCase{"self weight", true, {}, {}});
   if (!options.cases.empty()) {
     std::vector<LoadCase> chosen;
+    for (std::size_t i = 0; i < options.cases.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (options.cases[i] == options.cases[j])
+          throw InputError("", "--case", fmt::format("'{}' is given twice", options.cases[i]));
     for (const auto& name : options.cases) {
       bool found = false;
       for (const auto& c : cases)

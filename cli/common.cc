@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <sstream>
 
 #include "sting/io/atomic_file.h"
@@ -27,15 +28,23 @@ std::vector<double> ParseStations(const std::string& text, UnitSystem units,
 }
 
 void CheckDistinctOutputs(const std::vector<std::string>& paths) {
+  auto canonical = [](const std::string& p) {
+    if (p == "-") return p;
+    std::error_code ec;
+    const auto c = std::filesystem::weakly_canonical(std::filesystem::absolute(p), ec);
+    return ec ? p : c.lexically_normal().string();
+  };
   for (std::size_t i = 0; i < paths.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
-      if (!paths[i].empty() && paths[i] == paths[j])
+      if (!paths[i].empty() && canonical(paths[i]) == canonical(paths[j]))
         throw InputError("", "", fmt::format("two outputs are written to '{}'", paths[i]));
 }
 
 void WriteOutputs(const std::vector<std::pair<std::string, std::string>>& outputs) {
-  for (const auto& [path, content] : outputs)
-    if (!path.empty()) WriteFileAtomically(path, content);
+  std::vector<std::pair<std::string, std::string>> chosen;
+  for (const auto& o : outputs)
+    if (!o.first.empty()) chosen.push_back(o);
+  WriteFilesAtomically(chosen);
 }
 
 }  // namespace sting::cli

@@ -107,7 +107,8 @@ TEST(Statics, TaperedHollowFrustumAgainstPartialFractions) {
   // A sting-like taper, a steep one, a thin wall (h / r0 = 0.999) and a
   // frustum that narrows toward the root.
   for (const Case c : {Case{1.2, 0.038, 0.057, 0.0095}, Case{0.5, 0.01, 0.06, 0.004},
-                       Case{1.0, 0.02, 0.03, 0.01998}, Case{0.8, 0.05, 0.03, 0.012}}) {
+                       Case{1.0, 0.02, 0.03, 0.01998}, Case{0.8, 0.05, 0.03, 0.012},
+                       Case{0.8, 0.05, 0.03, 0.03 * (1 - 1e-5)}}) {
     const Problem p = OneSection(Frustum(c.l, c.r0, c.r1, c.h));
     const double E = p.sections[0].material.youngs_modulus_Pa;
     const BeamModel model(p);
@@ -282,6 +283,50 @@ TEST(Statics, LoadCaseStationsIncludeSectionEndsLoadsMassesAndExtras) {
   std::vector<double> xs;
   for (const auto& s : r.stations) xs.push_back(s.x_m);
   EXPECT_EQ(xs, (std::vector<double>{-0.1, 0.0, 0.25, 0.4, 1.0, 1.7, 2.0}));
+}
+
+TEST(Statics, LoadsAndStationsSnapToSectionEndsDespiteRounding) {
+  // 0.7 + 0.1 = 0.7999999999999999: a load "at 0.8" is at that section end,
+  // and the station there reports the root-side section.
+  Problem p;
+  p.sections = {Frustum(0.7, 0.03, 0.03), Frustum(0.1, 0.03, 0.03), Frustum(0.2, 0.05, 0.05)};
+  const BeamModel model(p);
+  Loads loads;
+  loads.forces.push_back({0.8, 1000.0});
+  loads.moments.push_back({0.8, 5000.0});
+  const StaticResult r = SolveStatic(model, loads, {0.0, 0.8});
+  ASSERT_EQ(r.stations.size(), 2u);
+  const StationResult& s = r.stations[1];
+  EXPECT_NEAR(s.x_m, 0.8, 1e-15);
+  EXPECT_DOUBLE_EQ(s.moment_Nm, 5000.0);
+  EXPECT_DOUBLE_EQ(s.shear_N, 1000.0);
+  EXPECT_EQ(s.section, 2);
+  EXPECT_LT(Relative(s.stress_Pa, 5000.0 * 0.05 / (kPi * std::pow(0.05, 4) / 4)), 1e-12);
+}
+
+TEST(Statics, ARootMomentGoesIntoTheClamp) {
+  Uniform u;
+  const BeamModel model(u.problem);
+  Loads loads;
+  loads.moments.push_back({u.L, 1.0e4});
+  const StaticResult r = SolveStatic(model, loads, {0.0, u.L});
+  EXPECT_EQ(r.tip_deflection_m, 0.0);
+  EXPECT_EQ(r.stations[1].moment_Nm, 0.0);
+  EXPECT_EQ(r.max_stress.stress_Pa, 0.0);
+}
+
+TEST(Statics, StressPeakBesideAStation) {
+  // A station 0.01 from the cone's analytic peak x* = r0/(2 s) must not hide it.
+  const double r0 = 0.02, s = 0.01, L = 3.0, P = 500.0, x_star = r0 / (2 * s);
+  const Problem p = OneSection(Frustum(L, r0, r0 + s * L));
+  const BeamModel model(p);
+  Loads loads;
+  loads.forces.push_back({0.0, P});
+  for (double offset : {1e-4, 1e-3, 1e-2}) {
+    const StaticResult r = SolveStatic(model, loads, {x_star + offset});
+    EXPECT_LT(Relative(r.max_stress.stress_Pa, 4 * P * x_star / (kPi * std::pow(1.5 * r0, 3))), 1e-12)
+        << offset;
+  }
 }
 
 TEST(Statics, RejectsLoadsBeyondTheRoot) {

@@ -109,6 +109,30 @@ TEST(Cli, UnwritableOutputFailsCleanly) {
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "a.json"));
 }
 
+TEST(Cli, AFailedRunLeavesNoOutputAtAll) {
+  ScratchDir dir;
+  const std::string problem = "'" + SourcePath("problems/uniform_steel.json") + "'";
+  const CliResult r = RunSting("static " + problem + " --json out.json --csv no/such/dir/x.csv", dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "out.json"));
+  const CliResult alias = RunSting("static " + problem + " --json same.json --csv ./same.json", dir.path());
+  EXPECT_EQ(alias.exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "same.json"));
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path()))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos) << entry.path();
+}
+
+TEST(Cli, AMassOnTheClampedRootIsNoLump) {
+  ScratchDir dir;
+  WriteText(dir.path() / "p.json", R"({"units": "US",
+      "sting": {"sections": [{"length": 100, "r_start": 2, "r_end": 2, "material": "steel"}]},
+      "masses": [{"name": "model", "x": 0, "weight": 100}, {"name": "clamp", "x": 100, "weight": 50}]})");
+  for (const char* cmd : {"check", "static", "influence"}) {
+    const CliResult r = RunSting(std::string(cmd) + " p.json", dir.path());
+    EXPECT_EQ(r.exit_code, 0) << cmd << ": " << r.err;
+  }
+}
+
 TEST(Cli, WorksFromAnyFolderWithTheBuiltInLibrary) {
   ScratchDir dir;
   WriteText(dir.path() / "p.json", R"({"units": "SI", "sting": {"sections": [

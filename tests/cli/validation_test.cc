@@ -103,6 +103,17 @@ const std::vector<Rule>& Rules() {
        "/materials/define/1/name"},
       {"missing library", Op("add", "/materials/library", "no_such_library.json"), "/materials/library"},
       {"zero safety factor", Op("replace", "/safety_factor", 0), "/safety_factor"},
+      {"wall thinner than a millionth of the radius",
+       Op("replace", "/sting/sections/1/r_hole", 2.25 * (1 - 1e-8)), "/sting/sections/1/r_hole"},
+      {"implausibly small radius", Op("replace", "/sting/sections/0/r_start", 1e-9), "/sting/sections/0/r_start"},
+      {"station far ahead of the sting", Op("replace", "/masses/1/x", -1e300), "/masses/1/x"},
+      {"force far ahead of the sting", Op("replace", "/load_cases/0/forces/0/x", "-1e6 ft"),
+       "/load_cases/0/forces/0/x"},
+      {"absurd force", Op("replace", "/load_cases/0/forces/0/fz", 1e300), "/load_cases/0/forces/0/fz"},
+      {"pitch centre far away", Op("add", "/sting/pitch_center", -1e30), "/sting/pitch_center"},
+      {"hexadecimal number", Op("replace", "/sting/sections/0/length", "0x30 in"), "/sting/sections/0/length"},
+      {"default mass name taken", Op("replace", "/masses/0/name", "mass 3"), "/masses/2",
+       "static"},  // with a third, unnamed mass added below
       {"check validates too", Op("replace", "/sting/sections/0/r_hole", 2.0), "/sting/sections/0/r_hole", "check"},
       {"influence validates too", Op("replace", "/masses/0/x", 120), "/masses/0/x", "influence"},
   };
@@ -116,6 +127,8 @@ TEST_P(ValidationRule, ExitsTwoWithPointerAndWritesNothing) {
   json problem = BaseProblem();
   if (std::string(rule.what) == "mass centre beyond the root")
     problem["masses"][1]["cg"] = json::array({2.0, 0.0});
+  if (std::string(rule.what) == "default mass name taken")
+    problem["masses"].push_back({{"x", 5.0}, {"weight", 1.0}});
   problem = problem.patch(rule.patch);
   ScratchDir dir;
   WriteText(dir.path() / "p.json", problem.dump(2));
@@ -155,6 +168,29 @@ TEST(Validation, SyntaxErrorsNameTheLine) {
   EXPECT_EQ(RunSting("check q.json", dir.path()).exit_code, 2);
 }
 
+TEST(Validation, DuplicateKeysAndOverflowingNumbers) {
+  ScratchDir dir;
+  WriteText(dir.path() / "p.json",
+            R"({"units": "US", "sting": {"sections": [{"length": 100, "r_start": 1, "r_end": 1,
+                "length": 10, "material": "steel"}]}})");
+  const CliResult dup = RunSting("check p.json --json out.json", dir.path());
+  EXPECT_EQ(dup.exit_code, 2);
+  EXPECT_NE(dup.err.find("p.json: /sting/sections/0/length: the key 'length' is given twice"),
+            std::string::npos)
+      << dup.err;
+  WriteText(dir.path() / "q.json", R"({"units": "US", "lumping": {"segments": 1e999}})");
+  const CliResult big = RunSting("check q.json --json out.json", dir.path());
+  EXPECT_EQ(big.exit_code, 2);
+  EXPECT_NE(big.err.find("q.json: invalid JSON"), std::string::npos) << big.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "out.json"));
+  json p = BaseProblem();
+  p["lumping"] = {{"segments", 18446744073709551615ull}};
+  WriteText(dir.path() / "r.json", p.dump());
+  const CliResult huge = RunSting("check r.json", dir.path());
+  EXPECT_EQ(huge.exit_code, 2);
+  EXPECT_NE(huge.err.find("18446744073709551615 is out of range"), std::string::npos) << huge.err;
+}
+
 TEST(Validation, UnknownKeysSuggestTheNearestOne) {
   ScratchDir dir;
   json p = BaseProblem();
@@ -174,6 +210,7 @@ TEST(Validation, StationsBeyondTheRoot) {
   EXPECT_EQ(RunSting("static p.json --stations 5,abc", dir.path()).exit_code, 2);
   EXPECT_EQ(RunSting("influence p.json --stations 0,-3", dir.path()).exit_code, 2);
   EXPECT_EQ(RunSting("static p.json --case nosuch", dir.path()).exit_code, 2);
+  EXPECT_EQ(RunSting("static p.json --case c7 --case c7", dir.path()).exit_code, 2);
 }
 
 }  // namespace

@@ -10,9 +10,12 @@ namespace sting {
 namespace {
 constexpr double kPi = std::numbers::pi;
 
+// Linear radius, evaluated from the nearer end so that r - r_hole keeps its
+// digits at a thin-walled end.
 double RadiusAt(const Section& s, double x0, double x) {
   const double u = (x - x0) / s.length_m;
-  return s.r_start_m + (s.r_end_m - s.r_start_m) * u;
+  const double dr = s.r_end_m - s.r_start_m;
+  return u <= 0.5 ? s.r_start_m + dr * u : s.r_end_m - dr * (1.0 - u);
 }
 }  // namespace
 
@@ -75,16 +78,27 @@ Discretization Discretize(const BeamModel& model,
                           const std::vector<double>& points, int order) {
   const double L = model.length();
   const double tol = 1e-12 * L;
-  std::vector<double> bp;
+  // (x, rank): section ends (0) win over joints (1) and other points (2)
+  // when points closer than tol merge, so a load at a section end lands on
+  // the section end itself.
+  std::vector<std::pair<double, int>> bp;
   for (int k = 0; k <= model.section_count(); ++k)
-    bp.push_back(model.section_start(k));
+    bp.emplace_back(model.section_start(k), 0);
+  for (const auto& j : model.joints()) bp.emplace_back(j.x_m, 1);
   for (double p : points)
-    if (p >= -tol && p <= L + tol) bp.push_back(std::clamp(p, 0.0, L));
-  for (const auto& j : model.joints()) bp.push_back(j.x_m);
+    if (p >= -tol && p <= L + tol) bp.emplace_back(std::clamp(p, 0.0, L), 2);
   std::sort(bp.begin(), bp.end());
   std::vector<double> unique;
-  for (double p : bp)
-    if (unique.empty() || p - unique.back() > tol) unique.push_back(p);
+  std::vector<int> rank;
+  for (const auto& [p, r] : bp) {
+    if (unique.empty() || p - unique.back() > tol) {
+      unique.push_back(p);
+      rank.push_back(r);
+    } else if (r < rank.back()) {
+      unique.back() = p;
+      rank.back() = r;
+    }
+  }
   unique.front() = 0.0;
   unique.back() = L;
 
@@ -128,12 +142,18 @@ Discretization Discretize(const BeamModel& model,
     // Distance from x to the nearest pole of 1/EI: (r(x) - r_h)/|slope|.
     const double h = s.r_hole_m;
     std::vector<std::pair<double, double>> graded;
+    // Pieces double in length away from the pole, so a wall thinner than
+    // the reader accepts still needs few; the cap guards against a
+    // distance that rounds to nothing.
+    constexpr int kMaxPieces = 200;
     if (slope > 0) {  // radius grows toward the root: pole beyond a
       double x = a;
       while (x < b) {
         const double dist = (model.PropertiesAt(k, x).outer_radius_m - h) / slope;
         double next = std::min(b, x + dist);
-        if (b - next < 1e-3 * (next - x)) next = b;
+        if (b - next < 1e-3 * (next - x) || !(next > x) ||
+            static_cast<int>(graded.size()) + 1 >= kMaxPieces)
+          next = b;
         graded.emplace_back(x, next);
         x = next;
       }
@@ -142,7 +162,9 @@ Discretization Discretize(const BeamModel& model,
       while (x > a) {
         const double dist = (model.PropertiesAt(k, x).outer_radius_m - h) / -slope;
         double next = std::max(a, x - dist);
-        if (next - a < 1e-3 * (x - next)) next = a;
+        if (next - a < 1e-3 * (x - next) || !(next < x) ||
+            static_cast<int>(graded.size()) + 1 >= kMaxPieces)
+          next = a;
         graded.emplace_back(next, x);
         x = next;
       }
@@ -152,6 +174,11 @@ Discretization Discretize(const BeamModel& model,
   }
   d.first_piece.push_back(static_cast<int>(d.pieces.size()));
   return d;
+}
+
+double SnapToBreakpoint(const Discretization& d, double x, double length) {
+  const int i = FindBreakpoint(d, x, length);
+  return i < 0 ? x : d.breakpoints[i];
 }
 
 int FindBreakpoint(const Discretization& d, double x, double length) {

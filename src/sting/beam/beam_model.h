@@ -83,12 +83,14 @@ struct Discretization {
   int order = 16;
 };
 
-// Points outside [0, L] are ignored; points within 1e-12 L of a breakpoint
-// are merged with it.
+// Points outside [0, L] are ignored; points within 1e-12 L of each other
+// merge, a section end or joint keeping its own value.
 Discretization Discretize(const BeamModel& model,
                           const std::vector<double>& points, int order = 16);
 
 // Index of the breakpoint equal to x (within 1e-12 L), or -1.
 int FindBreakpoint(const Discretization& d, double x, double length);
+// The breakpoint within 1e-12 L of x, or x itself.
+double SnapToBreakpoint(const Discretization& d, double x, double length);
 
 }  // namespace sting

@@ -5,7 +5,8 @@
 //   Iy = int (x - x_c)^2 mu dx + int rho I dx
 // (the distribution of mass along the segment plus the cross-sections' own
 // rotary inertia). Every concentrated mass is a further lump at its station,
-// carrying its cg offset and its pitch inertia about the station. Lumps at the
+// carrying its cg offset and its pitch inertia about the station (a mass on a
+// clamped root does not move and is left out). Lumps at the
 // same station merge; so do all lumps on the rigid extension x <= 0, into one
 // lump at the station of the first mass listed there (one rigid body has one
 // translation and one rotation). Lumps are numbered by increasing x: the model

@@ -103,8 +103,12 @@ DeflectionField ComputeField(const BeamModel& model, const Loads& loads,
   DeflectionField field;
   field.discretization = Discretize(model, points);
   const Discretization& d = field.discretization;
+  const double L = model.length();
+  field.loads = loads;
+  for (auto& f : field.loads.forces) f.x_m = SnapToBreakpoint(d, f.x_m, L);
+  for (auto& m : field.loads.moments) m.x_m = SnapToBreakpoint(d, m.x_m, L);
   const GaussRule& g = GaussLegendre(d.order);
-  const MomentField moments(model, loads);
+  const MomentField moments(model, field.loads);
   const std::size_t nb = d.breakpoints.size();
   field.z_breakpoint.assign(nb, 0.0);
   field.theta_breakpoint.assign(nb, 0.0);
@@ -208,8 +212,9 @@ void FindStressExtremes(const BeamModel& model, const Loads& loads,
     const auto best = static_cast<std::size_t>(
         std::max_element(ss.begin(), ss.end()) - ss.begin());
     double x_best = xs[best], s_best = ss[best];
-    if (best > 0 && best + 1 < xs.size()) {
-      double lo = xs[best - 1], hi = xs[best + 1];
+    {
+      // Bracket the best sample by its neighbours (one side at a piece end).
+      double lo = xs[best > 0 ? best - 1 : 0], hi = xs[std::min(best + 1, xs.size() - 1)];
       const double phi = (std::sqrt(5.0) - 1.0) / 2.0;
       double x1 = hi - phi * (hi - lo), x2 = lo + phi * (hi - lo);
       double s1 = StressAt(model, moments, p.section, x1, false);
@@ -293,19 +298,20 @@ StaticResult SolveStatic(const BeamModel& model, const Loads& loads,
   result.tip_deflection_m = field.z_breakpoint[0];
   result.tip_rotation_rad = field.theta_breakpoint[0];
 
-  std::vector<double> xs = stations_m;
+  std::vector<double> xs;
+  for (double x : stations_m) xs.push_back(SnapToBreakpoint(d, std::min(x, L), L));
   std::sort(xs.begin(), xs.end());
   xs.erase(std::unique(xs.begin(), xs.end(),
                        [&](double a, double b) {
                          return std::fabs(a - b) <= 1e-12 * L;
                        }),
            xs.end());
-  const MomentField moments(model, loads);
+  const MomentField moments(model, field.loads);
   for (double x : xs) {
     StationResult s;
     s.x_m = x;
-    EvaluateAt(field, L, std::min(x, L), &s.deflection_m, &s.rotation_rad);
-    moments.At(x, true, &s.moment_Nm, &s.shear_N);
+    EvaluateAt(field, L, x, &s.deflection_m, &s.rotation_rad);
+    moments.At(x, x < L, &s.moment_Nm, &s.shear_N);
     if (x < 0.0) {
       s.on_sting = false;
     } else {
@@ -318,7 +324,7 @@ StaticResult SolveStatic(const BeamModel& model, const Loads& loads,
     }
     result.stations.push_back(s);
   }
-  FindStressExtremes(model, loads, d, &result);
+  FindStressExtremes(model, field.loads, d, &result);
   return result;
 }
 

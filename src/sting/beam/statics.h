@@ -55,7 +55,8 @@ struct StationResult {
   double x_m = 0.0;
   double deflection_m = 0.0;
   double rotation_rad = 0.0;
-  // Values just root-side of the station (loads at the station included).
+  // Values just root-side of the station (loads at the station included;
+  // at the root, loads there go straight into the clamp and are not).
   double moment_Nm = 0.0;
   double shear_N = 0.0;
   // Null (on_sting false) on the rigid extension x < 0.
@@ -105,6 +106,7 @@ StaticResult SolveLoadCase(const Problem& problem, const BeamModel& model,
 // tests: values at every breakpoint and at every quadrature node.
 struct DeflectionField {
   Discretization discretization;
+  Loads loads;  // the loads, their stations snapped to the breakpoints
   std::vector<double> z_breakpoint, theta_breakpoint;  // per breakpoint
   std::vector<double> moment_plus, shear_plus;          // just root-side
   std::vector<std::vector<double>> z_node, theta_node, moment_node;  // per piece

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -45,9 +46,67 @@ std::size_t EditDistance(std::string_view a, std::string_view b) {
 
 }  // namespace
 
+namespace {
+
+// Tracks the JSON pointer of the parser's position and rejects a key given
+// twice in one object (nlohmann::json would keep the last silently).
+class DuplicateKeyGuard {
+ public:
+  explicit DuplicateKeyGuard(std::string file) : file_(std::move(file)) {}
+
+  bool operator()(int /*depth*/, nlohmann::json::parse_event_t event,
+                  nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    switch (event) {
+      case Event::object_start:
+      case Event::array_start:
+        CountElement();
+        frames_.push_back({event == Event::array_start, -1, "", {}});
+        break;
+      case Event::object_end:
+      case Event::array_end:
+        if (!frames_.empty()) frames_.pop_back();
+        break;
+      case Event::key: {
+        Frame& f = frames_.back();
+        f.key = parsed.get<std::string>();
+        if (!f.keys.insert(f.key).second)
+          throw InputError(file_, Pointer(),
+                           fmt::format("the key '{}' is given twice in this object", f.key));
+        break;
+      }
+      case Event::value:
+        CountElement();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool array;
+    long index;
+    std::string key;
+    std::set<std::string> keys;
+  };
+  void CountElement() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+  }
+  std::string Pointer() const {
+    std::string p;
+    for (const auto& f : frames_)
+      p += "/" + (f.array ? std::to_string(f.index) : EscapePointerToken(f.key));
+    return p;
+  }
+  std::string file_;
+  std::vector<Frame> frames_;
+};
+
+}  // namespace
+
 nlohmann::json ParseJsonText(const std::string& text, const std::string& file) {
   try {
-    return nlohmann::json::parse(text);
+    return nlohmann::json::parse(text, DuplicateKeyGuard(file));
   } catch (const nlohmann::json::parse_error& e) {
     std::size_t line = 1, column = 1;
     const std::size_t end = std::min<std::size_t>(e.byte, text.size() + 1);
@@ -65,6 +124,12 @@ nlohmann::json ParseJsonText(const std::string& text, const std::string& file) {
     throw InputError(file, "",
                      fmt::format("line {}, column {}: invalid JSON: {}", line,
                                  column, what));
+  } catch (const nlohmann::json::exception& e) {
+    // e.g. a number too large for a double ("1e999").
+    std::string what = e.what();
+    const auto pos = what.find("] ");
+    if (pos != std::string::npos) what = what.substr(pos + 2);
+    throw InputError(file, "", "invalid JSON: " + what);
   }
 }
 
@@ -173,6 +238,8 @@ double JsonNode::Quantity(QuantityKind kind) const {
                      "1 " + SystemUnit(units_, kind).label, TypeName(*value_)));
   }
   if (!std::isfinite(si)) Fail("the value is not a finite number");
+  if (std::fabs(si) > 1e30)
+    Fail(fmt::format("{} is out of the range this program accepts", Describe(si, kind)));
   return si;
 }
 
@@ -205,6 +272,9 @@ long JsonNode::Integer(long min, long max) const {
     Fail(fmt::format("expected an integer, found {}",
                      value_->is_number() ? "a non-integer number"
                                          : TypeName(*value_)));
+  if (value_->is_number_unsigned() &&
+      value_->get<unsigned long long>() > static_cast<unsigned long long>(max))
+    Fail(fmt::format("{} is out of range [{}, {}]", value_->get<unsigned long long>(), min, max));
   const long v = value_->get<long>();
   if (v < min || v > max)
     Fail(fmt::format("{} is out of range [{}, {}]", v, min, max));

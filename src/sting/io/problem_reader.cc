@@ -137,13 +137,31 @@ std::map<std::string, Material> ReadMaterials(const JsonNode& root,
 // A positive sting dimension below a bound that no wind tunnel reaches, so
 // that absurd inputs (1e308) fail here rather than as overflow later.
 constexpr double kMaxDimension_m = 1000.0;
+constexpr double kMinDimension_m = 1e-6;
 double Dimension(const JsonNode& node) {
   const double v = node.PositiveQuantity(QK::kLength);
   if (v > kMaxDimension_m)
     node.Fail(fmt::format("{} is implausibly large (at most {})", node.Describe(v, QK::kLength),
                           node.Describe(kMaxDimension_m, QK::kLength)));
+  if (v < kMinDimension_m)
+    node.Fail(fmt::format("{} is implausibly small (at least {})", node.Describe(v, QK::kLength),
+                          node.Describe(kMinDimension_m, QK::kLength)));
   return v;
 }
+
+// A coordinate along the sting (a station, an offset): |x| at most 1000 m.
+double Coordinate(const JsonNode& node) {
+  const double v = node.Quantity(QK::kLength);
+  if (std::fabs(v) > kMaxDimension_m)
+    node.Fail(fmt::format("{} is implausibly far from the sting (at most {} either way)",
+                          node.Describe(v, QK::kLength),
+                          node.Describe(kMaxDimension_m, QK::kLength)));
+  return v;
+}
+
+// The wall must be thicker than a millionth of the radius: thinner ones are
+// not stings, and their flexibility would be ill-conditioned.
+constexpr double kMinWallFraction = 1e-6;
 
 Section ReadSection(const JsonNode& node,
                     const std::map<std::string, Material>& materials) {
@@ -162,6 +180,11 @@ Section ReadSection(const JsonNode& node,
       h->Fail(fmt::format("{} is not smaller than r_end {}",
                           node.Describe(s.r_hole_m, QK::kLength),
                           node.Describe(s.r_end_m, QK::kLength)));
+    const double r_min = std::min(s.r_start_m, s.r_end_m);
+    if (r_min - s.r_hole_m < kMinWallFraction * r_min)
+      h->Fail(fmt::format("{} leaves a wall thinner than {:g} of the radius {}",
+                          node.Describe(s.r_hole_m, QK::kLength), kMinWallFraction,
+                          node.Describe(r_min, QK::kLength)));
   }
   if (auto n = node.Find("name")) n->String();
   const JsonNode mat = node.At("material");
@@ -182,7 +205,7 @@ std::vector<Joint> ReadJoints(const JsonNode& node, double length) {
     e.ExpectObject({"x", "k_theta", "k_z", "name"});
     Joint j;
     const JsonNode xn = e.At("x");
-    j.x_m = xn.Quantity(QK::kLength);
+    j.x_m = Coordinate(xn);
     if (j.x_m < 0.0 || j.x_m > length * (1 + 1e-12))
       xn.Fail(fmt::format("a joint must lie on the sting, 0 to {}; found {}",
                           e.Describe(length, QK::kLength),
@@ -224,10 +247,13 @@ std::vector<Mass> ReadMasses(const JsonNode& node, double length) {
     } else {
       m.name = i == 0 ? "model" : fmt::format("mass {}", i + 1);
     }
-    if (!names.insert(m.name).second)
-      e.At("name").Fail(fmt::format("two masses are named '{}'", m.name));
+    if (!names.insert(m.name).second) {
+      if (e.Has("name")) e.At("name").Fail(fmt::format("two masses are named '{}'", m.name));
+      e.Fail(fmt::format("the default name '{}' of this mass is already taken: give it a name",
+                         m.name));
+    }
     const JsonNode xn = e.At("x");
-    m.x_m = xn.Quantity(QK::kLength);
+    m.x_m = Coordinate(xn);
     CheckStation(xn, m.x_m, length, "the mass station");
     if (e.Has("weight") && e.Has("mass"))
       e.At("mass").Fail("give either weight or mass, not both");
@@ -240,8 +266,8 @@ std::vector<Mass> ReadMasses(const JsonNode& node, double length) {
     if (auto cg = e.Find("cg")) {
       const auto xz = cg->Elements();
       if (xz.size() != 2) cg->Fail("cg must be [dx, dz]");
-      m.cg_dx_m = xz[0].Quantity(QK::kLength);
-      m.cg_dz_m = xz[1].Quantity(QK::kLength);
+      m.cg_dx_m = Coordinate(xz[0]);
+      m.cg_dz_m = Coordinate(xz[1]);
       CheckStation(xz[0], m.x_m + m.cg_dx_m, length, "the mass centre");
     }
     if (e.Has("Iy") && e.Has("Iy_cg"))
@@ -278,15 +304,18 @@ std::vector<LoadCase> ReadLoadCases(const JsonNode& node, double length) {
     } else {
       c.name = fmt::format("case {}", i + 1);
     }
-    if (!names.insert(c.name).second)
-      e.At("name").Fail(fmt::format("two load cases are named '{}'", c.name));
+    if (!names.insert(c.name).second) {
+      if (e.Has("name")) e.At("name").Fail(fmt::format("two load cases are named '{}'", c.name));
+      e.Fail(fmt::format("the default name '{}' of this load case is already taken: give it a name",
+                         c.name));
+    }
     if (auto sw = e.Find("self_weight")) c.self_weight = sw->Bool();
     if (auto forces = e.Find("forces")) {
       for (const JsonNode& f : forces->Elements()) {
         f.ExpectObject({"x", "fz"});
         PointForce pf;
         const JsonNode xn = f.At("x");
-        pf.x_m = xn.Quantity(QK::kLength);
+        pf.x_m = Coordinate(xn);
         CheckStation(xn, pf.x_m, length, "the force");
         pf.fz_N = f.At("fz").Quantity(QK::kForce);
         c.forces.push_back(pf);
@@ -297,7 +326,7 @@ std::vector<LoadCase> ReadLoadCases(const JsonNode& node, double length) {
         m.ExpectObject({"x", "my"});
         PointMoment pm;
         const JsonNode xn = m.At("x");
-        pm.x_m = xn.Quantity(QK::kLength);
+        pm.x_m = Coordinate(xn);
         CheckStation(xn, pm.x_m, length, "the moment");
         pm.my_Nm = m.At("my").Quantity(QK::kMoment);
         c.moments.push_back(pm);
@@ -324,7 +353,7 @@ std::vector<double> ReadLumping(const std::optional<JsonNode>& node,
         bn->Fail(fmt::format("at most {} segments", kMaxLumpSegments));
       const double tol = 1e-9 * length;
       for (std::size_t i = 0; i < elements.size(); ++i) {
-        const double x = elements[i].Quantity(QK::kLength);
+        const double x = Coordinate(elements[i]);
         if (i == 0 && std::fabs(x) > tol)
           elements[i].Fail(fmt::format("the first boundary must be 0, found {}",
                                        elements[i].Describe(x, QK::kLength)));
@@ -390,7 +419,7 @@ Problem ReadProblem(const nlohmann::json& json, const std::string& file) {
   for (const JsonNode& s : sting.At("sections").Elements(true))
     p.sections.push_back(ReadSection(s, materials));
   const double L = p.Length();
-  if (auto pc = sting.Find("pitch_center")) p.pitch_center_m = pc->Quantity(QK::kLength);
+  if (auto pc = sting.Find("pitch_center")) p.pitch_center_m = Coordinate(*pc);
   if (sting.Has("joints") && root.Has("joints"))
     root.At("joints").Fail("joints are given both here and in /sting/joints");
   if (auto j = sting.Find("joints")) p.joints = ReadJoints(*j, L);

@@ -259,11 +259,18 @@ double ParseQuantity(std::string_view text, QuantityKind kind,
   const std::string buffer(Trim(text));
   if (buffer.empty()) throw std::invalid_argument("empty value");
   const char* begin = buffer.c_str();
+  // A decimal number only: strtod would also take hexadecimal, "inf", "nan".
+  std::size_t digits = 0;
+  while (digits < buffer.size() &&
+         (std::isdigit(static_cast<unsigned char>(buffer[digits])) ||
+          std::string_view("+-.eE").find(buffer[digits]) != std::string_view::npos))
+    ++digits;
   char* end = nullptr;
   const double number = std::strtod(begin, &end);
-  if (end == begin)
+  if (end == begin || static_cast<std::size_t>(end - begin) > digits ||
+      (!std::isdigit(static_cast<unsigned char>(*(end - 1))) && *(end - 1) != '.'))
     throw std::invalid_argument("'" + buffer +
-                                "' does not start with a number");
+                                "' does not start with a decimal number");
   if (!std::isfinite(number))
     throw std::invalid_argument("'" + buffer + "' is not a finite number");
   const std::string_view rest = Trim(std::string_view(end));
