@@ -4,7 +4,9 @@
 //   --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include "sting/beam/fem.h"
 #include "sting/beam/influence.h"
+#include "sting/beam/modes.h"
 #include "sting/beam/lumping.h"
 #include "sting/beam/rayleigh.h"
 #include "sting/beam/statics.h"
@@ -90,6 +92,40 @@ void BM_Lumping15(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(BuildLumps(p, model));
 }
 BENCHMARK(BM_Lumping15)->Unit(benchmark::kMicrosecond);
+
+void BM_LumpedModes15Lumps(benchmark::State& state) {
+  // The eigen-solution of the 30-DOF pencil (K from the influence step).
+  const Problem p = FiveSectionSting();
+  const BeamModel model(p);
+  const auto lumps = BuildLumps(p, model);
+  std::vector<double> stations;
+  for (const auto& l : lumps) stations.push_back(l.x_m);
+  const InfluenceResult inf = ComputeInfluence(model, stations);
+  const Eigen::MatrixXd M = LumpedMassMatrix(lumps);
+  for (auto _ : state) benchmark::DoNotOptimize(SolveLumpedModes(inf.K, M, stations, 6));
+}
+BENCHMARK(BM_LumpedModes15Lumps)->Unit(benchmark::kMicrosecond);
+
+void BM_LumpedModesFromProblem(benchmark::State& state) {
+  // Lumping, C, K = C^-1 and the eigen-solution together.
+  const Problem p = FiveSectionSting();
+  const BeamModel model(p);
+  for (auto _ : state) benchmark::DoNotOptimize(LumpedModes(p, model, 6));
+}
+BENCHMARK(BM_LumpedModesFromProblem)->Unit(benchmark::kMicrosecond);
+
+void BM_ReferenceThreeModes(benchmark::State& state) {
+  const Problem p = FiveSectionSting();
+  const BeamModel model(p);
+  ReferenceOptions o;
+  o.count = 3;
+  for (auto _ : state) {
+    const ReferenceModes r = ConvergedReference(p, model, o);
+    if (!r.converged) state.SkipWithError("reference did not converge");
+    benchmark::DoNotOptimize(r);
+  }
+}
+BENCHMARK(BM_ReferenceThreeModes)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace sting

@@ -193,33 +193,52 @@ StressExtreme Extreme(const BeamModel& model, int k, double stress, double x) {
   return e;
 }
 
-// Largest stress on each piece, refined by golden section around the best
-// sample; fills the overall maximum and the smallest margin.
+// Largest stress on each piece: sampled at its nodes and ends, then, on the
+// pieces that may hold the overall maximum stress or the smallest margin
+// (sampled value within 10 % of the best), refined by golden section around
+// the best sample. Between 18 samples of a smooth function the maximum
+// cannot exceed the sampled one by anything near 10 %, so the skipped
+// pieces cannot win.
 void FindStressExtremes(const BeamModel& model, const Loads& loads,
                         const Discretization& d, StaticResult* result) {
   const MomentField moments(model, loads);
-  bool first = true;
-  for (const Piece& p : d.pieces) {
+  struct Sampled {
     std::vector<double> xs, ss;
-    xs.push_back(p.a);
-    ss.push_back(StressAt(model, moments, p.section, p.a, true));
+    std::size_t best = 0;
+  };
+  std::vector<Sampled> sampled(d.pieces.size());
+  double top_stress = 0.0, top_ratio = 0.0;
+  for (std::size_t i = 0; i < d.pieces.size(); ++i) {
+    const Piece& p = d.pieces[i];
+    Sampled& sp = sampled[i];
+    sp.xs.push_back(p.a);
+    sp.ss.push_back(StressAt(model, moments, p.section, p.a, true));
     for (double x : p.x) {
-      xs.push_back(x);
-      ss.push_back(StressAt(model, moments, p.section, x, false));
+      sp.xs.push_back(x);
+      sp.ss.push_back(StressAt(model, moments, p.section, x, false));
     }
-    xs.push_back(p.b);
-    ss.push_back(StressAt(model, moments, p.section, p.b, false));
-    const auto best = static_cast<std::size_t>(
-        std::max_element(ss.begin(), ss.end()) - ss.begin());
-    double x_best = xs[best], s_best = ss[best];
-    {
+    sp.xs.push_back(p.b);
+    sp.ss.push_back(StressAt(model, moments, p.section, p.b, false));
+    sp.best = static_cast<std::size_t>(std::max_element(sp.ss.begin(), sp.ss.end()) - sp.ss.begin());
+    top_stress = std::max(top_stress, sp.ss[sp.best]);
+    top_ratio = std::max(top_ratio, sp.ss[sp.best] / model.AllowableStress(p.section));
+  }
+  bool first = true;
+  for (std::size_t i = 0; i < d.pieces.size(); ++i) {
+    const Piece& p = d.pieces[i];
+    const Sampled& sp = sampled[i];
+    double x_best = sp.xs[sp.best], s_best = sp.ss[sp.best];
+    const bool candidate = s_best >= 0.9 * top_stress ||
+                           s_best / model.AllowableStress(p.section) >= 0.9 * top_ratio;
+    if (candidate && s_best > 0.0) {
       // Bracket the best sample by its neighbours (one side at a piece end).
-      double lo = xs[best > 0 ? best - 1 : 0], hi = xs[std::min(best + 1, xs.size() - 1)];
+      const std::size_t n = sp.xs.size();
+      double lo = sp.xs[sp.best > 0 ? sp.best - 1 : 0], hi = sp.xs[std::min(sp.best + 1, n - 1)];
       const double phi = (std::sqrt(5.0) - 1.0) / 2.0;
       double x1 = hi - phi * (hi - lo), x2 = lo + phi * (hi - lo);
       double s1 = StressAt(model, moments, p.section, x1, false);
       double s2 = StressAt(model, moments, p.section, x2, false);
-      for (int it = 0; it < 60 && hi - lo > 1e-13 * model.length(); ++it) {
+      for (int it = 0; it < 80 && hi - lo > 1e-13 * model.length(); ++it) {
         if (s1 > s2) {
           hi = x2; x2 = x1; s2 = s1;
           x1 = hi - phi * (hi - lo);

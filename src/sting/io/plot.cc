@@ -33,7 +33,8 @@ std::string GnuplotString(const std::string& s) {
 }  // namespace
 
 std::string FindGnuplot() {
-  if (const char* env = std::getenv("STING_GNUPLOT")) return env;
+  if (const char* env = std::getenv("STING_GNUPLOT"))
+    return ::access(env, X_OK) == 0 ? std::string(env) : std::string();
   const char* path = std::getenv("PATH");
   if (path == nullptr) return "";
   std::stringstream dirs(path);
