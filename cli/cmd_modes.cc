@@ -29,8 +29,9 @@ int RunModes(const ModesCommandOptions& options) {
   CheckDistinctOutputs({options.json, options.csv});
   if (options.count < 1 || options.count > 50)
     throw InputError("", "--count", fmt::format("{} is out of range [1, 50]", options.count));
-  if (!(options.tolerance >= 1e-10 && options.tolerance <= 1e-2))
-    throw InputError("", "--tolerance", fmt::format("{} is out of range [1e-10, 1e-2]", options.tolerance));
+  // Round-off limits the reference near 1e-7 relative (fem.h).
+  if (!(options.tolerance >= 1e-8 && options.tolerance <= 1e-2))
+    throw InputError("", "--tolerance", fmt::format("{} is out of range [1e-8, 1e-2]", options.tolerance));
   BeamTheory theory;
   try {
     theory = BeamTheoryFromString(options.theory);
@@ -50,6 +51,11 @@ int RunModes(const ModesCommandOptions& options) {
   ref.tolerance = options.tolerance;
   ref.theory = theory;
   report.reference = ConvergedReference(problem, model, ref);
+  if (theory != BeamTheory::kTimoshenko) {
+    ReferenceOptions shear = ref;
+    shear.theory = BeamTheory::kTimoshenko;
+    report.shear = ConvergedReference(problem, model, shear);
+  }
   report.rayleigh = RayleighFrequency(problem, model);
   const nlohmann::json json = ModesJson(problem, report);
   CheckFinite(json, "modes");
@@ -87,8 +93,8 @@ void SetupModes(CLI::App& app, Runner* runner) {
   sub->add_option("--csv", options->csv, "Write the mode table as CSV to FILE ('-': stdout)");
   sub->add_option("--plot", options->plot, "Write mode-shape plots (CSV, PNG, SVG) into DIR");
   sub->add_option("--theory", options->theory,
-                  "Reference beam theory: rayleigh (bending + rotary inertia, default) or "
-                  "euler-bernoulli");
+                  "Reference beam theory: rayleigh (bending + rotary inertia, default), "
+                  "euler-bernoulli or timoshenko (with shear deformation)");
   sub->add_option("--tolerance", options->tolerance,
                   "Reference convergence: relative change of every frequency (default 1e-6)");
   sub->callback([options, runner] { *runner = [options] { return RunModes(*options); }; });

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <unsupported/Eigen/MatrixFunctions>
 
 #include "sting/beam/fem.h"
 #include "sting/beam/influence.h"
@@ -84,6 +85,88 @@ TEST(Reference, TipMassAndTipRotaryInertia) {
       EXPECT_LT(Relative(u.Omega(ref.solution.frequencies_Hz[k]), expected[j > 0][k]), 1e-4)
           << "J=" << j << " mode " << k;
   }
+}
+
+// Exact Timoshenko frequencies of a uniform cantilever: y = (w, psi, M, V),
+// y' = A(omega) y with w' = psi + V/kGA, psi' = M/EI, M' = -V - rho I omega^2
+// psi, V' = -rho A omega^2 w; free at x = 0 (M = V = 0), so y(L) =
+// exp(A L) y(0) with y(0) spanned by (1,0,0,0) and (0,1,0,0), and the clamp
+// at L needs det [w, psi](L) = 0 (the same roots as SciPy's expm gives).
+std::vector<double> ExactTimoshenko(double L, double EI, double kGA, double rhoA, double rhoI,
+                                    int count) {
+  auto det = [&](double omega) {
+    Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
+    A(0, 1) = 1;
+    A(0, 3) = 1 / kGA;
+    A(1, 2) = 1 / EI;
+    A(2, 1) = -rhoI * omega * omega;
+    A(2, 3) = -1;
+    A(3, 0) = -rhoA * omega * omega;
+    // Scaled to dimensionless variables (w/L, psi, M L/EI, V L^2/EI) and
+    // x/L: the raw A spans twenty decades and defeats the Pade exponential.
+    const Eigen::Vector4d s(1 / L, 1.0, L / EI, L * L / EI);
+    const Eigen::Matrix4d B = L * s.asDiagonal() * A * s.cwiseInverse().asDiagonal();
+    const Eigen::Matrix4d T = B.exp();
+    return T(0, 0) * T(1, 1) - T(0, 1) * T(1, 0);
+  };
+  std::vector<double> roots;
+  const double scale = std::sqrt(EI / (rhoA * std::pow(L, 4)));
+  double lo = 0.5 * scale, flo = det(lo);
+  for (double hi = lo * 1.01; roots.size() < static_cast<std::size_t>(count); hi *= 1.01) {
+    const double fhi = det(hi);
+    if ((flo < 0) != (fhi < 0)) {
+      double a = hi / 1.01, b = hi, fa = flo;
+      for (int i = 0; i < 200; ++i) {
+        const double mid = 0.5 * (a + b), fm = det(mid);
+        if ((fm < 0) == (fa < 0)) { a = mid; fa = fm; } else { b = mid; }
+      }
+      roots.push_back(0.5 * (a + b));
+    }
+    flo = fhi;
+  }
+  return roots;
+}
+
+TEST(Reference, TimoshenkoCantileverAgainstTheExactSolution) {
+  // A short solid cantilever (L/r = 10) and a slender hollow one (L/r = 40,
+  // r_hole / r = 0.4): shear lowers the first frequency by more than 1 % in
+  // the first and less than 1 % in the second (the report, Section 2.1).
+  struct Case { double L, r, h; bool shear_matters; };
+  for (const Case c : {Case{0.3, 0.03, 0.0, true}, Case{1.2, 0.03, 0.012, false}}) {
+    Problem p = OneSection(Frustum(c.L, c.r, c.r, c.h));
+    const Material& m = p.sections[0].material;
+    const double A = kPi * (c.r * c.r - c.h * c.h), I = kPi * (std::pow(c.r, 4) - std::pow(c.h, 4)) / 4;
+    const double kappa = CowperShearCoefficient(m.poisson_ratio, c.h / c.r);
+    const double G = m.youngs_modulus_Pa / (2 * (1 + m.poisson_ratio));
+    const auto exact = ExactTimoshenko(c.L, m.youngs_modulus_Pa * I, kappa * G * A,
+                                       m.density_kg_per_m3 * A, m.density_kg_per_m3 * I, 3);
+    ReferenceOptions o;
+    o.count = 3;
+    o.theory = BeamTheory::kTimoshenko;
+    const ReferenceModes ref = ConvergedReference(p, BeamModel(p), o);
+    ASSERT_TRUE(ref.converged);
+    for (int k = 0; k < 3; ++k)
+      EXPECT_LT(Relative(2 * kPi * ref.solution.frequencies_Hz[k], exact[k]), 2e-6)
+          << k << " fe " << 2 * kPi * ref.solution.frequencies_Hz[k] << " exact " << exact[k];
+    o.theory = BeamTheory::kRayleigh;
+    const ReferenceModes bending = ConvergedReference(p, BeamModel(p), o);
+    const double effect = 1 - ref.solution.frequencies_Hz[0] / bending.solution.frequencies_Hz[0];
+    EXPECT_GT(effect, 0.0);
+    EXPECT_EQ(effect > 0.01, c.shear_matters) << effect;
+  }
+}
+
+TEST(Reference, TaperedTimoshenkoConvergesAndStaysBelowRayleigh) {
+  Problem p;
+  p.sections = {Frustum(0.6, 0.02, 0.03, 0.008), Frustum(0.4, 0.03, 0.04, 0.008)};
+  ReferenceOptions o;
+  o.count = 3;
+  o.theory = BeamTheory::kTimoshenko;
+  const ReferenceModes t = ConvergedReference(p, BeamModel(p), o);
+  ASSERT_TRUE(t.converged);
+  o.theory = BeamTheory::kRayleigh;
+  const ReferenceModes r = ConvergedReference(p, BeamModel(p), o);
+  for (int k = 0; k < 3; ++k) EXPECT_LT(t.solution.frequencies_Hz[k], r.solution.frequencies_Hz[k]) << k;
 }
 
 TEST(Lumped, ConvergesTowardTheReferenceAndRayleighBoundsIt) {

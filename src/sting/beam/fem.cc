@@ -73,12 +73,94 @@ void Add(Triplets* t, int i, int j, double v) {
   if (i >= 0 && j >= 0 && v != 0.0) t->emplace_back(i, j, v);
 }
 
-void AssembleElement(const BeamModel& model, double a, double b, const int dof[4],
-                     BeamTheory theory, Triplets* kt, Triplets* mt) {
+// Shear stiffness kappa G A at x.
+double ShearStiffness(const BeamModel& model, int section, double x) {
+  const Section& s = model.section(section);
+  const SectionProperties p = model.PropertiesAt(section, x);
+  const double nu = s.material.poisson_ratio;
+  const double G = s.material.youngs_modulus_Pa / (2.0 * (1.0 + nu));
+  return CowperShearCoefficient(nu, s.r_hole_m / p.outer_radius_m) * G * p.area_m2;
+}
+
+// Exact stiffness of a tapered element from its flexibility (the unit-load
+// integrals of statics.h). Clamped at its root end b and loaded at a by a
+// force F and a nose-up moment Mo, M(u) = F u + Mo and V = F (u from a), so
+//   [delta_z, delta_theta] = f [F, Mo],
+//   f = int_0^l [[u^2, u], [u, 1]] / EI du + [[1, 0], [0, 0]] int 1/(kappa G A),
+// the shear term for Timoshenko theory only. With DOFs (w, s = -theta) the
+// deformation relative to the rigid motion of b is
+//   delta_z = w_a - w_b + l s_b,  delta_theta = s_b - s_a,
+// and k_e = T^T f^-1 T. For a uniform Euler-Bernoulli element this is the
+// Hermite stiffness; for a frustum it is exact, not interpolated.
+Eigen::Matrix4d FlexibilityStiffness(const BeamModel& model, double a, double b, bool shear) {
+  const GaussRule& g = GaussLegendre(16);
+  const double l = b - a;
+  const int section = model.SectionAt(0.5 * (a + b));
+  Eigen::Matrix2d f = Eigen::Matrix2d::Zero();
+  for (int q = 0; q < g.n; ++q) {
+    const double u = 0.5 * l * (1.0 + g.nodes[q]);
+    const double w = 0.5 * l * g.weights[q];
+    const double inv_ei = 1.0 / model.PropertiesAt(section, a + u).bending_stiffness_Nm2;
+    f(0, 0) += w * u * u * inv_ei;
+    f(0, 1) += w * u * inv_ei;
+    f(1, 1) += w * inv_ei;
+    if (shear) f(0, 0) += w / ShearStiffness(model, section, a + u);
+  }
+  f(1, 0) = f(0, 1);
+  Eigen::Matrix<double, 2, 4> T;
+  T << 1.0, 0.0, -1.0, l,
+       0.0, -1.0, 0.0, 1.0;
+  const Eigen::Matrix4d k = T.transpose() * f.inverse() * T;
+  return 0.5 * (k + k.transpose());
+}
+
+// Timoshenko element (see fem.h): shape functions from the static solution
+// for the midpoint properties, written with c = (a0, b0, b1, c3) as
+//   w = a0 + b0 x + b1 x^2/2 - c3 x^3/6 + c3 e x,   psi = b0 + b1 x - c3 x^2/2,
+// e = EI / (kappa G A), x from the element's model end.
+void AssembleTimoshenko(const BeamModel& model, double a, double b, const int dof[4],
+                        Triplets* kt, Triplets* mt) {
   const GaussRule& g = GaussLegendre(6);
   const double l = b - a;
   const int section = model.SectionAt(0.5 * (a + b));
-  double k[4][4] = {}, m[4][4] = {};
+  const double e = model.PropertiesAt(section, 0.5 * (a + b)).bending_stiffness_Nm2 /
+                   ShearStiffness(model, section, 0.5 * (a + b));
+  auto w_row = [&](double x) {
+    return Eigen::RowVector4d(1.0, x, x * x / 2, -x * x * x / 6 + e * x);
+  };
+  auto psi_row = [&](double x) { return Eigen::RowVector4d(0.0, 1.0, x, -x * x / 2); };
+  Eigen::Matrix4d A;
+  A.row(0) = w_row(0.0);
+  A.row(1) = psi_row(0.0);
+  A.row(2) = w_row(l);
+  A.row(3) = psi_row(l);
+  const Eigen::Matrix4d Ainv = A.inverse();
+  const Eigen::Matrix4d k = FlexibilityStiffness(model, a, b, true);
+  Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
+  for (int q = 0; q < g.n; ++q) {
+    const double x = 0.5 * l * (1.0 + g.nodes[q]);
+    const double w = 0.5 * l * g.weights[q];
+    const SectionProperties p = model.PropertiesAt(section, a + x);
+    const Eigen::RowVector4d Nw = w_row(x) * Ainv;
+    const Eigen::RowVector4d Npsi = psi_row(x) * Ainv;
+    m += w * (p.mass_per_length_kg_per_m * Nw.transpose() * Nw +
+              p.rotary_inertia_per_length_kgm * Npsi.transpose() * Npsi);
+  }
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) {
+      Add(kt, dof[i], dof[j], k(i, j));
+      Add(mt, dof[i], dof[j], 0.5 * (m(i, j) + m(j, i)));
+    }
+}
+
+void AssembleElement(const BeamModel& model, double a, double b, const int dof[4],
+                     BeamTheory theory, Triplets* kt, Triplets* mt) {
+  if (theory == BeamTheory::kTimoshenko) return AssembleTimoshenko(model, a, b, dof, kt, mt);
+  const GaussRule& g = GaussLegendre(6);
+  const double l = b - a;
+  const int section = model.SectionAt(0.5 * (a + b));
+  const Eigen::Matrix4d k = FlexibilityStiffness(model, a, b, false);
+  double m[4][4] = {};
   for (int q = 0; q < g.n; ++q) {
     const double xi = 0.5 * (1.0 + g.nodes[q]);
     const double w = 0.5 * l * g.weights[q];
@@ -88,11 +170,8 @@ void AssembleElement(const BeamModel& model, double a, double b, const int dof[4
                          l * (xi3 - xi2)};
     const double d1[4] = {(-6 * xi + 6 * xi2) / l, 1 - 4 * xi + 3 * xi2, (6 * xi - 6 * xi2) / l,
                           3 * xi2 - 2 * xi};
-    const double d2[4] = {(-6 + 12 * xi) / (l * l), (-4 + 6 * xi) / l, (6 - 12 * xi) / (l * l),
-                          (-2 + 6 * xi) / l};
     for (int i = 0; i < 4; ++i) {
       for (int j = 0; j < 4; ++j) {
-        k[i][j] += w * p.bending_stiffness_Nm2 * d2[i] * d2[j];
         m[i][j] += w * p.mass_per_length_kg_per_m * N[i] * N[j];
         if (theory == BeamTheory::kRayleigh)
           m[i][j] += w * p.rotary_inertia_per_length_kgm * d1[i] * d1[j];
@@ -101,7 +180,7 @@ void AssembleElement(const BeamModel& model, double a, double b, const int dof[4
   }
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j) {
-      Add(kt, dof[i], dof[j], k[i][j]);
+      Add(kt, dof[i], dof[j], k(i, j));
       Add(mt, dof[i], dof[j], m[i][j]);
     }
 }
@@ -176,14 +255,25 @@ void Subspace(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<do
 }  // namespace
 
 std::string ToString(BeamTheory theory) {
-  return theory == BeamTheory::kEulerBernoulli ? "euler-bernoulli" : "rayleigh";
+  switch (theory) {
+    case BeamTheory::kEulerBernoulli: return "euler-bernoulli";
+    case BeamTheory::kRayleigh: return "rayleigh";
+    case BeamTheory::kTimoshenko: return "timoshenko";
+  }
+  return "rayleigh";
 }
 
 BeamTheory BeamTheoryFromString(const std::string& text) {
   if (text == "euler-bernoulli") return BeamTheory::kEulerBernoulli;
   if (text == "rayleigh") return BeamTheory::kRayleigh;
+  if (text == "timoshenko") return BeamTheory::kTimoshenko;
   throw std::invalid_argument("unknown beam theory '" + text +
-                              "' (valid: euler-bernoulli, rayleigh)");
+                              "' (valid: euler-bernoulli, rayleigh, timoshenko)");
+}
+
+double CowperShearCoefficient(double nu, double m) {
+  const double m2 = m * m, q = (1.0 + m2) * (1.0 + m2);
+  return 6.0 * (1.0 + nu) * q / ((7.0 + 6.0 * nu) * q + (20.0 + 12.0 * nu) * m2);
 }
 
 FiniteElementSolution SolveFiniteElement(const Problem& problem, const BeamModel& model,

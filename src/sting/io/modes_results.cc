@@ -58,6 +58,17 @@ std::string Percent(double e) {
   return std::isfinite(e) ? fmt::format("{:+.4f} %", 100 * e) : "-";
 }
 
+// Timoshenko against the main reference: f_T / f - 1 per mode.
+nlohmann::json ShearJson(const ModesReport& r) {
+  if (!r.shear) return nullptr;
+  const auto effect = RelativeErrors(r.shear->solution.frequencies_Hz,
+                                     r.reference.solution.frequencies_Hz);
+  return {{"frequencies_hz", r.shear->solution.frequencies_Hz},
+          {"effect", NullableNumbers(effect)},
+          {"elements", r.shear->solution.elements},
+          {"converged", r.shear->converged}};
+}
+
 }  // namespace
 
 std::vector<double> RelativeErrors(const std::vector<double>& f, const std::vector<double>& ref) {
@@ -103,7 +114,8 @@ nlohmann::json ModesJson(const Problem& problem, const ModesReport& r) {
             {"effective_mass", ref_eff},
             {"total_mass", ref.total_mass_kg / u.mass},
             {"x", x},
-            {"shapes_z", ref_shapes}}},
+            {"shapes_z", ref_shapes},
+            {"shear", ShearJson(r)}}},
           {"rayleigh",
            {{"frequency_hz", r.rayleigh.frequency_Hz},
             {"frequency_hz_without_masses", r.rayleigh.frequency_without_masses_Hz},
@@ -141,7 +153,15 @@ std::string ModesTable(const Problem& problem, const ModesReport& r) {
       ref.frequencies_Hz.empty() ? NAN : r.rayleigh.frequency_Hz / ref.frequencies_Hz[0] - 1.0;
   t += fmt::format("\n  Rayleigh (Eq. 4): {:.6g} Hz ({} against the reference first mode)\n",
                    r.rayleigh.frequency_Hz, Percent(rayleigh_error));
-  t += fmt::format("  reference: {} cubic Hermite elements, {} beam, {} (last change {:.2e}, tolerance {:.0e})\n",
+  if (r.shear && !r.shear->solution.frequencies_Hz.empty()) {
+    const auto effect = RelativeErrors(r.shear->solution.frequencies_Hz, ref.frequencies_Hz);
+    std::string list;
+    for (std::size_t k = 0; k < std::min<std::size_t>(effect.size(), 3); ++k)
+      list += (k ? ", " : "") + Percent(effect[k]);
+    t += fmt::format("  shear deformation (Timoshenko): modes 1-3 change by {}{}\n", list,
+                     r.shear->converged ? "" : " (NOT CONVERGED)");
+  }
+  t += fmt::format("  reference: {} finite elements, {} beam, {} (last change {:.2e}, tolerance {:.0e})\n",
                    ref.elements, ToString(r.reference.theory),
                    r.reference.converged ? "converged" : "NOT CONVERGED",
                    r.reference.relative_change, r.tolerance);

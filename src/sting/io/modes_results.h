@@ -3,6 +3,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,8 @@ struct ModesReport {
   ModalResult lumped;
   ModalResult translational;
   ReferenceModes reference;
+  // The Timoshenko reference, when the main one has no shear deformation.
+  std::optional<ReferenceModes> shear;
   double tolerance = 1e-6;
   RayleighResult rayleigh;
   int lump_count = 0;

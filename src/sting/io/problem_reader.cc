@@ -31,7 +31,7 @@ UnitSystem ReadUnits(const JsonNode& root) {
 // fields keep their values (an override of a library material).
 void ReadMaterialFields(const JsonNode& node, Material* m, bool partial) {
   node.ExpectObject({"name", "E", "specific_weight", "density", "yield_stress",
-                     "brittle", "safety_factor", "source", "description"});
+                     "poisson_ratio", "brittle", "safety_factor", "source", "description"});
   if (node.Has("specific_weight") && node.Has("density"))
     node.At("density").Fail("give either specific_weight or density, not both");
   if (auto v = node.Find("E"))
@@ -49,6 +49,12 @@ void ReadMaterialFields(const JsonNode& node, Material* m, bool partial) {
     m->yield_stress_Pa = v->PositiveQuantity(QK::kStress);
   else if (!partial)
     node.At("yield_stress");
+  if (auto v = node.Find("poisson_ratio")) {
+    const double nu = v->Number();
+    if (!(nu > -1.0 && nu < 0.5))
+      v->Fail(fmt::format("Poisson's ratio must lie in (-1, 0.5), found {}", nu));
+    m->poisson_ratio = nu;
+  }
   if (auto v = node.Find("brittle")) m->brittle = v->Bool();
   if (auto v = node.Find("safety_factor")) {
     const double sf = v->Number();
