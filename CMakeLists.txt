@@ -13,6 +13,7 @@ option(STING_BUILD_TESTS "Build the unit and command-line tests" ON)
 option(STING_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(STING_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(STING_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(STING_FUZZ "Build the libFuzzer targets (clang)" OFF)
 
 find_package(Eigen3 3.4 CONFIG REQUIRED)
 find_package(nlohmann_json 3.11 CONFIG REQUIRED)
@@ -33,6 +34,11 @@ target_compile_options(sting_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshado
   # 107138), and a false -Wrestrict in std::string concatenation at -O3 (GCC
   # PR 105329); the sanitizer build checks bounds at run time instead.
   $<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds -Wno-restrict>)
+if(STING_FUZZ)
+  # Coverage instrumentation for the code under test; the fuzz targets link
+  # libFuzzer itself.
+  target_compile_options(sting_warnings INTERFACE -fsanitize=fuzzer-no-link)
+endif()
 if(STING_SANITIZE)
   target_compile_options(sting_warnings INTERFACE -fsanitize=address,undefined
     -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -88,6 +94,10 @@ if(STING_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
   add_subdirectory(examples)
+endif()
+if(STING_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()
 if(STING_BUILD_BENCHMARKS)
   find_package(benchmark CONFIG REQUIRED)

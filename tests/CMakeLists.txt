@@ -21,3 +21,11 @@ sting_test(modes_test beam/modes_test.cc)
 sting_test(problem_reader_test io/problem_reader_test.cc)
 sting_test(cli_test cli/cli_test.cc cli/validation_test.cc cli/problems_test.cc cli/modes_cli_test.cc)
 add_dependencies(cli_test sting_cli)
+
+# The fuzz corpora replayed as ordinary tests (tests/fuzz/run.sh fuzzes).
+foreach(target problem_reader units)
+  add_executable(replay_${target} fuzz/fuzz_${target}.cc fuzz/replay_main.cc)
+  target_link_libraries(replay_${target} PRIVATE sting::core sting_warnings)
+  add_test(NAME fuzz_corpus_${target}
+           COMMAND replay_${target} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target})
+endforeach()

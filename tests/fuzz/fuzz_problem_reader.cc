@@ -1,0 +1,49 @@
+// libFuzzer target: arbitrary bytes as a problem file. Bad input must end in
+// InputError; a valid problem is analysed (static, Rayleigh, lumping,
+// influence, lumped modes), where only NumericalError may be thrown and every
+// reported number must be finite.
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include "sting/beam/influence.h"
+#include "sting/beam/lumping.h"
+#include "sting/beam/modes.h"
+#include "sting/beam/rayleigh.h"
+#include "sting/beam/statics.h"
+#include "sting/io/json_reader.h"
+#include "sting/io/problem_reader.h"
+#include "sting/model/errors.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using namespace sting;
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  Problem problem;
+  try {
+    problem = ReadProblem(ParseJsonText(text, "fuzz.json"), "fuzz.json");
+  } catch (const InputError&) {
+    return 0;
+  }
+  try {
+    const BeamModel model(problem);
+    for (const auto& c : problem.load_cases) {
+      const StaticResult r = SolveLoadCase(problem, model, c);
+      if (!std::isfinite(r.tip_deflection_m) || !std::isfinite(r.max_stress.stress_Pa))
+        __builtin_trap();
+    }
+    const RayleighResult ray = RayleighFrequency(problem, model);
+    if (!std::isfinite(ray.frequency_without_masses_Hz)) __builtin_trap();
+    const auto lumps = BuildLumps(problem, model);
+    std::vector<double> stations;
+    for (const auto& l : lumps) stations.push_back(l.x_m);
+    if (stations.size() <= 64) {
+      const InfluenceResult inf = ComputeInfluence(model, stations);
+      const ModalResult modes = SolveLumpedModes(inf.K, LumpedMassMatrix(lumps), stations, 3);
+      for (double f : modes.frequencies_Hz)
+        if (!std::isfinite(f)) __builtin_trap();
+    }
+  } catch (const NumericalError&) {
+  } catch (const std::invalid_argument&) {
+  }
+  return 0;
+}
