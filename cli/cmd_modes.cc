@@ -27,11 +27,12 @@ struct ModesCommandOptions {
 
 int RunModes(const ModesCommandOptions& options) {
   CheckDistinctOutputs({options.json, options.csv});
-  if (options.count < 1 || options.count > 50)
-    throw InputError("", "--count", fmt::format("{} is out of range [1, 50]", options.count));
+  // Higher modes need meshes where round-off in K exceeds 1e-6 (fem.h).
+  if (options.count < 1 || options.count > 12)
+    throw InputError("", "--count", fmt::format("{} is out of range [1, 12]", options.count));
   // Round-off limits the reference near 1e-7 relative (fem.h).
-  if (!(options.tolerance >= 1e-8 && options.tolerance <= 1e-2))
-    throw InputError("", "--tolerance", fmt::format("{} is out of range [1e-8, 1e-2]", options.tolerance));
+  if (!(options.tolerance >= 1e-7 && options.tolerance <= 1e-2))
+    throw InputError("", "--tolerance", fmt::format("{} is out of range [1e-7, 1e-2]", options.tolerance));
   BeamTheory theory;
   try {
     theory = BeamTheoryFromString(options.theory);
@@ -69,6 +70,9 @@ int RunModes(const ModesCommandOptions& options) {
     const PlotOutcome plot = PlotModeShapes(options.plot, problem, report);
     if (!plot.message.empty()) fmt::print(stderr, "note: {}\n", plot.message);
   }
+  if (report.shear && !report.shear->converged)
+    fmt::print(stderr, "note: the Timoshenko shear estimate did not converge to {:.0e} (last change {:.2e})\n",
+               options.tolerance, report.shear->relative_change);
   if (!report.reference.converged) {
     fmt::print(stderr,
                "numerical failure: the finite-element reference did not converge to {:.0e} "
@@ -88,7 +92,7 @@ void SetupModes(CLI::App& app, Runner* runner) {
       "modes", "Natural frequencies and mode shapes: lumped 2n-DOF model, the report's "
                "Eq. 11 form and a converged finite-element reference, with their errors.");
   sub->add_option("problem", options->problem, "Problem JSON file")->required();
-  sub->add_option("--count", options->count, "Number of modes (1 to 50, default 6)");
+  sub->add_option("--count", options->count, "Number of modes (1 to 12, default 6)");
   sub->add_option("--json", options->json, "Write the results as JSON to FILE ('-': stdout)");
   sub->add_option("--csv", options->csv, "Write the mode table as CSV to FILE ('-': stdout)");
   sub->add_option("--plot", options->plot, "Write mode-shape plots (CSV, PNG, SVG) into DIR");

@@ -208,7 +208,7 @@ TEST(Lumped, ShapesAreMassOrthonormal) {
   for (const auto& l : lumps) stations.push_back(l.x_m);
   const InfluenceResult inf = ComputeInfluence(model, stations);
   const Eigen::MatrixXd M = LumpedMassMatrix(lumps);
-  const ModalResult modes = SolveLumpedModes(inf.K, M, stations, 30);
+  const ModalResult modes = SolveLumpedModes(inf.C, M, stations, 30);
   const auto n = static_cast<Eigen::Index>(modes.frequencies_Hz.size());
   EXPECT_EQ(n, 29);  // the point mass off its station leaves one direction massless
   const Eigen::MatrixXd gram = modes.shapes.transpose() * M * modes.shapes;
@@ -223,6 +223,55 @@ TEST(Lumped, ShapesAreMassOrthonormal) {
   double sum = 0.0;
   for (double m : modes.effective_mass_kg) sum += m;
   EXPECT_LT(Relative(sum, modes.total_mass_kg), 1e-9);
+}
+
+TEST(Lumped, NearlyCoincidentStationsCostNoAccuracy) {
+  // A mass 1e-7 L from a segment centroid makes C nearly singular; the
+  // frequencies must still be continuous with the merged case.
+  Uniform u;
+  test::SetSegments(&u.problem, 7);
+  const double centroid = u.L / 14;
+  Mass clamp;
+  clamp.name = "clamp";
+  clamp.mass_kg = 2.0;
+  clamp.x_m = centroid;
+  u.problem.masses = {clamp};
+  const ModalResult merged = LumpedModes(u.problem, BeamModel(u.problem), 3);
+  u.problem.masses[0].x_m = centroid * (1 + 1e-7 * 14);
+  const ModalResult near = LumpedModes(u.problem, BeamModel(u.problem), 3);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_LT(Relative(near.frequencies_Hz[k], merged.frequencies_Hz[k]), 1e-6) << k;
+}
+
+TEST(Reference, JointsThatChangeNothingChangeNothing) {
+  // A rotational spring at the free end carries no moment, and a spring
+  // stiffer than 1e12 times the sting is rigid: both equal the plain beam.
+  Uniform plain;
+  ReferenceOptions o;
+  o.count = 3;
+  const ReferenceModes base = ConvergedReference(plain.problem, BeamModel(plain.problem), o);
+  for (const Joint joint : {Joint{0.0, 1.0e5, kInfinity}, Joint{1.0, 1.0e30, 1.0e30}}) {
+    Uniform u;
+    u.problem.joints = {joint};
+    const ReferenceModes ref = ConvergedReference(u.problem, BeamModel(u.problem), o);
+    ASSERT_TRUE(ref.converged);
+    for (int k = 0; k < 3; ++k)
+      EXPECT_LT(Relative(ref.solution.frequencies_Hz[k], base.solution.frequencies_Hz[k]), 1e-6) << k;
+  }
+}
+
+TEST(Reference, RootJointWithOneSpringAgreesWithTheLumpedModel) {
+  for (const Joint joint : {Joint{2.0, 2.0e5, kInfinity}, Joint{2.0, kInfinity, 5.0e6}}) {
+    Uniform u;
+    u.problem.joints = {joint};
+    test::SetSegments(&u.problem, 40);
+    ReferenceOptions o;
+    o.count = 2;
+    const ReferenceModes ref = ConvergedReference(u.problem, BeamModel(u.problem), o);
+    ASSERT_TRUE(ref.converged);
+    const ModalResult lumped = LumpedModes(u.problem, BeamModel(u.problem), 2);
+    EXPECT_LT(Relative(lumped.frequencies_Hz[0], ref.solution.frequencies_Hz[0]), 1e-4);
+  }
 }
 
 TEST(Translational, TwoPointMassesAgainstTheirOwnEigenproblem) {

@@ -102,7 +102,7 @@ void BM_LumpedModes15Lumps(benchmark::State& state) {
   for (const auto& l : lumps) stations.push_back(l.x_m);
   const InfluenceResult inf = ComputeInfluence(model, stations);
   const Eigen::MatrixXd M = LumpedMassMatrix(lumps);
-  for (auto _ : state) benchmark::DoNotOptimize(SolveLumpedModes(inf.K, M, stations, 6));
+  for (auto _ : state) benchmark::DoNotOptimize(SolveLumpedModes(inf.C, M, stations, 6));
 }
 BENCHMARK(BM_LumpedModes15Lumps)->Unit(benchmark::kMicrosecond);
 

@@ -38,7 +38,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     for (const auto& l : lumps) stations.push_back(l.x_m);
     if (stations.size() <= 64) {
       const InfluenceResult inf = ComputeInfluence(model, stations);
-      const ModalResult modes = SolveLumpedModes(inf.K, LumpedMassMatrix(lumps), stations, 3);
+      const ModalResult modes = SolveLumpedModes(inf.C, LumpedMassMatrix(lumps), stations, 3);
       for (double f : modes.frequencies_Hz)
         if (!std::isfinite(f)) __builtin_trap();
     }

@@ -28,6 +28,19 @@ struct Mesh {
   int ndof = 0;
 };
 
+// A spring whose compliance is below 1e-12 of the whole sting's is rigid:
+// putting it into K as a number would only add round-off.
+bool EffectivelyRigid(const BeamModel& model, const Joint& joint, bool rotational) {
+  const double k = rotational ? joint.k_theta_Nm_per_rad : joint.k_z_N_per_m;
+  if (!std::isfinite(k)) return true;
+  const int section = model.SectionAt(std::min(joint.x_m, model.length()));
+  const double EI = model.PropertiesAt(section, std::min(joint.x_m, model.length()))
+                        .bending_stiffness_Nm2;
+  const double L = model.length();
+  const double beam = rotational ? EI / L : 3.0 * EI / (L * L * L);
+  return k > 1e12 * beam;
+}
+
 Mesh BuildMesh(const Problem& problem, const BeamModel& model, double h) {
   const double L = model.length();
   const double tol = 1e-12 * L;
@@ -56,12 +69,16 @@ Mesh BuildMesh(const Problem& problem, const BeamModel& model, double h) {
     const Joint* joint = nullptr;
     for (const auto& j : model.joints())
       if (std::fabs(j.x_m - mesh.x[i]) <= tol) joint = &j;
-    if (root && joint == nullptr) continue;  // clamped: all fixed
+    const bool split_w = joint != nullptr && !EffectivelyRigid(model, *joint, false);
+    const bool split_s = joint != nullptr && !EffectivelyRigid(model, *joint, true);
+    if (root) {
+      // Clamped, except through the springs of a joint at the root.
+      if (split_w) d.w_model = next++;
+      if (split_s) d.s_model = next++;
+      continue;
+    }
     d.w_model = next++;
     d.s_model = next++;
-    if (root) continue;  // joint at the root: the root side is clamped
-    const bool split_w = joint != nullptr && std::isfinite(joint->k_z_N_per_m);
-    const bool split_s = joint != nullptr && std::isfinite(joint->k_theta_Nm_per_rad);
     d.w_root = split_w ? next++ : d.w_model;
     d.s_root = split_s ? next++ : d.s_model;
   }
@@ -199,15 +216,22 @@ int EigenvaluesBelow(const Eigen::SparseMatrix<double>& K,
 // Subspace iteration for the `count` lowest eigenpairs of K x = mu M x,
 // with a Sturm-sequence check that none was missed.
 void Subspace(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<double>& M,
-              int count, Eigen::VectorXd* mu, Eigen::MatrixXd* X) {
+              int count, double ritz_tolerance, Eigen::VectorXd* mu, Eigen::MatrixXd* X) {
   const int n = static_cast<int>(K.rows());
-  if (n <= 40) {  // small: dense
+  if (n <= 40) {  // small: dense, as M x = lambda K x (M may be singular)
     const Eigen::MatrixXd Kd(K), Md(M);
-    const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(Kd, Md);
+    const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(Md, Kd);
     if (eig.info() != Eigen::Success)
       throw NumericalError("finite-element modes: the stiffness matrix is not positive definite");
-    *mu = eig.eigenvalues().head(count);
-    *X = eig.eigenvectors().leftCols(count);
+    const Eigen::VectorXd lambda = eig.eigenvalues();  // ascending
+    const int available = static_cast<int>((lambda.array() > 1e-12 * lambda(n - 1)).count());
+    const int m = std::min(count, available);
+    *mu = Eigen::VectorXd(m);
+    *X = Eigen::MatrixXd(n, m);
+    for (int k = 0; k < m; ++k) {
+      (*mu)(k) = 1.0 / lambda(n - 1 - k);
+      X->col(k) = eig.eigenvectors().col(n - 1 - k);
+    }
     return;
   }
   const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(K);
@@ -234,10 +258,9 @@ void Subspace(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<do
         throw NumericalError("finite-element modes: subspace iteration broke down");
       x = xb * eig.eigenvectors();
       const Eigen::VectorXd current = eig.eigenvalues();
-      // Round-off bounds the attainable agreement near 1e-12 for stiff meshes.
       converged = ((current.head(count) - ritz.head(count)).array().abs() /
                    current.head(count).array())
-                      .maxCoeff() < 1e-11;
+                      .maxCoeff() < ritz_tolerance;
       ritz = current;
     }
     if (!converged) continue;
@@ -277,7 +300,8 @@ double CowperShearCoefficient(double nu, double m) {
 }
 
 FiniteElementSolution SolveFiniteElement(const Problem& problem, const BeamModel& model,
-                                         double h, int count, BeamTheory theory) {
+                                         double h, int count, BeamTheory theory,
+                                         double ritz_tolerance) {
   const Mesh mesh = BuildMesh(problem, model, h);
   Triplets kt, mt;
   for (std::size_t i = 0; i + 1 < mesh.x.size(); ++i) {
@@ -291,7 +315,7 @@ FiniteElementSolution SolveFiniteElement(const Problem& problem, const BeamModel
       if (std::fabs(j.x_m - mesh.x[i]) > tol) continue;
       const NodeDofs& d = mesh.dofs[i];
       auto spring = [&](int a, int b, double k) {
-        if (!std::isfinite(k) || a == b) return;
+        if (!std::isfinite(k) || a == b || a < 0) return;
         Add(&kt, a, a, k);
         Add(&kt, b, b, k);
         Add(&kt, a, b, -k);
@@ -323,7 +347,8 @@ FiniteElementSolution SolveFiniteElement(const Problem& problem, const BeamModel
   const int modes = std::min(count, mesh.ndof);
   Eigen::VectorXd mu;
   Eigen::MatrixXd X;
-  Subspace(K, M, modes, &mu, &X);
+  Subspace(K, M, modes, ritz_tolerance, &mu, &X);
+  const int found = static_cast<int>(mu.size());
 
   FiniteElementSolution s;
   s.elements = static_cast<int>(mesh.x.size()) - 1;
@@ -335,9 +360,9 @@ FiniteElementSolution SolveFiniteElement(const Problem& problem, const BeamModel
     if (d.w_root >= 0) r(d.w_root) = 1.0;
   }
   s.total_mass_kg = r.dot(M * r);
-  s.z_shapes.resize(static_cast<Eigen::Index>(mesh.x.size()), modes);
-  s.theta_shapes.resize(static_cast<Eigen::Index>(mesh.x.size()), modes);
-  for (int k = 0; k < modes; ++k) {
+  s.z_shapes.resize(static_cast<Eigen::Index>(mesh.x.size()), found);
+  s.theta_shapes.resize(static_cast<Eigen::Index>(mesh.x.size()), found);
+  for (int k = 0; k < found; ++k) {
     if (!(mu(k) > 0.0)) throw NumericalError("finite-element modes: a non-positive eigenvalue");
     s.frequencies_Hz.push_back(std::sqrt(mu(k)) / kTwoPi);
     Eigen::VectorXd phi = X.col(k);
@@ -368,27 +393,40 @@ ReferenceModes ConvergedReference(const Problem& problem, const BeamModel& model
                                   const ReferenceOptions& options) {
   ReferenceModes ref;
   ref.theory = options.theory;
+  const double ritz = std::clamp(options.tolerance * 1e-3, 1e-11, 1e-8);
   double h = model.length() / options.initial_elements;
   FiniteElementSolution previous =
-      SolveFiniteElement(problem, model, h, options.count, options.theory);
+      SolveFiniteElement(problem, model, h, options.count, options.theory, ritz);
+  ref.solution = previous;
+  ref.relative_change = INFINITY;
+  double last_change = INFINITY;
   for (;;) {
+    if (previous.elements * 2 > options.max_elements) break;
     h /= 2;
-    FiniteElementSolution current =
-        SolveFiniteElement(problem, model, h, options.count, options.theory);
+    FiniteElementSolution current;
+    try {
+      current = SolveFiniteElement(problem, model, h, options.count, options.theory, ritz);
+    } catch (const NumericalError&) {
+      break;  // the finer mesh is beyond what round-off allows: keep the last
+    }
     ++ref.refinements;
     double change = 0.0;
     const std::size_t n = std::min(current.frequencies_Hz.size(), previous.frequencies_Hz.size());
     for (std::size_t k = 0; k < n; ++k)
       change = std::max(change, std::fabs(current.frequencies_Hz[k] - previous.frequencies_Hz[k]) /
                                     current.frequencies_Hz[k]);
+    // A change that grows again after two refinements is round-off in K
+    // (it grows some 16-fold per halving), not discretisation: stop at the
+    // best mesh rather than refine into noise.
+    if (ref.refinements > 2 && change > last_change) break;
     ref.relative_change = change;
-    ref.solution = std::move(current);
+    ref.solution = current;
+    last_change = change;
     if (change < options.tolerance) {
       ref.converged = true;
       break;
     }
-    if (ref.solution.elements * 2 > options.max_elements) break;
-    previous = ref.solution;
+    previous = std::move(current);
   }
   return ref;
 }

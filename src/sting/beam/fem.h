@@ -44,7 +44,9 @@
 // h^4 in frequency, so the last change over-estimates the remaining error
 // about fifteen-fold (Timoshenko's mass interpolation converges as h^2 for
 // the higher modes, so it needs more elements). Round-off limits the
-// attainable agreement to about 1e-7 relative beyond some 500 elements.
+// attainable agreement (about 1e-7 relative at 256 elements, growing some
+// 16-fold per halving), so the refinement also stops, unconverged, at the
+// best mesh when the change grows again.
 #pragma once
 
 #include <Eigen/Dense>
@@ -83,14 +85,14 @@ struct FiniteElementSolution {
 // longer than max_element_length_m.
 FiniteElementSolution SolveFiniteElement(const Problem& problem, const BeamModel& model,
                                          double max_element_length_m, int count,
-                                         BeamTheory theory);
+                                         BeamTheory theory, double ritz_tolerance = 1e-11);
 
 struct ReferenceOptions {
   int count = 6;              // modes to converge
   double tolerance = 1e-6;    // relative change of every requested frequency
   BeamTheory theory = BeamTheory::kRayleigh;
   int initial_elements = 8;   // over the whole length
-  int max_elements = 16384;
+  int max_elements = 8192;
 };
 
 struct ReferenceModes {

@@ -44,18 +44,33 @@ Eigen::MatrixXd LumpedMassMatrix(const std::vector<Lump>& lumps) {
   return M;
 }
 
-ModalResult SolveLumpedModes(const Eigen::MatrixXd& K, const Eigen::MatrixXd& M,
+ModalResult SolveLumpedModes(const Eigen::MatrixXd& C, const Eigen::MatrixXd& M,
                              const std::vector<double>& stations, int count) {
-  const int N = static_cast<int>(K.rows());
+  const int N = static_cast<int>(C.rows());
   const int n = N / 2;
-  // M phi = lambda K phi, lambda = 1/omega^2, K positive definite.
-  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(
-      M, K, Eigen::ComputeEigenvectors | Eigen::Ax_lBx);
+  // C M phi = lambda phi. With C = F F^T (pivoted LDL^T, F = P^T L D^1/2)
+  // and phi = F y: F^T M F y = lambda y, symmetric and positive
+  // semi-definite. K = C^-1 is never formed, so nearly coincident stations
+  // (C nearly singular) cost no accuracy.
+  // Equilibrated first (z and theta rows differ in scale by L^2), so that
+  // the pivots compare like with like.
+  const Eigen::VectorXd scale = C.diagonal().cwiseSqrt().cwiseInverse();
+  const Eigen::MatrixXd Cs = scale.asDiagonal() * C * scale.asDiagonal();
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(Cs);
+  // Round-off may leave tiny negative pivots of a nearly singular C.
+  if (!ldlt.vectorD().allFinite() || (ldlt.vectorD().array() < -1e-10).any())
+    throw NumericalError("lumped modes: the flexibility matrix C is not positive definite");
+  const Eigen::VectorXd d = ldlt.vectorD().cwiseMax(0.0).cwiseSqrt();
+  Eigen::MatrixXd F = Eigen::MatrixXd(ldlt.matrixL()) * d.asDiagonal();
+  F = ldlt.transpositionsP().transpose() * F;
+  F = scale.cwiseInverse().asDiagonal() * F;
+  const Eigen::MatrixXd A = F.transpose() * M * F;
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (A + A.transpose()));
   if (eig.info() != Eigen::Success)
-    throw NumericalError("lumped modes: the stiffness matrix K is not positive definite");
+    throw NumericalError("lumped modes: the eigen-solution failed");
   ModalResult result;
   result.stations_m = stations;
-  const Eigen::VectorXd& lambda = eig.eigenvalues();  // ascending
+  const Eigen::VectorXd& lambda = eig.eigenvalues();  // ascending, 1/omega^2
   const double lambda_max = lambda(N - 1);
   std::vector<int> modes;
   for (int k = N - 1; k >= 0 && static_cast<int>(modes.size()) < count; --k) {
@@ -65,7 +80,7 @@ ModalResult SolveLumpedModes(const Eigen::MatrixXd& K, const Eigen::MatrixXd& M,
   result.shapes.resize(N, static_cast<Eigen::Index>(modes.size()));
   for (std::size_t j = 0; j < modes.size(); ++j) {
     result.frequencies_Hz.push_back(1.0 / std::sqrt(lambda(modes[j])) / kTwoPi);
-    result.shapes.col(static_cast<Eigen::Index>(j)) = eig.eigenvectors().col(modes[j]);
+    result.shapes.col(static_cast<Eigen::Index>(j)) = F * eig.eigenvectors().col(modes[j]);
   }
   Eigen::VectorXd r = Eigen::VectorXd::Zero(N);
   r.head(n).setOnes();
@@ -77,8 +92,9 @@ ModalResult LumpedModes(const Problem& problem, const BeamModel& model, int coun
   const std::vector<Lump> lumps = BuildLumps(problem, model);
   std::vector<double> stations;
   for (const auto& l : lumps) stations.push_back(l.x_m);
-  const InfluenceResult influence = ComputeInfluence(model, stations);
-  return SolveLumpedModes(influence.K, LumpedMassMatrix(lumps), stations, count);
+  CheckInfluenceStations(model, stations);
+  return SolveLumpedModes(FlexibilityMatrix(model, stations), LumpedMassMatrix(lumps), stations,
+                          count);
 }
 
 std::vector<PointMass> TranslationalMasses(const std::vector<Lump>& lumps,

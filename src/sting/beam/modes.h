@@ -10,11 +10,12 @@
 //   T = 1/2 [ m zdot^2 - 2 m dx zdot thetadot + Iy thetadot^2 ],
 // the 2 x 2 mass block [[m, -m dx], [-m dx, Iy]] (the coupling m_i xbar_i of
 // the report's Eq. 17, with xbar = -dx measured positive toward the nose).
-// With K = C^-1 the free vibrations satisfy K phi = omega^2 M phi. M may be
-// singular (a point mass without inertia leaves its rotation massless), so
-// the problem is solved as M phi = lambda K phi with lambda = 1/omega^2 and
-// K positive definite (a symmetric-definite pencil); massless directions give
-// lambda = 0 and are not modes.
+// With K = C^-1 the free vibrations satisfy K phi = omega^2 M phi, that is
+// C M phi = lambda phi with lambda = 1/omega^2. M may be singular (a point
+// mass without inertia leaves its rotation massless): massless directions
+// give lambda = 0 and are not modes. With C = F F^T (pivoted LDL^T) and
+// phi = F y the problem is F^T M F y = lambda y, symmetric; K is never
+// formed, so nearly coincident stations (C nearly singular) cost nothing.
 //
 // Translational model (the report's Eq. 11): z DOFs only, every lump a point
 // mass at its mass centre, [CTF_ij m_j] z = Lambda z with Lambda = 1/omega^2,
@@ -47,9 +48,9 @@ struct ModalResult {
 // The 2n x 2n lumped mass matrix, in the DOF order of C.
 Eigen::MatrixXd LumpedMassMatrix(const std::vector<Lump>& lumps);
 
-// The first `count` modes of K phi = omega^2 M phi. Throws NumericalError if
-// K is not positive definite.
-ModalResult SolveLumpedModes(const Eigen::MatrixXd& K, const Eigen::MatrixXd& M,
+// The first `count` modes of C M phi = phi / omega^2 (C the flexibility
+// matrix). Throws NumericalError if C is not positive semi-definite.
+ModalResult SolveLumpedModes(const Eigen::MatrixXd& C, const Eigen::MatrixXd& M,
                              const std::vector<double>& stations_m, int count);
 
 // Lumps and stiffness from the problem, then SolveLumpedModes.

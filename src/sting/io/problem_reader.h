@@ -27,6 +27,6 @@ Problem ReadProblem(const nlohmann::json& json, const std::string& file);
 // Default lumping when the file has none: 14 equal segments (the report's
 // n = 15 with the model).
 inline constexpr int kDefaultLumpSegments = 14;
-inline constexpr long kMaxLumpSegments = 2000;
+inline constexpr long kMaxLumpSegments = 500;
 
 }  // namespace sting
