@@ -60,18 +60,17 @@ double BeamModel::AllowableStress(int k) const {
   return m.yield_stress_Pa / m.safety_factor.value_or(safety_factor_);
 }
 
-double BeamModel::Mass() const {
-  const GaussRule& g = GaussLegendre(4);
-  double total = 0.0;
-  for (int k = 0; k < section_count(); ++k) {
-    const double a = starts_[k], b = starts_[k + 1];
-    for (int q = 0; q < g.n; ++q) {
-      const double x = 0.5 * (a + b) + 0.5 * (b - a) * g.nodes[q];
-      total += 0.5 * (b - a) * g.weights[q] *
-               PropertiesAt(k, x).mass_per_length_kg_per_m;
-    }
-  }
-  return total;
+const Joint* BeamModel::JointAt(double x) const {
+  const double tol = 1e-12 * length_;
+  for (const auto& j : joints_)
+    if (std::fabs(j.x_m - x) <= tol) return &j;
+  return nullptr;
+}
+
+bool BeamModel::RootIsElastic() const {
+  const Joint* root = JointAt(length_);
+  return root != nullptr && std::isfinite(root->k_theta_Nm_per_rad) &&
+         std::isfinite(root->k_z_N_per_m);
 }
 
 Discretization Discretize(const BeamModel& model,
@@ -115,7 +114,6 @@ Discretization Discretize(const BeamModel& model,
     p.weight.resize(g.n);
     p.inv_EI.resize(g.n);
     p.mass_per_length.resize(g.n);
-    p.c_over_I.resize(g.n);
     for (int q = 0; q < g.n; ++q) {
       const double x = 0.5 * (a + b) + 0.5 * (b - a) * g.nodes[q];
       const SectionProperties sp = model.PropertiesAt(k, x);
@@ -123,7 +121,6 @@ Discretization Discretize(const BeamModel& model,
       p.weight[q] = 0.5 * (b - a) * g.weights[q];
       p.inv_EI[q] = 1.0 / sp.bending_stiffness_Nm2;
       p.mass_per_length[q] = sp.mass_per_length_kg_per_m;
-      p.c_over_I[q] = sp.outer_radius_m / sp.second_moment_m4;
     }
     d.pieces.push_back(std::move(p));
   };

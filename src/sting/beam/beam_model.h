@@ -49,9 +49,11 @@ class BeamModel {
   // factor wins over the problem's).
   double AllowableStress(int section) const;
   const std::vector<Joint>& joints() const { return joints_; }
-
-  // Mass of the sting and its integrals (exact, by 4-point Gauss).
-  double Mass() const;
+  // The joint at x (within 1e-12 L), or nullptr.
+  const Joint* JointAt(double x) const;
+  // Whether a joint at the root has both springs, so that a station there
+  // translates and rotates (otherwise the clamp holds it).
+  bool RootIsElastic() const;
 
  private:
   std::vector<Section> sections_;
@@ -69,7 +71,6 @@ struct Piece {
   std::vector<double> weight;    // quadrature weights on [a, b]
   std::vector<double> inv_EI;    // 1 / EI at the nodes
   std::vector<double> mass_per_length;
-  std::vector<double> c_over_I;  // outer fibre over I at the nodes
 };
 
 // A partition of [0, L] at every breakpoint (section ends, the given

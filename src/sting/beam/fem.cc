@@ -66,9 +66,7 @@ Mesh BuildMesh(const Problem& problem, const BeamModel& model, double h) {
   for (std::size_t i = 0; i < mesh.x.size(); ++i) {
     NodeDofs& d = mesh.dofs[i];
     const bool root = i + 1 == mesh.x.size();
-    const Joint* joint = nullptr;
-    for (const auto& j : model.joints())
-      if (std::fabs(j.x_m - mesh.x[i]) <= tol) joint = &j;
+    const Joint* joint = model.JointAt(mesh.x[i]);
     const bool split_w = joint != nullptr && !EffectivelyRigid(model, *joint, false);
     const bool split_s = joint != nullptr && !EffectivelyRigid(model, *joint, true);
     if (root) {
@@ -309,10 +307,9 @@ FiniteElementSolution SolveFiniteElement(const Problem& problem, const BeamModel
                         mesh.dofs[i + 1].s_model};
     AssembleElement(model, mesh.x[i], mesh.x[i + 1], dof, theory, &kt, &mt);
   }
-  const double tol = 1e-12 * model.length();
   for (std::size_t i = 0; i < mesh.x.size(); ++i) {
-    for (const auto& j : model.joints()) {
-      if (std::fabs(j.x_m - mesh.x[i]) > tol) continue;
+    if (const Joint* joint = model.JointAt(mesh.x[i])) {
+      const Joint& j = *joint;
       const NodeDofs& d = mesh.dofs[i];
       auto spring = [&](int a, int b, double k) {
         if (!std::isfinite(k) || a == b || a < 0) return;
@@ -330,7 +327,7 @@ FiniteElementSolution SolveFiniteElement(const Problem& problem, const BeamModel
     double dx = m.cg_dx_m;
     if (m.x_m > 0.0) {
       node = static_cast<std::size_t>(
-          std::lower_bound(mesh.x.begin(), mesh.x.end(), m.x_m - tol) - mesh.x.begin());
+          std::lower_bound(mesh.x.begin(), mesh.x.end(), m.x_m - 1e-12 * model.length()) - mesh.x.begin());
     } else {
       dx = m.x_m + m.cg_dx_m;
     }

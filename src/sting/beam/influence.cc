@@ -28,12 +28,7 @@ void CheckInfluenceStations(const BeamModel& model,
                                     " and " + std::to_string(i + 1) +
                                     " coincide");
     if (a >= L - tol) {
-      bool root_joint = false;
-      for (const auto& j : model.joints())
-        if (j.x_m >= L - tol && std::isfinite(j.k_theta_Nm_per_rad) &&
-            std::isfinite(j.k_z_N_per_m))
-          root_joint = true;
-      if (!root_joint)
+      if (!model.RootIsElastic())
         throw std::invalid_argument(
             "station " + std::to_string(i + 1) +
             " is at the clamped root, where nothing deflects");

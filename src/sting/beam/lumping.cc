@@ -76,14 +76,9 @@ std::vector<Lump> BuildLumps(const Problem& problem, const BeamModel& model) {
   // The rigid extension (x <= 0) is one body: its masses form one lump.
   std::vector<Lump> extension;
   const double L = model.length();
-  bool elastic_root = false;
-  for (const auto& j : model.joints())
-    if (j.x_m >= L * (1 - 1e-12) && std::isfinite(j.k_theta_Nm_per_rad) &&
-        std::isfinite(j.k_z_N_per_m))
-      elastic_root = true;
   for (const auto& m : problem.masses) {
     // A mass on a clamped root does not move: it is no lump.
-    if (m.x_m >= L * (1 - 1e-12) && !elastic_root) continue;
+    if (m.x_m >= L * (1 - 1e-12) && !model.RootIsElastic()) continue;
     Lump lump;
     lump.x_m = m.x_m;
     lump.mass_kg = m.mass_kg;

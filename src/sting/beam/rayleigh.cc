@@ -25,10 +25,9 @@ double RayleighOmegaSquared(const Problem& problem, const BeamModel& model,
       kinetic += piece.weight[q] * z * z * piece.mass_per_length[q];
     }
   }
-  const double tol = 1e-12 * model.length();
   for (const auto& j : model.joints()) {
     const int i = FindBreakpoint(d, j.x_m, model.length());
-    if (i < 0 || std::fabs(d.breakpoints[i] - j.x_m) > tol) continue;
+    if (i < 0) continue;  // every joint is a breakpoint of the field
     const double mj = field.moment_plus[i], vj = field.shear_plus[i];
     strain += mj * mj / j.k_theta_Nm_per_rad + vj * vj / j.k_z_N_per_m;
   }

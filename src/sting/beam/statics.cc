@@ -76,13 +76,6 @@ class MomentField {
   std::vector<double> cum_m0_, cum_m1_;
 };
 
-const Joint* JointAt(const BeamModel& model, double x) {
-  const double tol = 1e-12 * model.length();
-  for (const auto& j : model.joints())
-    if (std::fabs(j.x_m - x) <= tol) return &j;
-  return nullptr;
-}
-
 void CheckLoads(const BeamModel& model, const Loads& loads) {
   const double L = model.length();
   for (const auto& f : loads.forces)
@@ -123,7 +116,7 @@ DeflectionField ComputeField(const BeamModel& model, const Loads& loads,
     field.moment_node.resize(d.pieces.size());
   }
   auto apply_joint = [&](std::size_t i, double* z, double* theta) {
-    if (const Joint* j = JointAt(model, d.breakpoints[i])) {
+    if (const Joint* j = model.JointAt(d.breakpoints[i])) {
       *theta += field.moment_plus[i] / j->k_theta_Nm_per_rad;
       *z += field.shear_plus[i] / j->k_z_N_per_m;
     }
@@ -188,8 +181,7 @@ StressExtreme Extreme(const BeamModel& model, int k, double stress, double x) {
   e.x_m = x;
   e.section = k;
   e.allowable_Pa = model.AllowableStress(k);
-  e.margin = stress > 0.0 ? e.allowable_Pa / stress - 1.0
-                          : std::numeric_limits<double>::infinity();
+  e.margin = Margin(e.allowable_Pa, stress);
   return e;
 }
 

@@ -27,6 +27,7 @@
 // points) and refining the best sample by golden-section search.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,12 @@ struct StationResult {
   double strain = 0.0;
   double allowable_Pa = 0.0;
 };
+
+// Margin to the allowable: allowable / stress - 1, infinite at zero stress.
+inline double Margin(double allowable_Pa, double stress_Pa) {
+  return stress_Pa > 0.0 ? allowable_Pa / stress_Pa - 1.0
+                         : std::numeric_limits<double>::infinity();
+}
 
 struct StressExtreme {
   double stress_Pa = 0.0;

@@ -131,7 +131,7 @@ nlohmann::json CheckJson(const Problem& problem, const BeamModel& model,
     joints.push_back({{"x", o(j.x_m, QK::kLength)},
                       {"k_theta", NumberOrNull(o(j.k_theta_Nm_per_rad, QK::kRotationalStiffness))},
                       {"k_z", NumberOrNull(o(j.k_z_N_per_m, QK::kTranslationalStiffness))}});
-  const double mass = model.Mass();
+  const double mass = IntegrateSegment(model, 0.0, model.length()).mass_kg;
   return {{"name", problem.name},
           {"units", UnitsJson(problem.units)},
           {"sting", {{"length", o(model.length(), QK::kLength)},
@@ -154,7 +154,7 @@ std::string CheckTable(const Problem& problem, const BeamModel& model,
   t += fmt::format("Problem: {}\nFile: {}\nUnits: {}\n\n",
                    problem.name.empty() ? "(unnamed)" : problem.name,
                    problem.file, ToString(problem.units));
-  const double mass = model.Mass();
+  const double mass = IntegrateSegment(model, 0.0, model.length()).mass_kg;
   t += fmt::format("Sting: length {:.6g} {}, weight {:.6g} {}, {} section(s)\n",
                    o(model.length(), QK::kLength), L,
                    o(mass * kStandardGravity, QK::kForce), W,
@@ -252,8 +252,7 @@ nlohmann::json StaticJson(const Problem& problem, const BeamModel& model,
         row["strain"] = s.strain;
         row["material"] = MaterialOf(model, s.section);
         row["allowable"] = o(s.allowable_Pa, QK::kStress);
-        row["margin"] = NumberOrNull(s.stress_Pa > 0 ? s.allowable_Pa / s.stress_Pa - 1.0
-                                                     : INFINITY);
+        row["margin"] = NumberOrNull(Margin(s.allowable_Pa, s.stress_Pa));
       } else {
         row["stress"] = nullptr;
         row["strain"] = nullptr;
@@ -271,7 +270,7 @@ nlohmann::json StaticJson(const Problem& problem, const BeamModel& model,
          {"min_margin", ExtremeJson(o, model, c.min_margin, false)},
          {"stations", stations}});
   }
-  const double mass = model.Mass();
+  const double mass = IntegrateSegment(model, 0.0, model.length()).mass_kg;
   return {{"units", UnitsJson(problem.units)},
           {"sting", {{"length", o(model.length(), QK::kLength)},
                      {"mass", o(mass, QK::kMass)},
@@ -313,7 +312,7 @@ std::string StaticTable(const Problem& problem, const BeamModel& model,
                      "material");
     for (const auto& s : c.stations) {
       if (s.on_sting) {
-        const double margin = s.stress_Pa > 0 ? s.allowable_Pa / s.stress_Pa - 1.0 : INFINITY;
+        const double margin = Margin(s.allowable_Pa, s.stress_Pa);
         t += fmt::format("  {:>11.5g} {:>13.6g} {:>12.6g} {:>14.6g} {:>12.6g} {:>11.4e} {:>9}  {}\n",
                          o(s.x_m, QK::kLength), o(s.deflection_m, QK::kLength),
                          s.rotation_rad * kRadToDeg, o(s.moment_Nm, QK::kMoment),
@@ -351,7 +350,7 @@ std::string StaticCsv(const Problem& problem, const BeamModel& model,
                        s.rotation_rad * kRadToDeg, o(s.moment_Nm, QK::kMoment),
                        o(s.shear_N, QK::kForce));
       if (s.on_sting) {
-        const double margin = s.stress_Pa > 0 ? s.allowable_Pa / s.stress_Pa - 1.0 : INFINITY;
+        const double margin = Margin(s.allowable_Pa, s.stress_Pa);
         t += fmt::format(",{:.17g},{:.17g},{:.17g},{},{}\n", o(s.stress_Pa, QK::kStress),
                          s.strain, o(s.allowable_Pa, QK::kStress),
                          std::isfinite(margin) ? fmt::format("{:.17g}", margin) : "",
