@@ -49,6 +49,20 @@ inline void SetSegments(Problem* p, int segments) {
   p->lump_boundaries_m.back() = L;
 }
 
+// A uniform solid steel cantilever of length L and radius r, with the
+// section constants its closed forms need.
+struct UniformBeam {
+  UniformBeam(double length, double radius)
+      : L(length), r(radius), problem(OneSection(Frustum(length, radius, radius))) {}
+  double L, r;
+  Problem problem;
+  double EI() const { return problem.sections[0].material.youngs_modulus_Pa * kPi * std::pow(r, 4) / 4; }
+  double mu() const { return problem.sections[0].material.density_kg_per_m3 * kPi * r * r; }
+  double q() const { return mu() * kStandardGravity; }  // weight per length
+  // Omega = omega L^2 sqrt(mu / EI).
+  double Omega(double f_hz) const { return 2 * kPi * f_hz * L * L * std::sqrt(mu() / EI()); }
+};
+
 inline double Relative(double a, double b) { return std::fabs(a - b) / std::fabs(b); }
 
 // int_{r0}^{r1} r^m / (r^4 - h^4) dr by partial fractions, for m = 0, 1, 2

@@ -19,11 +19,8 @@ using test::kPi;
 using test::OneSection;
 using test::Relative;
 
-struct Uniform {
-  double L = 2.0, r = 0.035;
-  Problem problem = OneSection(Frustum(L, r, r));
-  double EI() const { return problem.sections[0].material.youngs_modulus_Pa * kPi * std::pow(r, 4) / 4; }
-  double mu() const { return problem.sections[0].material.density_kg_per_m3 * kPi * r * r; }
+struct Uniform : test::UniformBeam {
+  Uniform() : UniformBeam(2.0, 0.035) {}
 };
 
 // Lowest root of the cantilever-with-tip-mass frequency equation

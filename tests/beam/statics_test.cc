@@ -21,11 +21,8 @@ using test::Relative;
 // Round-off of a sum of a few hundred positive terms: 1e-10 leaves ample room.
 constexpr double kExact = 1e-10;
 
-struct Uniform {
-  double L = 2.5, r = 0.04;
-  Problem problem = OneSection(Frustum(L, r, r));
-  double EI() const { return problem.sections[0].material.youngs_modulus_Pa * kPi * std::pow(r, 4) / 4; }
-  double q() const { return problem.sections[0].material.density_kg_per_m3 * kPi * r * r * kStandardGravity; }
+struct Uniform : test::UniformBeam {
+  Uniform() : UniformBeam(2.5, 0.04) {}
 };
 
 TEST(Statics, UniformTipForce) {
