@@ -55,6 +55,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
 add_library(sting_core
   src/sting/model/errors.cc
   src/sting/model/units.cc
+  src/sting/model/history.cc
   src/sting/beam/quadrature.cc
   src/sting/beam/beam_model.cc
   src/sting/beam/statics.cc
@@ -63,8 +64,12 @@ add_library(sting_core
   src/sting/beam/influence.cc
   src/sting/beam/modes.cc
   src/sting/beam/fem.cc
+  src/sting/aero/aero_system.cc
+  src/sting/aero/static_aeroelastic.cc
   src/sting/io/json_reader.cc
   src/sting/io/problem_reader.cc
+  src/sting/io/csv_reader.cc
+  src/sting/io/aero_reader.cc
   src/sting/io/atomic_file.cc
   src/sting/io/results.cc
   src/sting/io/plot.cc

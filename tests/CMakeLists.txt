@@ -12,6 +12,8 @@ function(sting_test name)
 endfunction()
 
 sting_test(units_test model/units_test.cc)
+sting_test(history_test model/history_test.cc)
+sting_test(aero_test aero/aero_test.cc)
 sting_test(quadrature_test beam/quadrature_test.cc)
 sting_test(statics_test beam/statics_test.cc)
 sting_test(rayleigh_test beam/rayleigh_test.cc)

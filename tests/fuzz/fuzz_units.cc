@@ -10,7 +10,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace sting;
   const std::string text(reinterpret_cast<const char*>(data), size);
-  for (int k = 0; k <= static_cast<int>(QuantityKind::kAcceleration); ++k) {
+  for (int k = 0; k <= static_cast<int>(QuantityKind::kPerAngle); ++k) {
     try {
       const double v = ParseQuantity(text, static_cast<QuantityKind>(k), UnitSystem::kUS);
       if (!std::isfinite(v)) __builtin_trap();

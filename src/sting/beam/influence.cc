@@ -93,6 +93,57 @@ Eigen::MatrixXd FlexibilityMatrix(const BeamModel& model,
   return C;
 }
 
+Eigen::MatrixXd RotationInfluence(const BeamModel& model,
+                                  const std::vector<double>& a,
+                                  const std::vector<double>& points) {
+  const double L = model.length();
+  std::vector<double> all = a;
+  for (double x : points) all.push_back(std::clamp(x, 0.0, L));
+  const Discretization d = Discretize(model, all);
+  // Suffix sums from the root: S0(b) = int_b^L 1/EI, S1(b) = int_b^L x/EI at
+  // every breakpoint b.
+  const std::size_t nb = d.breakpoints.size();
+  std::vector<double> S0(nb, 0.0), S1(nb, 0.0);
+  for (std::size_t k = nb - 1; k-- > 0;) {
+    double s0 = 0.0, s1 = 0.0;
+    for (int p = d.first_piece[k]; p < d.first_piece[k + 1]; ++p) {
+      const Piece& piece = d.pieces[static_cast<std::size_t>(p)];
+      for (std::size_t q = 0; q < piece.x.size(); ++q) {
+        const double w = piece.weight[q] * piece.inv_EI[q];
+        s0 += w;
+        s1 += w * piece.x[q];
+      }
+    }
+    S0[k] = S0[k + 1] + s0;
+    S1[k] = S1[k + 1] + s1;
+  }
+  auto index_of = [&](double x) {
+    const int k = FindBreakpoint(d, std::clamp(x, 0.0, L), L);
+    return static_cast<std::size_t>(std::max(k, 0));
+  };
+  const int n = static_cast<int>(a.size());
+  const double tol = 1e-12 * L;
+  Eigen::MatrixXd R(static_cast<Eigen::Index>(points.size()), 2 * n);
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    const double x = std::max(points[p], 0.0);
+    for (int j = 0; j < n; ++j) {
+      const double aj = std::max(a[static_cast<std::size_t>(j)], 0.0);
+      const double m = std::max(x, aj);
+      const std::size_t k = index_of(m);
+      // int_m^L (s - a_j)/EI ds and int_m^L 1/EI ds, plus the joints.
+      double force = S1[k] - a[static_cast<std::size_t>(j)] * S0[k], moment = S0[k];
+      for (const auto& joint : model.joints()) {
+        if (joint.x_m < m - tol) continue;
+        force += (joint.x_m - a[static_cast<std::size_t>(j)]) / joint.k_theta_Nm_per_rad;
+        moment += 1.0 / joint.k_theta_Nm_per_rad;
+      }
+      R(static_cast<Eigen::Index>(p), j) = force;
+      R(static_cast<Eigen::Index>(p), n + j) = moment;
+    }
+  }
+  return R;
+}
+
 InfluenceResult ComputeInfluence(const BeamModel& model,
                                  const std::vector<double>& stations) {
   CheckInfluenceStations(model, stations);

@@ -51,6 +51,14 @@ void CheckInfluenceStations(const BeamModel& model,
 Eigen::MatrixXd FlexibilityMatrix(const BeamModel& model,
                                   const std::vector<double>& stations_m);
 
+// Rotations at arbitrary points per unit load at the stations: row p,
+// column j is theta(points[p]) per unit force at station j, column n + j per
+// unit moment there (the CAF and CAM of a point that is no station). A point
+// on the rigid extension (x < 0) rotates as x = 0.
+Eigen::MatrixXd RotationInfluence(const BeamModel& model,
+                                  const std::vector<double>& stations_m,
+                                  const std::vector<double>& points_m);
+
 // C, K and the checks. Throws NumericalError if C is not positive definite.
 InfluenceResult ComputeInfluence(const BeamModel& model,
                                  const std::vector<double>& stations_m);

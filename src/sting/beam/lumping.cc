@@ -36,6 +36,9 @@ Lump Merge(const std::vector<Lump>& parts, double station) {
     merged.inertia_station_kgm2 +=
         p.InertiaAboutCg() + p.mass_kg * (dx * dx + p.cg_dz_m * p.cg_dz_m);
     merged.label += (merged.label.empty() ? "" : " + ") + p.label;
+    merged.segments.insert(merged.segments.end(), p.segments.begin(),
+                           p.segments.end());
+    merged.masses.insert(merged.masses.end(), p.masses.begin(), p.masses.end());
   }
   merged.cg_dx_m = mdx / merged.mass_kg;
   merged.cg_dz_m = mdz / merged.mass_kg;
@@ -71,12 +74,14 @@ std::vector<Lump> BuildLumps(const Problem& problem, const BeamModel& model) {
     lump.mass_kg = s.mass_kg;
     lump.inertia_station_kgm2 = s.inertia_cg_kgm2;
     lump.label = "segment " + std::to_string(i + 1);
+    lump.segments = {static_cast<int>(i)};
     lumps.push_back(lump);
   }
   // The rigid extension (x <= 0) is one body: its masses form one lump.
   std::vector<Lump> extension;
   const double L = model.length();
-  for (const auto& m : problem.masses) {
+  for (std::size_t index = 0; index < problem.masses.size(); ++index) {
+    const Mass& m = problem.masses[index];
     // A mass on a clamped root does not move: it is no lump.
     if (m.x_m >= L * (1 - 1e-12) && !model.RootIsElastic()) continue;
     Lump lump;
@@ -86,6 +91,7 @@ std::vector<Lump> BuildLumps(const Problem& problem, const BeamModel& model) {
     lump.cg_dx_m = m.cg_dx_m;
     lump.cg_dz_m = m.cg_dz_m;
     lump.label = m.name;
+    lump.masses = {static_cast<int>(index)};
     if (m.x_m <= 0.0)
       extension.push_back(lump);
     else

@@ -29,6 +29,10 @@ struct Lump {
   double cg_dx_m = 0.0;               // mass centre offset from the station
   double cg_dz_m = 0.0;
   std::string label;  // "segment 3", "model", "model + balance"
+  // What merged into the lump: lumping segments (0-based, from the model end)
+  // and entries of problem.masses.
+  std::vector<int> segments;
+  std::vector<int> masses;
   double InertiaAboutCg() const {
     return inertia_station_kgm2 -
            mass_kg * (cg_dx_m * cg_dx_m + cg_dz_m * cg_dz_m);

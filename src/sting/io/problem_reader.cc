@@ -8,6 +8,7 @@
 #include <map>
 #include <set>
 
+#include "sting/io/aero_reader.h"
 #include "sting/io/json_reader.h"
 #include "sting/model/errors.h"
 #include "sting_embedded_materials.h"
@@ -411,7 +412,7 @@ Problem ReadProblem(const nlohmann::json& json, const std::string& file) {
   JsonNode root(json, file, "", UnitSystem::kSI);
   root.ExpectObject({"name", "description", "units", "materials", "sting",
                      "joints", "masses", "load_cases", "lumping",
-                     "safety_factor"});
+                     "safety_factor", "aerodynamics"});
   Problem p;
   p.file = file;
   p.units = ReadUnits(root);
@@ -433,6 +434,7 @@ Problem ReadProblem(const nlohmann::json& json, const std::string& file) {
   if (auto m = root.Find("masses")) p.masses = ReadMasses(*m, L);
   if (auto c = root.Find("load_cases")) p.load_cases = ReadLoadCases(*c, L);
   p.lump_boundaries_m = ReadLumping(root.Find("lumping"), L);
+  if (auto a = root.Find("aerodynamics")) p.aerodynamics = ReadAerodynamics(*a, p);
   if (auto sf = root.Find("safety_factor")) {
     p.safety_factor = sf->Number();
     if (!(p.safety_factor > 0.0))

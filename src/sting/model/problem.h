@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "sting/model/aerodynamics.h"
 #include "sting/model/units.h"
 
 namespace sting {
@@ -93,6 +94,7 @@ struct Problem {
   // Lumping boundaries, strictly increasing from 0 to L.
   std::vector<double> lump_boundaries_m;
   double safety_factor = 1.0;
+  std::optional<Aerodynamics> aerodynamics;
 
   double Length() const {
     double total = 0.0;

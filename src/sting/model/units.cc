@@ -131,6 +131,9 @@ Dimension DimensionOf(QuantityKind kind) {
     case QuantityKind::kRotationalStiffness: return Dim(1, 2, -2, -1);
     case QuantityKind::kTranslationalStiffness: return Dim(1, 0, -2, 0);
     case QuantityKind::kAcceleration: return Dim(0, 1, -2, 0);
+    case QuantityKind::kTime: return Dim(0, 0, 1, 0);
+    case QuantityKind::kVelocity: return Dim(0, 1, -1, 0);
+    case QuantityKind::kPerAngle: return Dim(0, 0, 0, -1);
   }
   return Dim(0, 0, 0, 0);
 }
@@ -153,6 +156,9 @@ std::string KindName(QuantityKind kind) {
     case QuantityKind::kTranslationalStiffness:
       return "translational stiffness";
     case QuantityKind::kAcceleration: return "acceleration";
+    case QuantityKind::kTime: return "time";
+    case QuantityKind::kVelocity: return "velocity";
+    case QuantityKind::kPerAngle: return "slope per angle";
   }
   return "quantity";
 }
@@ -183,6 +189,10 @@ UnitInfo SystemUnit(UnitSystem system, QuantityKind kind) {
     case QuantityKind::kTranslationalStiffness:
       return {F / L, us ? "lbf/in" : "N/m"};
     case QuantityKind::kAcceleration: return {L, us ? "in/s^2" : "m/s^2"};
+    case QuantityKind::kTime: return {1.0, "s"};
+    case QuantityKind::kVelocity: return {L, us ? "in/s" : "m/s"};
+    // Slopes are per radian in both systems ("0.1 1/deg" to say otherwise).
+    case QuantityKind::kPerAngle: return {1.0, "1/rad"};
   }
   return {1.0, ""};
 }
@@ -194,6 +204,11 @@ ParsedUnit ParseUnit(std::string_view text) {
   int sign = 1;  // +1 numerator, -1 after '/'
   std::size_t i = 0;
   bool expect_term = true;
+  // "1/deg": a reciprocal with nothing in the numerator.
+  if (text.size() > 2 && text[0] == '1' && Trim(text.substr(1)).front() == '/') {
+    i = text.find('/') + 1;
+    sign = -1;
+  }
   while (i < text.size()) {
     const unsigned char c = static_cast<unsigned char>(text[i]);
     if (std::isspace(c) || c == '*') {

@@ -33,6 +33,9 @@ enum class QuantityKind {
   kRotationalStiffness,     // moment per angle
   kTranslationalStiffness,  // force per length
   kAcceleration,
+  kTime,
+  kVelocity,
+  kPerAngle,  // a slope such as C_N_alpha: per radian unless a unit says
 };
 
 enum class UnitSystem { kUS, kSI };
@@ -60,7 +63,7 @@ struct ParsedUnit {
 };
 
 // Parses a unit expression such as "lbf*s^2/in^4", "N·m", "kg m^2",
-// "lbf/in^3", "deg". Throws std::invalid_argument with a readable reason.
+// "lbf/in^3", "deg", "1/deg" (a leading "1/" is a pure reciprocal). Throws std::invalid_argument with a readable reason.
 ParsedUnit ParseUnit(std::string_view text);
 
 // Parses "<number> <unit>" and returns the value in SI after checking the

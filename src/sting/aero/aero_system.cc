@@ -1,0 +1,218 @@
+#include "sting/aero/aero_system.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "sting/beam/influence.h"
+#include "sting/beam/quadrature.h"
+#include "sting/model/errors.h"
+
+namespace sting {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// The shortening matrix H = int_{x_b}^{L} r(x) r(x)^T dx of a body at x_b:
+// 8-point Gauss on every interval between lump stations, section ends and
+// joints (the rotation field is smooth inside each), plus the rigid extension
+// ahead of x = 0, which turns with theta(0).
+Eigen::MatrixXd ShorteningIntegral(const BeamModel& model,
+                                   const std::vector<double>& stations, double x_b) {
+  const double L = model.length();
+  std::vector<double> breaks = {std::max(x_b, 0.0), L};
+  for (double a : stations)
+    if (a > x_b && a < L) breaks.push_back(a);
+  for (int k = 1; k < model.section_count(); ++k) breaks.push_back(model.section_start(k));
+  for (const auto& j : model.joints())
+    if (j.x_m > 0.0 && j.x_m < L) breaks.push_back(j.x_m);
+  std::sort(breaks.begin(), breaks.end());
+  std::vector<double> unique;
+  for (double b : breaks)
+    if (b >= std::max(x_b, 0.0) && (unique.empty() || b > unique.back() + 1e-9 * L))
+      unique.push_back(b);
+  const GaussRule& g = GaussLegendre(8);
+  std::vector<double> points, weights;
+  if (x_b < 0.0) {
+    points.push_back(0.0);
+    weights.push_back(-x_b);
+  }
+  for (std::size_t i = 0; i + 1 < unique.size(); ++i) {
+    const double a = unique[i], b = unique[i + 1];
+    for (int q = 0; q < g.n; ++q) {
+      points.push_back(0.5 * (a + b) + 0.5 * (b - a) * g.nodes[q]);
+      weights.push_back(0.5 * (b - a) * g.weights[q]);
+    }
+  }
+  const Eigen::MatrixXd R = RotationInfluence(model, stations, points);
+  const Eigen::Map<const Eigen::VectorXd> w(weights.data(),
+                                            static_cast<Eigen::Index>(weights.size()));
+  return R.transpose() * w.asDiagonal() * R;
+}
+
+// Planform area int 2 r dx over [a, b], split into its cylindrical and
+// conical parts.
+void Planform(const BeamModel& model, double a, double b, double* cylinder,
+              double* cone) {
+  for (int k = 0; k < model.section_count(); ++k) {
+    const double lo = std::max(a, model.section_start(k));
+    const double hi = std::min(b, model.section_start(k + 1));
+    if (hi <= lo) continue;
+    const Section& s = model.section(k);
+    const double r_lo = model.PropertiesAt(k, lo).outer_radius_m;
+    const double r_hi = model.PropertiesAt(k, hi).outer_radius_m;
+    const double area = (r_lo + r_hi) * (hi - lo);  // 2 r averaged, exact
+    (s.r_start_m == s.r_end_m ? *cylinder : *cone) += area;
+  }
+}
+
+}  // namespace
+
+CurvePoint EvaluateCurve(const CoefficientCurve& c, double alpha, const std::string& what) {
+  if (!c.IsTable()) return {c.slope_per_rad * alpha, c.slope_per_rad};
+  const auto& a = c.alpha_rad;
+  const double tol = 1e-12 * (a.back() - a.front());
+  if (!(alpha >= a.front() - tol && alpha <= a.back() + tol))
+    throw NumericalError(fmt::format(
+        "{}: alpha_T = {:.6g} deg lies outside the table at {} ({:.6g} to {:.6g} deg); "
+        "extend the table",
+        what, alpha / kDeg, c.pointer, a.front() / kDeg, a.back() / kDeg));
+  // The table as a history in alpha: the same interpolants, exact slopes.
+  const TimeHistory h = TimeHistory::Table(a, c.value, c.interpolation);
+  const HistorySample s = h.At(std::clamp(alpha, a.front(), a.back()));
+  double slope = s.rate;
+  if (alpha >= a.back()) {  // the last point: the slope of the last piece
+    const std::size_t n = a.size();
+    slope = c.interpolation == Interpolation::kLinear
+                ? (c.value[n - 1] - c.value[n - 2]) / (a[n - 1] - a[n - 2])
+                : h.At(a.back() - 1e-9 * (a.back() - a[n - 2])).rate;
+  }
+  return {s.value, slope};
+}
+
+AeroSystem BuildAeroSystem(const Problem& problem, const BeamModel& model,
+                           const std::vector<Lump>& lumps, const Eigen::MatrixXd& K) {
+  AeroSystem s;
+  s.n = static_cast<int>(lumps.size());
+  for (const auto& l : lumps) s.stations_m.push_back(l.x_m);
+  s.sting_C.assign(lumps.size(), 0.0);
+  s.sting_planform_m2.assign(lumps.size(), 0.0);
+  if (!problem.aerodynamics) return s;
+  const Aerodynamics& a = *problem.aerodynamics;
+  s.aero = &a;
+  for (std::size_t b = 0; b < a.bodies.size(); ++b) {
+    const AeroBody& body = a.bodies[b];
+    BodyOnLump on;
+    on.body = static_cast<int>(b);
+    on.lump = -1;
+    for (std::size_t i = 0; i < lumps.size(); ++i)
+      if (std::count(lumps[i].masses.begin(), lumps[i].masses.end(), body.mass_index))
+        on.lump = static_cast<int>(i);
+    if (on.lump < 0)
+      throw InputError(problem.file, body.pointer + "/mass",
+                       fmt::format("mass '{}' is no lump of the system", body.mass));
+    on.x_b = problem.masses[static_cast<std::size_t>(body.mass_index)].x_m;
+    on.offset_m = lumps[static_cast<std::size_t>(on.lump)].x_m - on.x_b;
+    s.bodies.push_back(on);
+    if (body.CA != 0.0)
+      s.shortening.push_back(K * ShorteningIntegral(model, s.stations_m, on.x_b) * K);
+    else
+      s.shortening.emplace_back();
+  }
+  const StingAirloads& st = a.sting;
+  const auto& bounds = problem.lump_boundaries_m;
+  if (st.mode == StingAirloads::Mode::kGiven) {
+    for (std::size_t i = 0; i < lumps.size(); ++i)
+      for (int seg : lumps[i].segments) s.sting_C[i] += st.given[static_cast<std::size_t>(seg)];
+  } else if (st.mode == StingAirloads::Mode::kEstimated) {
+    const AeroBody& model_body = a.bodies.front();
+    const double cn_ref =
+        EvaluateCurve(model_body.normal, st.alpha_ref_rad, "the model's C_N at alpha_ref").value;
+    if (!(cn_ref > 0.0))
+      throw InputError(problem.file, "/aerodynamics/sting_loads/estimate/alpha_ref",
+                       fmt::format("the model's C_N at {:.6g} deg is {:.6g}: the estimate "
+                                   "needs it positive",
+                                   st.alpha_ref_rad / kDeg, cn_ref));
+    const double sin_a = std::sin(st.alpha_ref_rad);
+    // Newtonian cylinder on its planform area: C_p = Cp_max sin^2(alpha)
+    // cos^2(phi) on the windward half gives a normal force per length
+    // q Cp_max sin^2(alpha) r int cos^3 = (4/3) q Cp_max r sin^2(alpha),
+    // i.e. C_N = (2/3) Cp_max sin^2(alpha) on 2 r.
+    const double cn_cylinder = 2.0 / 3.0 * st.cp_max * sin_a * sin_a;
+    const double model_cn_planform = cn_ref * model_body.area_m2 / st.model_planform_m2;
+    for (std::size_t i = 0; i < lumps.size(); ++i) {
+      for (int seg : lumps[i].segments) {
+        const double lo = std::max(bounds[static_cast<std::size_t>(seg)], st.shielded_to_m);
+        const double hi = bounds[static_cast<std::size_t>(seg) + 1];
+        if (hi <= lo) continue;
+        double cylinder = 0.0, cone = 0.0;
+        Planform(model, lo, hi, &cylinder, &cone);
+        s.sting_planform_m2[i] += cylinder + cone;
+        s.sting_C[i] += cylinder / st.model_planform_m2 * (cn_cylinder / model_cn_planform) +
+                        cone / st.model_planform_m2;
+      }
+    }
+  }
+  for (double c : s.sting_C) s.sum_C += c;
+  return s;
+}
+
+StaticAeroForces EvaluateStaticAero(const AeroSystem& s, double q_inf, double alpha_p,
+                                    const Eigen::VectorXd& x) {
+  const int n = s.n;
+  StaticAeroForces f;
+  f.Q = Eigen::VectorXd::Zero(2 * n);
+  f.dQdq = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  f.dQdalpha = Eigen::VectorXd::Zero(2 * n);
+  f.sting_normal_N.assign(static_cast<std::size_t>(n), 0.0);
+  if (s.aero == nullptr) return f;
+  for (std::size_t k = 0; k < s.bodies.size(); ++k) {
+    const BodyOnLump& on = s.bodies[k];
+    const AeroBody& body = s.aero->bodies[static_cast<std::size_t>(on.body)];
+    const int zi = on.lump, ti = n + on.lump;
+    BodyLoads loads;
+    loads.alpha_T_rad = alpha_p + x(ti);
+    const std::string what = fmt::format("body '{}'", body.mass);
+    const CurvePoint cn = EvaluateCurve(body.normal, loads.alpha_T_rad, what + " C_N");
+    const CurvePoint cm = EvaluateCurve(body.pitching, loads.alpha_T_rad, what + " C_m");
+    const double qS = q_inf * body.area_m2;
+    loads.normal_N = qS * cn.value;
+    loads.moment_Nm = qS * body.length_m * cm.value;
+    loads.axial_N = qS * body.CA;
+    const double dN = qS * cn.slope;
+    const double dM = qS * body.length_m * cm.slope + dN * on.offset_m;
+    f.Q(zi) += loads.normal_N;
+    f.Q(ti) += loads.moment_Nm + loads.normal_N * on.offset_m;
+    f.dQdq(zi, ti) += dN;
+    f.dQdq(ti, ti) += dM;
+    f.dQdalpha(zi) += dN;
+    f.dQdalpha(ti) += dM;
+    if (k == 0) {  // the model: the sting airloads follow its normal force
+      for (int j = 0; j < n; ++j) {
+        const double c = s.sting_C[static_cast<std::size_t>(j)];
+        if (c == 0.0) continue;
+        f.sting_normal_N[static_cast<std::size_t>(j)] = c * loads.normal_N;
+        f.Q(j) += c * loads.normal_N;
+        f.dQdq(j, ti) += c * dN;
+        f.dQdalpha(j) += c * dN;
+      }
+    }
+    if (body.CA != 0.0) {
+      const Eigen::MatrixXd& G = s.shortening[k];
+      const double AF = loads.axial_N;
+      f.Q += AF * (G * x);
+      f.dQdq += AF * G;
+      // The follower's transverse component -AF theta_i at x_b.
+      f.Q(zi) -= AF * x(ti);
+      f.Q(ti) -= AF * x(ti) * on.offset_m;
+      f.dQdq(zi, ti) -= AF;
+      f.dQdq(ti, ti) -= AF * on.offset_m;
+    }
+    f.bodies.push_back(loads);
+  }
+  return f;
+}
+
+}  // namespace sting

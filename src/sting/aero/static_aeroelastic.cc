@@ -1,0 +1,260 @@
+#include "sting/aero/static_aeroelastic.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "sting/model/errors.h"
+
+namespace sting {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Scales a shape so that its largest |theta| is 1 deg, positive.
+Eigen::VectorXd NormaliseShape(const Eigen::VectorXd& x, int n) {
+  Eigen::Index k = 0;
+  x.tail(n).cwiseAbs().maxCoeff(&k);
+  const double t = x(n + k);
+  return t == 0.0 ? x : Eigen::VectorXd(x * (kDeg / t));
+}
+
+// Gravity loads with the sting pitched by alpha_p: every weight's component
+// normal to the sting, g cos(alpha_p).
+Loads PitchedGravity(const Problem& problem, double alpha_p) {
+  Loads g = GravityLoads(problem, true);
+  const double c = std::cos(alpha_p);
+  g.self_weight_gravity_m_per_s2 *= c;
+  for (auto& f : g.forces) f.fz_N *= c;
+  for (auto& m : g.moments) m.my_Nm *= c;
+  return g;
+}
+
+Eigen::VectorXd GravityDeflection(const Problem& problem, const BeamModel& model,
+                                  const AeroSystem& s, double alpha_p) {
+  const StaticResult r = SolveStatic(model, PitchedGravity(problem, alpha_p), s.stations_m);
+  Eigen::VectorXd x(2 * s.n);
+  for (int i = 0; i < s.n; ++i) {
+    const double a = s.stations_m[static_cast<std::size_t>(i)];
+    const auto it = std::min_element(r.stations.begin(), r.stations.end(),
+                                     [a](const StationResult& u, const StationResult& v) {
+                                       return std::fabs(u.x_m - a) < std::fabs(v.x_m - a);
+                                     });
+    x(i) = it->deflection_m;
+    x(s.n + i) = it->rotation_rad;
+  }
+  return x;
+}
+
+double LargestRealEigenvalue(const Eigen::MatrixXd& M) {
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(M, false);
+  if (es.info() != Eigen::Success) throw NumericalError("the eigenvalue solver failed");
+  double best = -kInf;
+  for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i)
+    best = std::max(best, es.eigenvalues()(i).real());
+  return best;
+}
+
+struct Equilibrium {
+  Eigen::VectorXd x;
+  StaticAeroForces forces;
+  Eigen::PartialPivLU<Eigen::MatrixXd> jacobian;
+  int iterations = 0;
+  double residual = 0.0;
+};
+
+// Newton's method on F(x) = x - C Q(x) - x_g, with step halving when the
+// residual grows.
+Equilibrium Solve(const AeroSystem& s, const Eigen::MatrixXd& C, double q_inf,
+                  double alpha_p, const Eigen::VectorXd& x_g, Eigen::VectorXd x) {
+  const int N = 2 * s.n;
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(N, N);
+  Equilibrium e;
+  auto residual = [&](const Eigen::VectorXd& y, StaticAeroForces* f) {
+    *f = EvaluateStaticAero(s, q_inf, alpha_p, y);
+    return Eigen::VectorXd(y - C * f->Q - x_g);
+  };
+  StaticAeroForces f;
+  Eigen::VectorXd F = residual(x, &f);
+  const double scale = std::max(x_g.norm(), 1e-12);
+  for (int it = 0; it < 100; ++it) {
+    e.jacobian.compute(I - C * f.dQdq);
+    const double det_scale = e.jacobian.matrixLU().diagonal().cwiseAbs().minCoeff();
+    if (!(det_scale > 1e-14))
+      throw NumericalError(fmt::format(
+          "no static equilibrium at q = {:.6g} Pa, alpha_p = {:.6g} deg: the system "
+          "is singular there (at divergence)",
+          q_inf, alpha_p / kDeg));
+    const Eigen::VectorXd dx = e.jacobian.solve(F);
+    double step = 1.0;
+    Eigen::VectorXd trial;
+    StaticAeroForces ft;
+    Eigen::VectorXd Ft;
+    for (int h = 0; h < 30; ++h) {
+      trial = x - step * dx;
+      Ft = residual(trial, &ft);
+      if (Ft.norm() <= F.norm() || h == 29) break;
+      step *= 0.5;
+    }
+    x = trial;
+    F = Ft;
+    f = ft;
+    e.iterations = it + 1;
+    const double size = std::max({x.norm(), scale, 1e-12});
+    if (!x.allFinite())
+      throw NumericalError("the equilibrium iteration produced non-finite deflections");
+    if (step * dx.norm() <= 1e-13 * size && F.norm() <= 1e-10 * size) {
+      e.x = x;
+      e.forces = f;
+      e.jacobian.compute(I - C * f.dQdq);
+      e.residual = F.norm() / size;
+      return e;
+    }
+  }
+  throw NumericalError(fmt::format(
+      "Newton's method found no static equilibrium at q = {:.6g} Pa, alpha_p = {:.6g} deg "
+      "in 100 steps (residual {:.3g})",
+      q_inf, alpha_p / kDeg, F.norm()));
+}
+
+}  // namespace
+
+DivergenceResult SolveDivergence(const AeroSystem& s, const Eigen::MatrixXd& C,
+                                 const Eigen::MatrixXd& K, double alpha_p, double q_max,
+                                 bool full) {
+  const int N = 2 * s.n;
+  DivergenceResult r;
+  r.alpha_p_rad = alpha_p;
+  r.q_max_Pa = q_max;
+  r.A = EvaluateStaticAero(s, 1.0, alpha_p, Eigen::VectorXd::Zero(N)).dQdq;
+  std::vector<Eigen::Index> cols;
+  for (Eigen::Index j = 0; j < N; ++j)
+    if (r.A.col(j).cwiseAbs().maxCoeff() > 0.0) cols.push_back(j);
+  const auto nr = static_cast<Eigen::Index>(cols.size());
+  r.q_divergence_Pa = kInf;
+  r.margin = kInf;
+  r.shape = Eigen::VectorXd::Zero(N);
+  if (nr == 0) return r;
+  Eigen::MatrixXd CA_J(N, nr);  // C A restricted to the non-zero columns
+  for (Eigen::Index k = 0; k < nr; ++k) CA_J.col(k) = C * r.A.col(cols[static_cast<std::size_t>(k)]);
+  const bool reduce = !full && 2 * nr <= N;
+  Eigen::MatrixXd B;
+  if (reduce) {
+    B.resize(nr, nr);
+    for (Eigen::Index i = 0; i < nr; ++i) B.row(i) = CA_J.row(cols[static_cast<std::size_t>(i)]);
+  } else {
+    B = Eigen::MatrixXd::Zero(N, N);
+    for (Eigen::Index k = 0; k < nr; ++k) B.col(cols[static_cast<std::size_t>(k)]) = CA_J.col(k);
+  }
+  r.reduced_size = static_cast<int>(B.rows());
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(B, true);
+  if (es.info() != Eigen::Success) throw NumericalError("the divergence eigensolver failed");
+  const auto& mu = es.eigenvalues();
+  const double scale = mu.cwiseAbs().maxCoeff();
+  Eigen::Index best = -1;
+  for (Eigen::Index i = 0; i < mu.size(); ++i) {
+    if (!(mu(i).real() > 1e-13 * scale) || std::fabs(mu(i).imag()) > 1e-9 * std::abs(mu(i)))
+      continue;
+    if (best < 0 || mu(i).real() > mu(best).real()) best = i;
+  }
+  if (best < 0) return r;
+  const double m = mu(best).real();
+  const Eigen::VectorXd v = es.eigenvectors().col(best).real();
+  Eigen::VectorXd x;
+  if (reduce)
+    x = CA_J * v / m;
+  else
+    x = v;
+  r.diverges = true;
+  r.q_divergence_Pa = 1.0 / m;
+  r.margin = r.q_divergence_Pa / q_max - 1.0;
+  r.shape = NormaliseShape(x, s.n);
+  const Eigen::VectorXd Kx = K * r.shape;
+  r.residual = (Kx - r.q_divergence_Pa * (r.A * r.shape)).norm() / Kx.norm();
+  return r;
+}
+
+TrimResult SolveTrim(const Problem& problem, const BeamModel& model, const AeroSystem& s,
+                     const Eigen::MatrixXd& C, const TrimRequest& req) {
+  if (s.aero == nullptr || s.bodies.empty())
+    throw std::invalid_argument("trim needs an aerodynamic body (aerodynamics.bodies)");
+  if (req.alpha_p_rad.has_value() == req.target_alpha_T_rad.has_value())
+    throw std::invalid_argument("give either alpha_p or the target alpha_T");
+  const int n = s.n, N = 2 * n;
+  const int t1 = n + s.bodies.front().lump;
+  auto gravity = [&](double alpha_p) {
+    return req.self_weight ? GravityDeflection(problem, model, s, alpha_p)
+                           : Eigen::VectorXd(Eigen::VectorXd::Zero(N));
+  };
+  TrimResult r;
+  r.q_inf_Pa = req.q_inf_Pa;
+  Equilibrium e;
+  if (req.alpha_p_rad) {
+    r.alpha_p_rad = *req.alpha_p_rad;
+    const Eigen::VectorXd xg = gravity(r.alpha_p_rad);
+    e = Solve(s, C, req.q_inf_Pa, r.alpha_p_rad, xg, xg);
+  } else {
+    const double target = *req.target_alpha_T_rad;
+    // Predictor: the linearisation with every slope at alpha_T = target,
+    // where alpha_T1 = alpha_p (1 + v_theta1), v = J^-1 C dQ/dalpha_p.
+    const StaticAeroForces f0 = EvaluateStaticAero(s, req.q_inf_Pa, target, Eigen::VectorXd::Zero(N));
+    const Eigen::MatrixXd J = Eigen::MatrixXd::Identity(N, N) - C * f0.dQdq;
+    const Eigen::VectorXd v = J.partialPivLu().solve(C * f0.dQdalpha);
+    const double gain = 1.0 + v(t1);
+    if (!(gain > 0.0) || !std::isfinite(gain))
+      throw NumericalError(fmt::format(
+          "no preset angle gives alpha_T = {:.6g} deg at q = {:.6g} Pa: the sting is past "
+          "divergence there",
+          target / kDeg, req.q_inf_Pa));
+    double alpha_p = target / gain;
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(N);
+    for (int it = 0;; ++it) {
+      if (std::fabs(alpha_p) >= 0.5 * std::numbers::pi)
+        throw NumericalError(fmt::format(
+            "the preset angle for alpha_T = {:.6g} deg left (-90, 90) deg", target / kDeg));
+      const Eigen::VectorXd xg = gravity(alpha_p);
+      e = Solve(s, C, req.q_inf_Pa, alpha_p, xg, it == 0 ? xg : x);
+      x = e.x;
+      const double g = alpha_p + x(t1) - target;
+      r.outer_iterations = it + 1;
+      if (std::fabs(g) <= 1e-12 * std::max(1.0, std::fabs(target))) break;
+      if (it >= 50)
+        throw NumericalError(fmt::format(
+            "no preset angle found for alpha_T = {:.6g} deg in 50 iterations", target / kDeg));
+      const Eigen::VectorXd dx = e.jacobian.solve(C * e.forces.dQdalpha);
+      const double slope = 1.0 + dx(t1);
+      if (!(slope > 0.0))
+        throw NumericalError("alpha_T no longer grows with alpha_p: past divergence");
+      alpha_p -= g / slope;
+    }
+    r.alpha_p_rad = alpha_p;
+  }
+  r.x = e.x;
+  r.forces = e.forces;
+  r.iterations = e.iterations;
+  r.residual = e.residual;
+  r.stability = LargestRealEigenvalue(C * e.forces.dQdq);
+  if (r.stability >= 1.0)
+    throw NumericalError(fmt::format(
+        "the equilibrium at q = {:.6g} Pa is statically unstable (C dQ/dq has an "
+        "eigenvalue {:.6g} >= 1): q is past divergence",
+        req.q_inf_Pa, r.stability));
+  // The stresses: the generalized forces as point loads at the lump
+  // stations, with gravity when asked.
+  Loads loads = req.self_weight ? PitchedGravity(problem, r.alpha_p_rad) : Loads{};
+  for (int i = 0; i < n; ++i) {
+    const double x_i = s.stations_m[static_cast<std::size_t>(i)];
+    if (r.forces.Q(i) != 0.0) loads.forces.push_back({x_i, r.forces.Q(i)});
+    if (r.forces.Q(n + i) != 0.0) loads.moments.push_back({x_i, r.forces.Q(n + i)});
+  }
+  std::vector<double> stations = s.stations_m;
+  r.structure = SolveStatic(model, loads, stations);
+  return r;
+}
+
+}  // namespace sting

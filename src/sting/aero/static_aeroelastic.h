@@ -1,0 +1,82 @@
+// Static aeroelasticity of the lumped sting-model system: divergence and
+// trim (the report's Section 3.1: "in order to initially set alpha_p before
+// the run, theta_1 must be computed").
+//
+// Equilibrium. With lumped stiffness K = C^-1 and the static aerodynamic
+// forces Q(x; q_inf, alpha_p) of aero_system.h, the deflection x satisfies
+//   K x = Q(x) + K x_g   <=>   F(x) = x - C Q(x) - x_g = 0,
+// x_g the deflection under gravity (exact, from the continuous statics) when
+// weight is included. The flexibility form needs no K and is well scaled.
+// Newton's method on F with the exact Jacobian I - C dQ/dx; one step solves
+// the linear case.
+//
+// Divergence. Linearised about the undeflected state at a given alpha_p,
+// dQ/dx = q_inf A, and the deflection grows without bound when
+// K - q_inf A is singular: K x = q_D A x, i.e. C A x = mu x with
+// q_D = 1 / mu for the largest real positive eigenvalue mu of C A (complex
+// pairs are no static divergence). A has non-zero columns only at the
+// rotations of the aerodynamic bodies (plus the axial-force shortening term,
+// which fills it): when r << 2n columns are non-zero, the non-zero
+// eigenvalues of C A are those of its r x r block on those columns, and
+// x = C A_J v / mu recovers the shape. The single-body case is the closed form
+//   q_D = 1 / [S C_N_alpha (C_thetaF + e C_thetaM)],
+// e = d C_m_alpha / C_N_alpha the centre of pressure ahead of the station.
+#pragma once
+
+#include <Eigen/Dense>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sting/aero/aero_system.h"
+#include "sting/beam/statics.h"
+
+namespace sting {
+
+struct DivergenceResult {
+  bool diverges = false;  // a real positive eigenvalue exists
+  double q_divergence_Pa = 0.0;  // infinite when none
+  double q_max_Pa = 0.0;
+  double margin = 0.0;  // q_D / q_max - 1 (infinite when none)
+  double alpha_p_rad = 0.0;  // where A was linearised
+  Eigen::VectorXd shape;  // largest |theta| = 1 deg, positive
+  int reduced_size = 0;   // r of the reduced problem (2n: full)
+  double residual = 0.0;  // |K x - q_D A x| / |K x|
+  Eigen::MatrixXd A;      // per unit q_inf
+};
+
+// `full` forces the 2n x 2n eigenproblem (for checking the reduction).
+DivergenceResult SolveDivergence(const AeroSystem& system, const Eigen::MatrixXd& C,
+                                 const Eigen::MatrixXd& K, double alpha_p_rad,
+                                 double q_max_Pa, bool full = false);
+
+struct TrimRequest {
+  double q_inf_Pa = 0.0;
+  // Exactly one of the two.
+  std::optional<double> alpha_p_rad;
+  std::optional<double> target_alpha_T_rad;  // for bodies[0], the model
+  bool self_weight = false;  // add gravity (the sting pitched by alpha_p)
+};
+
+struct TrimResult {
+  double q_inf_Pa = 0.0;
+  double alpha_p_rad = 0.0;
+  Eigen::VectorXd x;  // lump deflections z_1..z_n, theta_1..theta_n
+  StaticAeroForces forces;
+  int iterations = 0;       // Newton steps of the last equilibrium
+  int outer_iterations = 0; // alpha_p iterations of an inverse trim
+  double residual = 0.0;    // |F(x)| / max(|x|, tiny)
+  // Largest real part of the eigenvalues of C dQ/dx at the equilibrium:
+  // below 1 the equilibrium is statically stable.
+  double stability = 0.0;
+  StaticResult structure;  // stresses along the sting under the trim loads
+};
+
+// Throws NumericalError when Newton's method fails, when the equilibrium is
+// statically unstable (q_inf past divergence) or when alpha_T leaves a
+// coefficient table; std::invalid_argument for a bad request.
+TrimResult SolveTrim(const Problem& problem, const BeamModel& model,
+                     const AeroSystem& system, const Eigen::MatrixXd& C,
+                     const TrimRequest& request);
+
+}  // namespace sting

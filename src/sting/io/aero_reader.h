@@ -1,0 +1,28 @@
+// Reading time histories and the `aerodynamics` block (README.md,
+// "Aerodynamics"). Every failure throws InputError with the JSON pointer;
+// a bad CSV cell names the CSV file, its line and the JSON pointer that
+// named the file.
+#pragma once
+
+#include <string>
+
+#include "sting/io/json_reader.h"
+#include "sting/model/problem.h"
+
+namespace sting {
+
+inline constexpr std::size_t kMaxTablePoints = 1000000;
+inline constexpr long kMaxFourierTerms = 200;
+
+// A time history of the given kind (values in SI): a number or a quantity
+// string (a constant), or an object with "type" one of constant, table, csv,
+// fourier, fourier_fit, polynomial, step, ramp. `base_dir` anchors the path
+// of a CSV file.
+TimeHistory ReadHistory(const JsonNode& node, QuantityKind kind,
+                        const std::string& base_dir);
+
+// The `aerodynamics` block of a problem whose sting, masses and lumping are
+// already read (bodies name masses, sting loads follow the lumping).
+Aerodynamics ReadAerodynamics(const JsonNode& node, const Problem& problem);
+
+}  // namespace sting

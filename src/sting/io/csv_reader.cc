@@ -1,0 +1,129 @@
+#include "sting/io/csv_reader.h"
+
+#include <fmt/format.h>
+
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "sting/model/errors.h"
+
+namespace sting {
+namespace {
+
+std::vector<std::string> SplitCells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cell;
+  bool any = false;
+  auto flush = [&] {
+    std::size_t a = 0, b = cell.size();
+    while (a < b && std::isspace(static_cast<unsigned char>(cell[a]))) ++a;
+    while (b > a && std::isspace(static_cast<unsigned char>(cell[b - 1]))) --b;
+    std::string trimmed = cell.substr(a, b - a);
+    if (trimmed.size() >= 2 && trimmed.front() == '"' && trimmed.back() == '"')
+      trimmed = trimmed.substr(1, trimmed.size() - 2);
+    cells.push_back(trimmed);
+    cell.clear();
+  };
+  const bool delimited = line.find_first_of(",;\t") != std::string::npos;
+  for (char c : line) {
+    const bool separator = delimited ? (c == ',' || c == ';' || c == '\t')
+                                     : std::isspace(static_cast<unsigned char>(c)) != 0;
+    if (separator) {
+      if (delimited || !cell.empty()) flush();
+      any = true;
+      continue;
+    }
+    cell += c;
+  }
+  if (!cell.empty() || (delimited && any)) flush();
+  return cells;
+}
+
+bool ParseNumber(const std::string& text, double* value) {
+  if (text.empty()) return false;
+  for (char c : text)
+    if (!(std::isdigit(static_cast<unsigned char>(c)) ||
+          std::string_view("+-.eE").find(c) != std::string_view::npos))
+      return false;
+  char* end = nullptr;
+  *value = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size() && std::isfinite(*value);
+}
+
+}  // namespace
+
+std::size_t CsvTable::Column(const std::string& name_or_number) const {
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name_or_number) return i;
+  char* end = nullptr;
+  const long k = std::strtol(name_or_number.c_str(), &end, 10);
+  if (!name_or_number.empty() && *end == '\0' && k >= 1 &&
+      static_cast<std::size_t>(k) <= names.size())
+    return static_cast<std::size_t>(k - 1);
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  throw std::invalid_argument(fmt::format(
+      "no column '{}' in {} (columns: {})", name_or_number, file, list));
+}
+
+CsvTable ParseCsvText(const std::string& text, const std::string& file) {
+  CsvTable table;
+  table.file = file;
+  std::istringstream in(text);
+  std::string line;
+  int number = 0;
+  std::size_t width = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::size_t first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::vector<std::string> cells = SplitCells(line);
+    const std::string where = fmt::format("line {}", number);
+    if (width == 0) {
+      width = cells.size();
+      table.columns.assign(width, {});
+      double v = 0.0;
+      bool numeric = true;
+      for (const auto& c : cells) numeric = numeric && ParseNumber(c, &v);
+      if (!numeric) {
+        for (std::size_t i = 0; i < cells.size(); ++i)
+          if (cells[i].empty())
+            throw InputError(file, where, fmt::format("header column {} has no name", i + 1));
+        table.names = cells;
+        continue;
+      }
+      for (std::size_t i = 0; i < width; ++i) table.names.push_back(std::to_string(i + 1));
+    }
+    if (cells.size() != width)
+      throw InputError(file, where,
+                       fmt::format("{} cells where the first row has {}", cells.size(), width));
+    if (table.rows() >= kMaxCsvRows)
+      throw InputError(file, where, fmt::format("more than {} rows", kMaxCsvRows));
+    for (std::size_t i = 0; i < width; ++i) {
+      double v = 0.0;
+      if (!ParseNumber(cells[i], &v))
+        throw InputError(file, where,
+                         fmt::format("column '{}': '{}' is not a finite decimal number",
+                                     table.names[i], cells[i]));
+      table.columns[i].push_back(v);
+    }
+    table.lines.push_back(number);
+  }
+  if (table.rows() == 0) throw InputError(file, "", "the file has no data rows");
+  return table;
+}
+
+CsvTable ReadCsvFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseCsvText(text.str(), path);
+}
+
+}  // namespace sting

@@ -1,0 +1,291 @@
+// Static aeroelasticity against closed forms: divergence of a rigid model on
+// a uniform cantilever, linear trim theta = lambda alpha_p / (1 - lambda),
+// sting airloads by superposition, the Newtonian estimate, a nonlinear
+// C_N table against a scalar root, and the axial follower force against
+// the beam-column solution.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sting/aero/aero_system.h"
+#include "sting/aero/static_aeroelastic.h"
+#include "sting/beam/influence.h"
+#include "sting/beam/lumping.h"
+#include "sting/model/errors.h"
+#include "test_support.h"
+
+namespace sting {
+namespace {
+
+using test::kPi;
+using test::Relative;
+using test::UniformBeam;
+
+constexpr double kDeg = kPi / 180.0;
+
+struct Case {
+  Problem problem;
+  std::unique_ptr<BeamModel> model;
+  std::vector<Lump> lumps;
+  InfluenceResult influence;
+  AeroSystem system;
+
+  void Build() {
+    model = std::make_unique<BeamModel>(problem);
+    lumps = BuildLumps(problem, *model);
+    std::vector<double> stations;
+    for (const auto& l : lumps) stations.push_back(l.x_m);
+    influence = ComputeInfluence(*model, stations);
+    system = BuildAeroSystem(problem, *model, lumps, influence.K);
+  }
+  DivergenceResult Divergence(bool full = false) const {
+    return SolveDivergence(system, influence.C, influence.K, 0.0,
+                           problem.aerodynamics->q_max_Pa, full);
+  }
+  TrimResult Trim(double q, std::optional<double> alpha_p, std::optional<double> target) const {
+    TrimRequest r;
+    r.q_inf_Pa = q;
+    r.alpha_p_rad = alpha_p;
+    r.target_alpha_T_rad = target;
+    return SolveTrim(problem, *model, system, influence.C, r);
+  }
+};
+
+// A 2 m, r = 5 cm steel cantilever with a 50 kg model at x_model carrying
+// S = 0.1 m^2, C_N_alpha = 3 /rad.
+Case ModelOnUniformSting(double x_model, int segments = 8) {
+  UniformBeam u(2.0, 0.05);
+  Case c;
+  c.problem = u.problem;
+  test::SetSegments(&c.problem, segments);
+  Mass m;
+  m.name = "model";
+  m.x_m = x_model;
+  m.mass_kg = 50.0;
+  m.inertia_cg_kgm2 = 2.0;
+  c.problem.masses = {m};
+  Aerodynamics a;
+  a.flow.q = TimeHistory::Constant(5e4);
+  a.q_max_Pa = 5e4;
+  AeroBody b;
+  b.mass = "model";
+  b.area_m2 = 0.1;
+  b.length_m = 0.5;
+  b.normal.slope_per_rad = 3.0;
+  a.bodies = {b};
+  c.problem.aerodynamics = a;
+  return c;
+}
+
+double UniformEI() { return UniformBeam(2.0, 0.05).EI(); }
+
+TEST(Divergence, RigidModelOnUniformStingMatchesClosedForm) {
+  const double L = 2.0, EI = UniformEI(), S = 0.1, CNa = 3.0;
+  // Centre of pressure at the station: q_D = 2 EI / (S C_N_alpha L^2).
+  {
+    Case c = ModelOnUniformSting(0.0);
+    c.Build();
+    const DivergenceResult d = c.Divergence();
+    ASSERT_TRUE(d.diverges);
+    EXPECT_LT(Relative(d.q_divergence_Pa, EI / (S * CNa * L * L / 2)), 1e-10);
+    EXPECT_EQ(d.reduced_size, 1);
+    EXPECT_LT(d.residual, 1e-10);
+    EXPECT_NEAR(d.margin, d.q_divergence_Pa / 5e4 - 1, 1e-12);
+  }
+  // Centre of pressure e = 0.3 m ahead, once as C_m_alpha = C_N_alpha e / d
+  // and once as a body standing at x = -e on the rigid extension.
+  const double e = 0.3;
+  const double expected = EI / (S * CNa * (L * L / 2 + e * L));
+  {
+    Case c = ModelOnUniformSting(0.0);
+    c.problem.aerodynamics->bodies[0].pitching.slope_per_rad = CNa * e / 0.5;
+    c.Build();
+    EXPECT_LT(Relative(c.Divergence().q_divergence_Pa, expected), 1e-10);
+  }
+  {
+    Case c = ModelOnUniformSting(-e);
+    c.Build();
+    const DivergenceResult d = c.Divergence();
+    EXPECT_LT(Relative(d.q_divergence_Pa, expected), 1e-10);
+    // The full 2n eigenproblem agrees with the reduction.
+    const DivergenceResult f = c.Divergence(true);
+    EXPECT_EQ(f.reduced_size, 2 * c.system.n);
+    EXPECT_LT(Relative(f.q_divergence_Pa, expected), 1e-9);
+    // The divergent shape is the static shape under a tip load: z_1/theta_1
+    // = (L^3/3 + e L^2/2 + ...) is that of a force at -e; check the
+    // largest rotation is +1 deg and the model rotates most.
+    EXPECT_NEAR(d.shape(c.system.n), 1.0 * kDeg, 1e-15);
+  }
+  // A centre of pressure far enough behind the station (e < -L/2) gives
+  // no divergence at all.
+  {
+    Case c = ModelOnUniformSting(0.0);
+    c.problem.aerodynamics->bodies[0].pitching.slope_per_rad = CNa * -1.2 / 0.5;
+    c.Build();
+    EXPECT_FALSE(c.Divergence().diverges);
+    EXPECT_TRUE(std::isinf(c.Divergence().q_divergence_Pa));
+  }
+}
+
+TEST(Trim, LinearTrimMatchesClosedFormBothWays) {
+  Case c = ModelOnUniformSting(0.0);
+  c.Build();
+  const double q_D = c.Divergence().q_divergence_Pa;
+  for (double lambda : {0.2, 0.6, 0.925}) {
+    const double q = lambda * q_D;
+    const double alpha_p = 0.6 * kDeg;
+    const TrimResult t = c.Trim(q, alpha_p, std::nullopt);
+    const int th = c.system.n + c.system.bodies[0].lump;
+    EXPECT_LT(Relative(t.x(th), lambda * alpha_p / (1 - lambda)), 1e-10) << lambda;
+    EXPECT_NEAR(t.stability, lambda, 1e-9);
+    // The static solution under the trim loads has the same tip rotation.
+    EXPECT_LT(Relative(t.structure.tip_rotation_rad, t.x(th)), 1e-10);
+    // The inverse: alpha_p = alpha_T (1 - lambda).
+    const TrimResult inv = c.Trim(q, std::nullopt, 8.0 * kDeg);
+    EXPECT_LT(Relative(inv.alpha_p_rad, 8.0 * kDeg * (1 - lambda)), 1e-10) << lambda;
+    EXPECT_NEAR(inv.forces.bodies[0].alpha_T_rad, 8.0 * kDeg, 1e-13);
+  }
+  // Past divergence there is no stable equilibrium.
+  EXPECT_THROW(c.Trim(1.05 * q_D, 0.6 * kDeg, std::nullopt), NumericalError);
+}
+
+TEST(Trim, StingAirloadsAddByInfluenceSuperposition) {
+  // Given C_j on the segments of a uniform sting: the rotation at the tip
+  // per unit force at a is (L - a)^2 / (2 EI), so
+  //   q_D = EI / (S C_N_alpha [L^2/2 + sum C_j (L - a_j)^2 / 2]).
+  const double L = 2.0, EI = UniformEI();
+  Case c = ModelOnUniformSting(0.0, 4);
+  c.problem.aerodynamics->sting.mode = StingAirloads::Mode::kGiven;
+  c.problem.aerodynamics->sting.given = {0.0, 0.5, 0.8, 1.1};
+  c.Build();
+  EXPECT_NEAR(c.system.sum_C, 2.4, 1e-15);
+  double flex = L * L / 2;
+  for (int j = 0; j < 4; ++j) {
+    const double a = (j + 0.5) * L / 4;  // segment centroids
+    flex += c.problem.aerodynamics->sting.given[static_cast<std::size_t>(j)] * (L - a) * (L - a) / 2;
+  }
+  const double q_D = EI / (0.1 * 3.0 * flex);
+  EXPECT_LT(Relative(c.Divergence().q_divergence_Pa, q_D), 1e-10);
+  const TrimResult t = c.Trim(0.5 * q_D, 1.0 * kDeg, std::nullopt);
+  EXPECT_LT(Relative(t.x(c.system.n), 1.0 * kDeg), 1e-10);  // lambda = 1/2
+  EXPECT_LT(Relative(t.forces.sting_normal_N[4], 1.1 * t.forces.bodies[0].normal_N), 1e-14);
+}
+
+TEST(StingAirloads, NewtonianEstimateMatchesHandCalculation) {
+  // Cylindrical sting of radius 5 cm, 4 segments of 0.5 m, the first 0.7 m
+  // inside the model. Model: S = 0.1 m^2, planform 0.2 m^2, C_N_alpha = 3.
+  Case c = ModelOnUniformSting(0.0, 4);
+  auto& st = c.problem.aerodynamics->sting;
+  st.mode = StingAirloads::Mode::kEstimated;
+  st.model_planform_m2 = 0.2;
+  st.alpha_ref_rad = 16.0 * kDeg;
+  st.cp_max = 1.84;
+  st.shielded_to_m = 0.7;
+  c.Build();
+  const double sin2 = std::pow(std::sin(16.0 * kDeg), 2);
+  const double cn_cyl = 2.0 / 3.0 * 1.84 * sin2;
+  const double cn_model = 3.0 * 16.0 * kDeg * 0.1 / 0.2;  // on its planform
+  const double per_length = 2 * 0.05 / 0.2 * cn_cyl / cn_model;
+  // Lump 1 is the model; segment 1 (lump 2) lies inside the model.
+  EXPECT_EQ(c.system.sting_C[0], 0.0);
+  EXPECT_EQ(c.system.sting_C[1], 0.0);
+  EXPECT_NEAR(c.system.sting_C[2], 0.3 * per_length, 1e-14);
+  EXPECT_NEAR(c.system.sting_C[3], 0.5 * per_length, 1e-14);
+  EXPECT_NEAR(c.system.sum_C, 1.3 * per_length, 1e-14);
+  // A conical sting section counts its planform ratio alone (Eq. 41b).
+  Case cone = ModelOnUniformSting(0.0, 1);
+  cone.problem.sections[0].r_end_m = 0.07;
+  cone.problem.aerodynamics->sting = st;
+  cone.problem.aerodynamics->sting.shielded_to_m = 0.0;
+  cone.Build();
+  EXPECT_NEAR(cone.system.sum_C, (0.05 + 0.07) * 2.0 / 0.2, 1e-13);
+}
+
+TEST(Trim, NonlinearTableMatchesScalarRoot) {
+  // C_N(alpha) tabulated with a stall-like bend; the centre of pressure at
+  // the station, so theta solves theta = q S C_N(alpha_p + theta) L^2/(2 EI).
+  Case c = ModelOnUniformSting(0.0);
+  auto& cn = c.problem.aerodynamics->bodies[0].normal;
+  cn.slope_per_rad = 0.0;
+  for (int i = -4; i <= 20; ++i) {
+    const double a = i * kDeg;
+    cn.alpha_rad.push_back(a);
+    cn.value.push_back(3.0 * a - 4.0 * a * a * a);
+  }
+  cn.pointer = "/aerodynamics/bodies/0/CN";
+  c.Build();
+  const double flex = 4.0 / (2 * UniformEI());
+  const double q = 0.7 * UniformEI() / (0.1 * 3.0 * 2.0);
+  auto CN = [&](double a) {  // the same piecewise-linear table
+    const double u = a / kDeg + 4.0;
+    const int k = std::min(static_cast<int>(std::floor(u)), 23);
+    const double f = u - k;
+    return (1 - f) * cn.value[static_cast<std::size_t>(k)] + f * cn.value[static_cast<std::size_t>(k) + 1];
+  };
+  const double alpha_p = 3.0 * kDeg;
+  double lo = 0.0, hi = 15.0 * kDeg;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (mid - q * 0.1 * CN(alpha_p + mid) * flex > 0 ? hi : lo) = mid;
+  }
+  const TrimResult t = c.Trim(q, alpha_p, std::nullopt);
+  EXPECT_LT(Relative(t.x(c.system.n), 0.5 * (lo + hi)), 1e-10);
+  EXPECT_GT(t.iterations, 1);
+  // Beyond the table: an error naming it.
+  try {
+    c.Trim(q, 12.0 * kDeg, std::nullopt);
+    ADD_FAILURE() << "no error outside the table";
+  } catch (const NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("/aerodynamics/bodies/0/CN"), std::string::npos);
+  }
+}
+
+TEST(Trim, AxialFollowerForceConvergesToBeamColumn) {
+  // Tip force F and aft follower force P on a uniform cantilever:
+  // EI z'' + P z = (F - P theta_1) x + P z_1 gives, with k^2 = P/EI,
+  //   theta_1 = F (1 - cos kL) / P,  z_1 = F [sin(kL)/k - L cos kL] / P.
+  // With F = q S C_N_alpha (alpha_p + theta_1) and P = q S C_A:
+  //   theta_1 = beta alpha_p / (1 - beta),  beta = C_N_alpha (1 - cos kL) / C_A.
+  const double L = 2.0, EI = UniformEI(), S = 0.1, CNa = 3.0, CA = 1.5;
+  const double q = EI / (L * L * S * CA);  // P = EI / L^2: kL = 1
+  const double P = q * S * CA, k = std::sqrt(P / EI);
+  const double beta = CNa * (1 - std::cos(k * L)) / CA;
+  const double alpha_p = 0.5 * kDeg;
+  const double theta_exact = beta * alpha_p / (1 - beta);
+  const double F = q * S * CNa * (alpha_p + theta_exact);
+  const double z_exact = F * (std::sin(k * L) / k - L * std::cos(k * L)) / P;
+  double previous_error = 1.0;
+  for (int segments : {4, 8, 16, 32}) {
+    Case c = ModelOnUniformSting(0.0, segments);
+    c.problem.aerodynamics->bodies[0].CA = CA;
+    c.Build();
+    const TrimResult t = c.Trim(q, alpha_p, std::nullopt);
+    const double error = Relative(t.x(c.system.n), theta_exact);
+    std::printf("axial follower, %d segments: theta_1 error %.3e, z_1 error %.3e\n", segments,
+                error, Relative(t.x(0), z_exact));
+    // Fourth order in the segment length (measured: 4.7e-5, 3.4e-6,
+    // 2.3e-7, 1.4e-8 for 4 to 32 segments).
+    if (segments > 4) {
+      EXPECT_GT(previous_error / error, 12.0) << segments;
+    }
+    previous_error = error;
+    if (segments == 32) {
+      EXPECT_LT(error, 3e-8);
+      EXPECT_LT(Relative(t.x(0), z_exact), 3e-8);
+    }
+  }
+  // Without the follower term the axial force would be a plain
+  // beam-column load; check the sign of the net effect: C_A stabilises.
+  Case plain = ModelOnUniformSting(0.0, 16);
+  plain.Build();
+  Case axial = ModelOnUniformSting(0.0, 16);
+  axial.problem.aerodynamics->bodies[0].CA = CA;
+  axial.Build();
+  const int th = axial.system.n;
+  EXPECT_LT(axial.Trim(0.5 * q, alpha_p, std::nullopt).x(th),
+            plain.Trim(0.5 * q, alpha_p, std::nullopt).x(th));
+  EXPECT_GT(axial.Divergence().q_divergence_Pa, plain.Divergence().q_divergence_Pa);
+}
+
+}  // namespace
+}  // namespace sting
