@@ -74,6 +74,7 @@ add_library(sting_core
   src/sting/io/results.cc
   src/sting/io/plot.cc
   src/sting/io/modes_results.cc
+  src/sting/io/aero_results.cc
 )
 add_library(sting::core ALIAS sting_core)
 target_include_directories(sting_core PUBLIC
@@ -90,6 +91,8 @@ add_executable(sting_cli
   cli/cmd_static.cc
   cli/cmd_influence.cc
   cli/cmd_modes.cc
+  cli/cmd_divergence.cc
+  cli/cmd_trim.cc
 )
 set_target_properties(sting_cli PROPERTIES OUTPUT_NAME sting
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "sting/io/atomic_file.h"
+#include "sting/io/problem_reader.h"
 #include "sting/model/errors.h"
 #include "sting/model/units.h"
 
@@ -25,6 +26,32 @@ std::vector<double> ParseStations(const std::string& text, UnitSystem units,
   }
   if (out.empty()) throw InputError("", option, "no stations given");
   return out;
+}
+
+double ParseOptionQuantity(const std::string& text, QuantityKind kind, UnitSystem units,
+                           const std::string& option) {
+  try {
+    return ParseQuantity(text, kind, units);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("", option, fmt::format("'{}': {}", text, e.what()));
+  }
+}
+
+std::unique_ptr<AeroContext> LoadAeroContext(const std::string& path, const std::string& command) {
+  auto c = std::make_unique<AeroContext>();
+  c->problem = ReadProblemFile(path);
+  if (!c->problem.aerodynamics || c->problem.aerodynamics->bodies.empty())
+    throw InputError(path, c->problem.aerodynamics ? "/aerodynamics/bodies" : "/aerodynamics",
+                     fmt::format("`sting {}` needs an aerodynamics block with at least one "
+                                 "body (see README.md, \"Aerodynamics\")",
+                                 command));
+  c->model = std::make_unique<BeamModel>(c->problem);
+  c->lumps = BuildLumps(c->problem, *c->model);
+  std::vector<double> stations;
+  for (const auto& l : c->lumps) stations.push_back(l.x_m);
+  c->influence = ComputeInfluence(*c->model, stations);
+  c->system = BuildAeroSystem(c->problem, *c->model, c->lumps, c->influence.K);
+  return c;
 }
 
 void CheckDistinctOutputs(const std::vector<std::string>& paths) {

@@ -8,6 +8,12 @@
 #include <utility>
 #include <vector>
 
+#include <memory>
+
+#include "sting/aero/aero_system.h"
+#include "sting/beam/beam_model.h"
+#include "sting/beam/influence.h"
+#include "sting/beam/lumping.h"
 #include "sting/model/problem.h"
 
 namespace sting::cli {
@@ -19,6 +25,27 @@ void SetupCheck(CLI::App& app, Runner* runner);
 void SetupStatic(CLI::App& app, Runner* runner);
 void SetupInfluence(CLI::App& app, Runner* runner);
 void SetupModes(CLI::App& app, Runner* runner);
+void SetupDivergence(CLI::App& app, Runner* runner);
+void SetupTrim(CLI::App& app, Runner* runner);
+
+// A problem with its lumped aeroelastic system (the system points into the
+// problem, so the context stays where it was made).
+struct AeroContext {
+  Problem problem;
+  std::unique_ptr<BeamModel> model;
+  std::vector<Lump> lumps;
+  InfluenceResult influence;
+  AeroSystem system;
+};
+// Reads the problem and builds the system; a problem without an
+// `aerodynamics` block with a body is bad input for `command`.
+std::unique_ptr<AeroContext> LoadAeroContext(const std::string& path, const std::string& command);
+
+// A value given on the command line: a number in the file's unit of the kind
+// (degrees for angles) or a string with its own unit. Throws InputError
+// naming the option.
+double ParseOptionQuantity(const std::string& text, QuantityKind kind, UnitSystem units,
+                           const std::string& option);
 
 // Parses "x1,x2,..." (numbers in the file's length unit, or with units:
 // "10 in,0.5 m"). Throws InputError naming the option.

@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   sting::cli::SetupStatic(app, &runner);
   sting::cli::SetupInfluence(app, &runner);
   sting::cli::SetupModes(app, &runner);
+  sting::cli::SetupDivergence(app, &runner);
+  sting::cli::SetupTrim(app, &runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -87,9 +87,9 @@ Equilibrium Solve(const AeroSystem& s, const Eigen::MatrixXd& C, double q_inf,
     const double det_scale = e.jacobian.matrixLU().diagonal().cwiseAbs().minCoeff();
     if (!(det_scale > 1e-14))
       throw NumericalError(fmt::format(
-          "no static equilibrium at q = {:.6g} Pa, alpha_p = {:.6g} deg: the system "
-          "is singular there (at divergence)",
-          q_inf, alpha_p / kDeg));
+          "no static equilibrium at alpha_p = {:.6g} deg: the system is singular there "
+          "(at divergence)",
+          alpha_p / kDeg));
     const Eigen::VectorXd dx = e.jacobian.solve(F);
     double step = 1.0;
     Eigen::VectorXd trial;
@@ -117,9 +117,9 @@ Equilibrium Solve(const AeroSystem& s, const Eigen::MatrixXd& C, double q_inf,
     }
   }
   throw NumericalError(fmt::format(
-      "Newton's method found no static equilibrium at q = {:.6g} Pa, alpha_p = {:.6g} deg "
-      "in 100 steps (residual {:.3g})",
-      q_inf, alpha_p / kDeg, F.norm()));
+      "Newton's method found no static equilibrium at alpha_p = {:.6g} deg in 100 steps "
+      "(residual {:.3g})",
+      alpha_p / kDeg, F.norm()));
 }
 
 }  // namespace
@@ -208,9 +208,8 @@ TrimResult SolveTrim(const Problem& problem, const BeamModel& model, const AeroS
     const double gain = 1.0 + v(t1);
     if (!(gain > 0.0) || !std::isfinite(gain))
       throw NumericalError(fmt::format(
-          "no preset angle gives alpha_T = {:.6g} deg at q = {:.6g} Pa: the sting is past "
-          "divergence there",
-          target / kDeg, req.q_inf_Pa));
+          "no preset angle gives alpha_T = {:.6g} deg: the sting is past divergence",
+          target / kDeg));
     double alpha_p = target / gain;
     Eigen::VectorXd x = Eigen::VectorXd::Zero(N);
     for (int it = 0;; ++it) {
@@ -241,9 +240,9 @@ TrimResult SolveTrim(const Problem& problem, const BeamModel& model, const AeroS
   r.stability = LargestRealEigenvalue(C * e.forces.dQdq);
   if (r.stability >= 1.0)
     throw NumericalError(fmt::format(
-        "the equilibrium at q = {:.6g} Pa is statically unstable (C dQ/dq has an "
-        "eigenvalue {:.6g} >= 1): q is past divergence",
-        req.q_inf_Pa, r.stability));
+        "the equilibrium is statically unstable (C dQ/dq has an eigenvalue {:.6g} >= 1): "
+        "q is past divergence",
+        r.stability));
   // The stresses: the generalized forces as point loads at the lump
   // stations, with gravity when asked.
   Loads loads = req.self_weight ? PitchedGravity(problem, r.alpha_p_rad) : Loads{};

@@ -72,6 +72,9 @@ void CheckIncreasing(const JsonNode& array, const std::vector<double>& t) {
 CsvTable ReadTrace(const JsonNode& file_node, const std::string& base_dir) {
   std::filesystem::path path(file_node.String());
   if (path.is_relative()) path = std::filesystem::path(base_dir) / path;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    file_node.Fail(fmt::format("cannot open the trace '{}'", path.string()));
   try {
     return ReadCsvFile(path.string());
   } catch (const InputError& e) {
@@ -335,9 +338,15 @@ Aerodynamics ReadAerodynamics(const JsonNode& node, const Problem& problem) {
       if (a.flow.q.values()[i] < 0.0)
         qn.Fail(fmt::format("the dynamic pressure is negative at t = {} s",
                             a.flow.q.times()[i]));
-  if (flow.Has("V") && a.flow.V.kind() == TimeHistory::Kind::kTable)
-    for (double v : a.flow.V.values())
-      if (!(v > 0.0)) flow.At("V").Fail("the velocity must be positive throughout");
+  if (flow.Has("V")) {
+    const TimeHistory& V = a.flow.V;
+    bool positive = true;
+    if (V.kind() == TimeHistory::Kind::kTable)
+      for (double v : V.values()) positive = positive && v > 0.0;
+    else if (V.kind() != TimeHistory::Kind::kFourier && V.kind() != TimeHistory::Kind::kPolynomial)
+      positive = V.Value(-1e300) > 0.0 && V.Value(1e300) > 0.0;  // both levels
+    if (!positive) flow.At("V").Fail("the velocity must be positive throughout");
+  }
   if (auto qm = node.Find("q_max")) {
     a.q_max_Pa = qm->PositiveQuantity(QK::kStress);
   } else {

@@ -66,6 +66,10 @@ nlohmann::json UnitsJson(UnitSystem units) {
           {"shear", f},
           {"stress", o.label(QK::kStress)},
           {"strain", "1"},
+          {"dynamic_pressure", o.label(QK::kStress)},
+          {"area", o.label(QK::kArea)},
+          {"velocity", o.label(QK::kVelocity)},
+          {"time", "s"},
           {"mass", o.label(QK::kMass)},
           {"inertia", o.label(QK::kMassInertia)},
           {"frequency", "Hz"},
@@ -233,6 +237,11 @@ nlohmann::json ExtremeJson(const Out& o, const BeamModel& model,
   return j;
 }
 }  // namespace
+
+nlohmann::json StressExtremeJson(UnitSystem units, const BeamModel& model,
+                                 const StressExtreme& extreme, bool with_stress) {
+  return ExtremeJson(Out{units}, model, extreme, with_stress);
+}
 
 nlohmann::json StaticJson(const Problem& problem, const BeamModel& model,
                           const std::vector<StaticResult>& cases,

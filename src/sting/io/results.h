@@ -49,6 +49,12 @@ std::string InfluenceCsv(const Problem& problem,
 Eigen::MatrixXd FlexibilityInUnits(const Eigen::MatrixXd& C, UnitSystem units);
 Eigen::MatrixXd StiffnessInUnits(const Eigen::MatrixXd& K, UnitSystem units);
 
+// A stress extreme in the file's units: {"value", "x", "material",
+// "allowable", "margin"} for the largest stress (with_stress), or
+// {"value" (the margin), "x", "material", "stress", "allowable"}.
+nlohmann::json StressExtremeJson(UnitSystem units, const BeamModel& model,
+                                 const StressExtreme& extreme, bool with_stress);
+
 // Throws NumericalError naming the first non-finite number in a result
 // document (a JSON null produced from NaN or infinity where a number was due).
 void CheckFinite(const nlohmann::json& document, const std::string& what);

@@ -1,0 +1,77 @@
+// sting divergence PROBLEM: the lowest dynamic pressure q_D at which the
+// lumped sting-model system has a non-trivial static equilibrium under its
+// own aerodynamic loads (K x = q_D A x), the margin q_D / q_max - 1 and the
+// divergent shape. Exit 1 when the margin is negative (q_D < q_max).
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <memory>
+
+#include "common.h"
+#include "sting/aero/static_aeroelastic.h"
+#include "sting/io/aero_results.h"
+#include "sting/io/results.h"
+#include "sting/model/errors.h"
+
+namespace sting::cli {
+namespace {
+
+struct DivergenceCommandOptions {
+  std::string problem;
+  std::string json;
+  std::string alpha_p;
+  std::string q_max;
+  bool full = false;
+};
+
+int RunDivergence(const DivergenceCommandOptions& options) {
+  CheckDistinctOutputs({options.json});
+  const auto c = LoadAeroContext(options.problem, "divergence");
+  const Aerodynamics& aero = *c->problem.aerodynamics;
+  double alpha_p = aero.flow.alpha_p.Value(0.0);
+  if (!options.alpha_p.empty())
+    alpha_p = ParseOptionQuantity(options.alpha_p, QuantityKind::kAngle, c->problem.units,
+                                  "--alpha-p");
+  double q_max = aero.q_max_Pa;
+  if (!options.q_max.empty()) {
+    q_max = ParseOptionQuantity(options.q_max, QuantityKind::kStress, c->problem.units, "--q-max");
+    if (!(q_max > 0.0)) throw InputError("", "--q-max", "q_max must be positive");
+  }
+  const DivergenceResult d =
+      SolveDivergence(c->system, c->influence.C, c->influence.K, alpha_p, q_max, options.full);
+  const nlohmann::json json = DivergenceJson(c->problem, c->lumps, c->system, d);
+  CheckFinite(json, "divergence");
+  std::vector<std::pair<std::string, std::string>> outputs;
+  if (!options.json.empty()) outputs.emplace_back(options.json, json.dump(2) + "\n");
+  if (options.json != "-")
+    outputs.emplace_back("-", DivergenceTable(c->problem, c->lumps, c->system, d));
+  WriteOutputs(outputs);
+  if (d.diverges && d.margin < 0.0) {
+    fmt::print(stderr, "check failed: the sting diverges at q = {:.6g}, below q_max\n",
+               d.q_divergence_Pa / SystemUnit(c->problem.units, QuantityKind::kStress).to_si);
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+void SetupDivergence(CLI::App& app, Runner* runner) {
+  auto options = std::make_shared<DivergenceCommandOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "divergence", "Static divergence of the sting-model system: q_D from K x = q_D A x, "
+                    "the margin q_D/q_max - 1 and the divergent shape. Exit 1 if q_D < q_max.");
+  sub->add_option("problem", options->problem, "Problem JSON file with an aerodynamics block")
+      ->required();
+  sub->add_option("--json", options->json, "Write the results as JSON to FILE ('-': stdout)");
+  sub->add_option("--alpha-p", options->alpha_p,
+                  "Sting pitch to linearise about, deg or with a unit (default: alpha_p(0))");
+  sub->add_option("--q-max", options->q_max,
+                  "Largest dynamic pressure of the run, in the file's unit or with one "
+                  "(default: aerodynamics.q_max or the largest q(t))");
+  sub->add_flag("--full", options->full,
+                "Solve the full 2n eigenproblem instead of its reduction to the loaded rotations");
+  sub->callback([options, runner] { *runner = [options] { return RunDivergence(*options); }; });
+}
+
+}  // namespace sting::cli

@@ -1,0 +1,120 @@
+// `sting divergence` and `sting trim` on the shipped HIRT problems, checked
+// against `sting static` (an independent path: the continuous statics under
+// the 24,000 lbf of condition 7) through the single-mass closed forms
+//   q_D = q_max alpha_T / theta_F,  alpha_p = alpha_T - theta_F,
+// theta_F the tip rotation under the normal force at alpha_T = 8 deg.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_support.h"
+
+namespace sting::test {
+namespace {
+
+using nlohmann::json;
+
+json RunJson(const std::string& args, int expected_exit = 0) {
+  ScratchDir dir;
+  const CliResult r = RunSting(args + " --json out.json", dir.path());
+  EXPECT_EQ(r.exit_code, expected_exit) << args << "\n" << r.err;
+  return json::parse(ReadText(dir.path() / "out.json"));
+}
+
+struct Hirt {
+  const char* file;
+  double report_alpha_p_deg;  // the report's Section 3.1, where it gives one
+};
+
+TEST(AeroCli, HirtDivergenceAndTrimAgreeWithTheStatics) {
+  for (const char* name : {"hirt_steel", "hirt_carbide", "hirt_composite"}) {
+    const std::string problem = SourcePath(std::string("problems/") + name + ".json");
+    const json st = RunJson("static " + problem + " --case 'condition 7'");
+    const double theta_F = st["load_cases"][0]["tip"]["rotation_deg"].get<double>();
+    const double stress = st["load_cases"][0]["max_stress"]["value"].get<double>();
+
+    const json d = RunJson("divergence " + problem);
+    EXPECT_NEAR(d["divergence"]["q_divergence"].get<double>(), 20.0 * 8.0 / theta_F, 1e-9) << name;
+    EXPECT_NEAR(d["divergence"]["margin"].get<double>(), 8.0 / theta_F - 1.0, 1e-9) << name;
+    EXPECT_EQ(d["units"]["dynamic_pressure"], "psi");
+
+    const json t = RunJson("trim " + problem + " --target-alpha 8");
+    EXPECT_NEAR(t["trim"]["alpha_p_deg"].get<double>(), 8.0 - theta_F, 1e-9) << name;
+    EXPECT_NEAR(t["trim"]["alpha_T_deg"].get<double>(), 8.0, 1e-10) << name;
+    EXPECT_NEAR(t["trim"]["theta_1_deg"].get<double>(), theta_F, 1e-9) << name;
+    EXPECT_NEAR(t["trim"]["max_stress"]["value"].get<double>(), stress, 1e-6 * stress) << name;
+    EXPECT_NEAR(t["trim"]["bodies"][0]["normal_force"].get<double>(), 24000.0, 1e-6) << name;
+    for (const char* key : {"margin", "allowable", "x", "material"})
+      EXPECT_TRUE(t["trim"]["max_stress"].contains(key)) << key;
+  }
+}
+
+TEST(AeroCli, SteelStingStoryOfSection31) {
+  const std::string steel = SourcePath("problems/hirt_steel.json");
+  // About 0.6 deg of preset for 8 deg; the margin is small (8 %).
+  const json t = RunJson("trim " + steel + " --target-alpha 8");
+  EXPECT_NEAR(t["trim"]["alpha_p_deg"].get<double>(), 0.60, 0.01);
+  const json d = RunJson("divergence " + steel);
+  EXPECT_GT(d["divergence"]["margin"].get<double>(), 0.0);
+  EXPECT_LT(d["divergence"]["margin"].get<double>(), 0.1);
+  // alpha_p = 0.85 deg: alpha_T = 0.85 / (1 - lambda), far past 8 deg.
+  const double lambda = d["divergence"]["lambda"].get<double>();
+  const json t85 = RunJson("trim " + steel + " --alpha-p 0.85");
+  EXPECT_NEAR(t85["trim"]["alpha_T_deg"].get<double>(), 0.85 / (1 - lambda), 1e-9);
+  // Past divergence: no equilibrium, exit 1, nothing written.
+  ScratchDir dir;
+  const CliResult r = RunSting("trim " + steel + " --q '22 psi' --json out.json", dir.path());
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("divergence"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "out.json"));
+  // A q_max above q_D fails the divergence check (exit 1) but still reports.
+  const json over = RunJson("divergence " + steel + " --q-max '22 psi'", 1);
+  EXPECT_LT(over["divergence"]["margin"].get<double>(), 0.0);
+}
+
+TEST(AeroCli, BadOptions) {
+  const std::string steel = SourcePath("problems/hirt_steel.json");
+  ScratchDir dir;
+  for (const char* args : {"trim P --alpha-p 1 --target-alpha 8", "trim P --alpha-p 95",
+                           "trim P --q abc", "trim P --q '20 in'", "divergence P --q-max -3",
+                           "divergence P --alpha-p '3 furlong'"}) {
+    std::string a = args;
+    a.replace(a.find('P'), 1, steel);
+    const CliResult r = RunSting(a, dir.path());
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find("--"), std::string::npos) << args << ": " << r.err;
+  }
+}
+
+TEST(AeroCli, CsvTraceErrorsNameTheLine) {
+  ScratchDir dir;
+  json p = json::parse(ReadText(SourcePath("problems/hirt_steel.json")));
+  p["aerodynamics"]["flow"]["q"] = {{"type", "csv"}, {"file", "q.csv"}, {"value_column", "q"}};
+  WriteText(dir.path() / "p.json", p.dump());
+  WriteText(dir.path() / "q.csv", "t,q\n0,0\n0.1,abc\n");
+  CliResult r = RunSting("check p.json", dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("q.csv: line 3: column 'q': 'abc'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("/aerodynamics/flow/q/file"), std::string::npos) << r.err;
+  WriteText(dir.path() / "q.csv", "t,q\n0,0\n0.1,5\n0.1,6\n");
+  r = RunSting("check p.json", dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("q.csv: line 4: times must increase"), std::string::npos) << r.err;
+  WriteText(dir.path() / "q.csv", "t,q\n0,20\n");
+  r = RunSting("check p.json", dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("at least two"), std::string::npos) << r.err;
+  WriteText(dir.path() / "q.csv", "t,q\n0,0\n0.1,20\n0.3,20\n");
+  r = RunSting("trim p.json --target-alpha 8", dir.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  // A Fourier fit of the trace reports its residual through the table it
+  // fits; here three points and one term fit exactly.
+  p["aerodynamics"]["flow"]["q"] = {{"type", "fourier_fit"}, {"file", "q.csv"}, {"terms", 1}};
+  p["aerodynamics"]["q_max"] = 20;
+  WriteText(dir.path() / "p.json", p.dump());
+  r = RunSting("divergence p.json", dir.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+}  // namespace
+}  // namespace sting::test
