@@ -82,7 +82,13 @@ TEST(Problems, EveryShippedProblemRunsEveryCommand) {
   for (const auto& entry : std::filesystem::directory_iterator(SourcePath("problems"))) {
     if (entry.path().extension() != ".json") continue;
     ScratchDir dir;
-    for (const char* cmd : {"check", "static", "influence"}) {
+    for (const char* cmd : {"check", "static", "influence", "modes --count 3"}) {
+      const CliResult r = RunSting(std::string(cmd) + " '" + entry.path().string() + "'", dir.path());
+      EXPECT_EQ(r.exit_code, 0) << cmd << " " << entry.path() << ": " << r.err;
+    }
+    // Problems with aerodynamics run the static aeroelastic commands too.
+    if (ReadText(entry.path()).find("\"aerodynamics\"") == std::string::npos) continue;
+    for (const char* cmd : {"divergence", "trim", "trim --target-alpha 8"}) {
       const CliResult r = RunSting(std::string(cmd) + " '" + entry.path().string() + "'", dir.path());
       EXPECT_EQ(r.exit_code, 0) << cmd << " " << entry.path() << ": " << r.err;
     }

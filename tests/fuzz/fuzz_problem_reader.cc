@@ -1,11 +1,12 @@
 // libFuzzer target: arbitrary bytes as a problem file. Bad input must end in
 // InputError; a valid problem is analysed (static, Rayleigh, lumping,
-// influence, lumped modes), where only NumericalError may be thrown and every
-// reported number must be finite.
+// influence, lumped modes and, with aerodynamics, divergence and trim), where
+// only NumericalError may be thrown and every reported number must be finite.
 #include <cmath>
 #include <cstdint>
 #include <string>
 
+#include "sting/aero/static_aeroelastic.h"
 #include "sting/beam/influence.h"
 #include "sting/beam/lumping.h"
 #include "sting/beam/modes.h"
@@ -41,6 +42,19 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       const ModalResult modes = SolveLumpedModes(inf.C, LumpedMassMatrix(lumps), stations, 3);
       for (double f : modes.frequencies_Hz)
         if (!std::isfinite(f)) __builtin_trap();
+      if (problem.aerodynamics && !problem.aerodynamics->bodies.empty()) {
+        const AeroSystem sys = BuildAeroSystem(problem, model, lumps, inf.K);
+        const DivergenceResult d =
+            SolveDivergence(sys, inf.C, inf.K, 0.0, problem.aerodynamics->q_max_Pa);
+        if (d.diverges && !(std::isfinite(d.q_divergence_Pa) && d.shape.allFinite()))
+          __builtin_trap();
+        TrimRequest request;
+        request.q_inf_Pa = problem.aerodynamics->q_max_Pa;
+        request.alpha_p_rad = problem.aerodynamics->flow.alpha_p.Value(0.0);
+        const TrimResult t = SolveTrim(problem, model, sys, inf.C, request);
+        if (!t.x.allFinite() || !std::isfinite(t.structure.max_stress.stress_Pa))
+          __builtin_trap();
+      }
     }
   } catch (const NumericalError&) {
   } catch (const std::invalid_argument&) {

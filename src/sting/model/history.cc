@@ -336,6 +336,8 @@ TimeHistory FitFourier(const std::vector<double>& t,
         std::to_string(qr.rank()) + " of " + std::to_string(columns) +
         "): use fewer terms or a longer period");
   const Eigen::VectorXd c = qr.solve(rhs);
+  if (!c.allFinite())
+    throw std::invalid_argument("the fit overflows: the data are too large");
   std::vector<double> a(static_cast<std::size_t>(terms)), b(a.size());
   for (int k = 1; k <= terms; ++k) {
     a[static_cast<std::size_t>(k - 1)] = c(2 * k - 1);
@@ -345,9 +347,12 @@ TimeHistory FitFourier(const std::vector<double>& t,
   const Eigen::VectorXd r = X * c - rhs;
   FitResidual fit;
   fit.samples = static_cast<int>(rows);
-  fit.rms = std::sqrt(r.squaredNorm() / static_cast<double>(rows));
+  const double root_n = std::sqrt(static_cast<double>(rows));
+  fit.rms = r.stableNorm() / root_n;  // stableNorm: no overflow of the squares
   fit.max_abs = r.cwiseAbs().maxCoeff();
-  fit.data_rms = std::sqrt(rhs.squaredNorm() / static_cast<double>(rows));
+  fit.data_rms = rhs.stableNorm() / root_n;
+  if (!std::isfinite(fit.rms) || !std::isfinite(fit.max_abs))
+    throw std::invalid_argument("the fit overflows: the data are too large");
   h.set_fit(fit);
   return h;
 }
