@@ -66,10 +66,13 @@ add_library(sting_core
   src/sting/beam/fem.cc
   src/sting/aero/aero_system.cc
   src/sting/aero/static_aeroelastic.cc
+  src/sting/dynamics/transient.cc
+  src/sting/dynamics/transient_run.cc
   src/sting/io/json_reader.cc
   src/sting/io/problem_reader.cc
   src/sting/io/csv_reader.cc
   src/sting/io/aero_reader.cc
+  src/sting/io/simulation_reader.cc
   src/sting/io/atomic_file.cc
   src/sting/io/results.cc
   src/sting/io/plot.cc

@@ -282,7 +282,7 @@ StingAirloads ReadStingLoads(const JsonNode& node, const Problem& problem) {
   StingAirloads s;
   if (node.Has("C") == node.Has("estimate"))
     node.Fail("give either C (one value per lumping segment) or estimate");
-  const std::size_t segments = problem.lump_boundaries_m.size() - 1;
+  const std::size_t segments = problem.LumpSegmentCount();
   if (auto c = node.Find("C")) {
     s.mode = StingAirloads::Mode::kGiven;
     s.given = Numbers(*c, 1.0);
@@ -361,15 +361,17 @@ Aerodynamics ReadAerodynamics(const JsonNode& node, const Problem& problem) {
         b.At("mass").Fail(fmt::format("mass '{}' already has a body", a.bodies.back().mass));
     }
   }
-  if (auto s = node.Find("sting_loads")) {
-    if (a.bodies.empty())
-      s->Fail("sting loads scale with the model's normal force: give a body first");
-    a.sting = ReadStingLoads(*s, problem);
-  }
   if (auto m = node.Find("measured_loads")) {
     m->ExpectObject({"N_T1", "M_T1"});
     if (auto n = m->Find("N_T1")) a.measured_normal = ReadHistory(*n, QK::kForce, base);
     if (auto n = m->Find("M_T1")) a.measured_moment = ReadHistory(*n, QK::kMoment, base);
+  }
+  if (auto s = node.Find("sting_loads")) {
+    if (a.bodies.empty() && !a.measured_normal)
+      s->Fail("sting loads scale with the model's normal force: give a body or a measured N_T1");
+    a.sting = ReadStingLoads(*s, problem);
+    if (a.bodies.empty() && a.sting.mode == StingAirloads::Mode::kEstimated)
+      s->Fail("the estimate needs the model's C_N: give a body, or C per segment");
   }
   const bool dynamic_terms = std::any_of(a.bodies.begin(), a.bodies.end(), [](const AeroBody& b) {
     return b.CN_alphadot != 0.0 || b.CN_q != 0.0 || b.Cm_alphadot != 0.0 || b.Cm_q != 0.0;

@@ -10,6 +10,7 @@
 
 #include "sting/io/aero_reader.h"
 #include "sting/io/json_reader.h"
+#include "sting/io/simulation_reader.h"
 #include "sting/model/errors.h"
 #include "sting_embedded_materials.h"
 
@@ -384,7 +385,10 @@ std::vector<double> ReadLumping(const std::optional<JsonNode>& node,
       b.back() = length;
       return b;
     }
-    if (auto sn = node->Find("segments")) segments = sn->Integer(1, kMaxLumpSegments);
+    if (auto sn = node->Find("segments")) {
+      segments = sn->Integer(0, kMaxLumpSegments);
+      if (segments == 0) return b;  // a massless sting: only the masses are lumps
+    }
   }
   for (long i = 0; i <= segments; ++i)
     b.push_back(length * static_cast<double>(i) / static_cast<double>(segments));
@@ -412,7 +416,7 @@ Problem ReadProblem(const nlohmann::json& json, const std::string& file) {
   JsonNode root(json, file, "", UnitSystem::kSI);
   root.ExpectObject({"name", "description", "units", "materials", "sting",
                      "joints", "masses", "load_cases", "lumping",
-                     "safety_factor", "aerodynamics"});
+                     "safety_factor", "aerodynamics", "simulation"});
   Problem p;
   p.file = file;
   p.units = ReadUnits(root);
@@ -434,7 +438,13 @@ Problem ReadProblem(const nlohmann::json& json, const std::string& file) {
   if (auto m = root.Find("masses")) p.masses = ReadMasses(*m, L);
   if (auto c = root.Find("load_cases")) p.load_cases = ReadLoadCases(*c, L);
   p.lump_boundaries_m = ReadLumping(root.Find("lumping"), L);
+  if (p.lump_boundaries_m.empty() &&
+      std::none_of(p.masses.begin(), p.masses.end(),
+                   [L](const Mass& m) { return m.x_m < L * (1 - 1e-12); }))
+    root.At("lumping").At("segments").Fail(
+        "a massless sting (0 segments) needs a mass off the root to have any lump");
   if (auto a = root.Find("aerodynamics")) p.aerodynamics = ReadAerodynamics(*a, p);
+  if (auto s = root.Find("simulation")) p.simulation = ReadSimulation(*s, p);
   if (auto sf = root.Find("safety_factor")) {
     p.safety_factor = sf->Number();
     if (!(p.safety_factor > 0.0))

@@ -206,7 +206,7 @@ std::string CheckTable(const Problem& problem, const BeamModel& model,
     t += fmt::format("  {:<24} self weight: {:<3}  forces: {}  moments: {}\n", c.name,
                      c.self_weight ? "yes" : "no", c.forces.size(), c.moments.size());
   t += fmt::format("\nLumps: {} ({} segments + masses)\n", lumps.size(),
-                   problem.lump_boundaries_m.size() - 1);
+                   problem.LumpSegmentCount());
   t += fmt::format("  {:>3} {:>12} {:>14} {:>14}  {}\n", "#", "x [" + L + "]",
                    "mass", "Iy", "from");
   for (std::size_t i = 0; i < lumps.size(); ++i)

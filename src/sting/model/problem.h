@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sting/model/aerodynamics.h"
+#include "sting/model/simulation.h"
 #include "sting/model/units.h"
 
 namespace sting {
@@ -91,10 +92,15 @@ struct Problem {
   std::vector<Joint> joints;
   std::vector<Mass> masses;
   std::vector<LoadCase> load_cases;
-  // Lumping boundaries, strictly increasing from 0 to L.
+  // Lumping boundaries, strictly increasing from 0 to L; empty for a
+  // massless sting (`"segments": 0`: only the masses are lumps).
   std::vector<double> lump_boundaries_m;
+  std::size_t LumpSegmentCount() const {
+    return lump_boundaries_m.empty() ? 0 : lump_boundaries_m.size() - 1;
+  }
   double safety_factor = 1.0;
   std::optional<Aerodynamics> aerodynamics;
+  std::optional<SimulationSettings> simulation;
 
   double Length() const {
     double total = 0.0;

@@ -1,0 +1,401 @@
+#include "sting/dynamics/transient.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <boost/numeric/odeint.hpp>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "sting/aero/static_aeroelastic.h"
+#include "sting/beam/influence.h"
+#include "sting/beam/modes.h"
+#include "sting/model/errors.h"
+
+namespace sting {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// A per-lump setting expanded to every lump.
+std::vector<double> Expand(const PerLump& p, int n, const std::string& file) {
+  if (p.values.empty()) return std::vector<double>(static_cast<std::size_t>(n), 0.0);
+  if (p.values.size() == 1) return std::vector<double>(static_cast<std::size_t>(n), p.values[0]);
+  if (static_cast<int>(p.values.size()) != n)
+    throw InputError(file, p.pointer,
+                     fmt::format("{} values for {} lumps (one value, or one per lump in the "
+                                 "order of increasing x)",
+                                 p.values.size(), n));
+  return p.values;
+}
+
+// Prescribed motion and flow at time t.
+struct Flow {
+  double a = 0, ad = 0, add = 0;     // alpha_p and its rates
+  double Pex = 0, Pez = 0;           // P' on e_x, e_z
+  double Ppx = 0, Ppz = 0;           // P'' on e_x, e_z
+  double q = 0, V = 0, Vd = 0;
+  bool has_V = false;
+};
+
+Flow FlowAt(const Problem& p, double t) {
+  Flow f;
+  if (!p.aerodynamics) return f;
+  const FlowHistories& h = p.aerodynamics->flow;
+  const HistorySample al = h.alpha_p.At(t), xo = h.x_o.At(t), zo = h.z_o.At(t);
+  f.a = al.value;
+  f.ad = al.rate;
+  f.add = al.acceleration;
+  const double ca = std::cos(f.a), sa = std::sin(f.a);
+  f.Pex = xo.rate * ca - zo.rate * sa;
+  f.Pez = xo.rate * sa + zo.rate * ca;
+  f.Ppx = xo.acceleration * ca - zo.acceleration * sa;
+  f.Ppz = xo.acceleration * sa + zo.acceleration * ca;
+  f.q = h.q.Value(t);
+  const HistorySample V = h.V.At(t);
+  f.has_V = V.value > 0.0;
+  f.V = V.value;
+  f.Vd = V.rate;
+  return f;
+}
+
+}  // namespace
+
+TransientModel::TransientModel(const Problem& problem, const BeamModel& model,
+                               const SimulationSettings& settings)
+    : problem_(problem), model_(model), settings_(settings) {
+  lumps_ = BuildLumps(problem, model);
+  n_ = static_cast<int>(lumps_.size());
+  const int N = 2 * n_;
+  std::vector<double> stations;
+  for (const auto& l : lumps_) stations.push_back(l.x_m);
+  const InfluenceResult inf = ComputeInfluence(model, stations);
+  C_ = inf.C;
+  K_ = inf.K;
+  M0_ = LumpedMassMatrix(lumps_);
+  length_ = model.length();
+  x_pc_ = problem.pitch_center_m.value_or(length_);
+  const ModalResult modes = SolveLumpedModes(C_, M0_, stations, N);
+  f_min_ = modes.frequencies_Hz.front();
+  f_max_ = modes.frequencies_Hz.back();
+  // Viscous damping: Rayleigh a M + b K, and modal M Phi diag(2 zeta w) Phi^T M
+  // (Phi mass-normalised), which gives mode k exactly the ratio zeta_k.
+  const DampingSettings& d = settings.damping;
+  damping_ = d.rayleigh_mass * M0_ + d.rayleigh_stiffness * K_;
+  if (!d.modal_ratios.empty()) {
+    Eigen::VectorXd g(N);
+    for (int k = 0; k < N; ++k) {
+      const double zeta = d.modal_ratios[std::min<std::size_t>(static_cast<std::size_t>(k),
+                                                               d.modal_ratios.size() - 1)];
+      g(k) = 2.0 * zeta * 2.0 * std::numbers::pi * modes.frequencies_Hz[static_cast<std::size_t>(k)];
+    }
+    const Eigen::MatrixXd MP = M0_ * modes.shapes;
+    damping_ += MP * g.asDiagonal() * MP.transpose();
+  }
+  // Friction per DOF.
+  friction_kind_.assign(static_cast<std::size_t>(N), 0);
+  friction_value_.assign(static_cast<std::size_t>(N), 0.0);
+  auto set = [&](const PerLump& constant, const PerLump& fraction, int offset,
+                 const char* names) {
+    if (constant.Any() && fraction.Any())
+      throw InputError(problem.file, fraction.pointer,
+                       fmt::format("give either {}, not both", names));
+    const auto c = Expand(constant, n_, problem.file);
+    const auto f = Expand(fraction, n_, problem.file);
+    for (int i = 0; i < n_; ++i) {
+      const auto k = static_cast<std::size_t>(offset + i);
+      if (c[static_cast<std::size_t>(i)] > 0.0) {
+        friction_kind_[k] = 1;
+        friction_value_[k] = c[static_cast<std::size_t>(i)];
+      } else if (f[static_cast<std::size_t>(i)] > 0.0) {
+        friction_kind_[k] = 2;
+        friction_value_[k] = f[static_cast<std::size_t>(i)];
+      }
+    }
+  };
+  set(d.coulomb_force, d.fcof, 0, "coulomb_force or fcof");
+  set(d.coulomb_moment, d.fcom, n_, "coulomb_moment or fcom");
+  // Aerodynamics.
+  aero_ = BuildAeroSystem(problem, model, lumps_, K_);
+  if (!aero_.bodies.empty()) model_lump_ = aero_.bodies.front().lump;
+  if (problem.aerodynamics && !problem.aerodynamics->bodies.empty()) {
+    const AeroBody& b = problem.aerodynamics->bodies.front();
+    coupled_ = aero_.sum_C != 0.0 && (b.CN_alphadot != 0.0) &&
+               !problem.aerodynamics->measured_normal.has_value();
+  }
+  // Stress samples: lump stations, section ends (both sides) and three
+  // interior points of every interval between them.
+  std::vector<double> breaks = {0.0, length_};
+  for (int k = 1; k < model.section_count(); ++k) breaks.push_back(model.section_start(k));
+  for (double a : stations)
+    if (a > 0.0 && a < length_) breaks.push_back(a);
+  std::sort(breaks.begin(), breaks.end());
+  breaks.erase(std::unique(breaks.begin(), breaks.end(),
+                           [&](double u, double w) { return w - u <= 1e-12 * length_; }),
+               breaks.end());
+  auto add = [&](double x, int section) {
+    const SectionProperties sp = model.PropertiesAt(section, x);
+    Sample s;
+    s.x = x;
+    s.section = section;
+    s.c_over_I = sp.outer_radius_m / sp.second_moment_m4;
+    s.allowable = model.AllowableStress(section);
+    s.yield = model.section(section).material.yield_stress_Pa;
+    samples_.push_back(s);
+  };
+  for (std::size_t i = 0; i < breaks.size(); ++i) {
+    const double x = breaks[i];
+    const int k = model.SectionAt(x);
+    add(x, k);
+    if (k > 0 && std::fabs(model.section_start(k) - x) <= 1e-12 * length_) add(x, k - 1);
+    if (i + 1 < breaks.size())
+      for (int j = 1; j <= 3; ++j) {
+        const double xi = x + (breaks[i + 1] - x) * j / 4.0;
+        add(xi, model.SectionAt(xi));
+      }
+  }
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(samples_.size()), N);
+  Eigen::RowVectorXd root = Eigen::RowVectorXd::Zero(N);
+  for (std::size_t s = 0; s < samples_.size(); ++s) {
+    for (int j = 0; j < n_; ++j) {
+      const double a = stations[static_cast<std::size_t>(j)];
+      if (a > samples_[s].x + 1e-12 * length_) continue;
+      S(static_cast<Eigen::Index>(s), j) = samples_[s].x - a;
+      S(static_cast<Eigen::Index>(s), n_ + j) = 1.0;
+    }
+  }
+  for (int j = 0; j < n_; ++j) {
+    root(j) = length_ - stations[static_cast<std::size_t>(j)];
+    root(n_ + j) = 1.0;
+  }
+  stress_map_ = S * K_;
+  root_map_ = root * K_;
+}
+
+double TransientModel::FrictionCapacity(int k, const Eigen::VectorXd& q) const {
+  const auto u = static_cast<std::size_t>(k);
+  if (friction_kind_[u] == 1) return friction_value_[u];
+  if (friction_kind_[u] == 2) return friction_value_[u] * std::fabs(K_.row(k).dot(q));
+  return 0.0;
+}
+
+double TransientModel::AlphaT(int i, double t, const Eigen::VectorXd& q,
+                              const Eigen::VectorXd& v, double* plunge) const {
+  const Flow f = FlowAt(problem_, t);
+  const double s = lumps_[static_cast<std::size_t>(i)].x_m - x_pc_;
+  const double u = v(i) - s * f.ad + f.Pez;
+  const double p = f.has_V ? -u / (f.V * std::cos(f.a)) : 0.0;
+  if (plunge) *plunge = p;
+  return f.a + q(n_ + i) + p;
+}
+
+void TransientModel::Accelerations(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                                   const std::vector<int>& modes, Eigen::VectorXd* acc,
+                                   Eigen::VectorXd* reaction) const {
+  const int n = n_, N = 2 * n;
+  const Flow fl = FlowAt(problem_, t);
+  Eigen::VectorXd f = -(K_ * q);
+  if (damping_.size() > 0) f.noalias() -= damping_ * v;
+  // Block mass matrix (2 x 2 per lump) plus the aerodynamic coupling.
+  std::vector<Eigen::Matrix2d> block(static_cast<std::size_t>(n));
+  const double g = settings_.self_weight ? kStandardGravity : 0.0;
+  const double ca = std::cos(fl.a), sa = std::sin(fl.a);
+  for (int i = 0; i < n; ++i) {
+    const Lump& l = lumps_[static_cast<std::size_t>(i)];
+    const double m = l.mass_kg, I = l.inertia_station_kgm2;
+    const double th = q(n + i), ct = std::cos(th), st = std::sin(th);
+    const double p = l.cg_dx_m * ct + l.cg_dz_m * st;
+    const double r = l.cg_dz_m * ct - l.cg_dx_m * st;
+    const double s = l.x_m - x_pc_;
+    const double z = q(i), zd = v(i), fd = fl.ad + v(n + i);
+    const double az0 = fl.Ppz - s * fl.add - z * fl.ad * fl.ad;
+    const double Ax0 = fl.Ppx + 2.0 * zd * fl.ad + z * fl.add - s * fl.ad * fl.ad;
+    f(i) += -m * az0 + m * p * fl.add + m * r * fd * fd - m * g * ca;
+    f(n + i) += -m * r * Ax0 + m * p * az0 - I * fl.add + m * g * (r * sa + p * ca);
+    block[static_cast<std::size_t>(i)] << m, -m * p, -m * p, I;
+  }
+  Eigen::MatrixXd coupling;  // dense extra mass terms across lumps
+  if (coupled_) coupling = Eigen::MatrixXd::Zero(N, N);
+  if (problem_.aerodynamics) {
+    const Aerodynamics& aero = *problem_.aerodynamics;
+    const double qS_unit = fl.q;
+    double N_model = 0.0, kN_model = 0.0, delta_model = 0.0;
+    for (std::size_t k = 0; k < aero_.bodies.size(); ++k) {
+      const BodyOnLump& on = aero_.bodies[k];
+      const AeroBody& body = aero.bodies[static_cast<std::size_t>(on.body)];
+      const int i = on.lump;
+      const double delta = -on.offset_m;  // x_b - x_i
+      const double th = q(n + i);
+      double Nb = 0.0, Mb = 0.0, kN = 0.0, kM = 0.0;
+      if (k == 0 && aero.measured_normal) {
+        Nb = aero.measured_normal->Value(t);
+        if (aero.measured_moment) Mb = aero.measured_moment->Value(t);
+      } else {
+        const double sb = on.x_b - x_pc_;
+        const double zbd = v(i) - delta * v(n + i);
+        double alpha = fl.a + th, alpha_dot = fl.ad + v(n + i), qr = fl.ad + v(n + i);
+        double rate_scale = 0.0;  // d / (2 V)
+        if (fl.has_V) {
+          const double Vc = fl.V * ca;
+          const double u = zbd - sb * fl.ad + fl.Pez;
+          alpha -= u / Vc;
+          // alpha_T' without the accelerations z_b'': those go left.
+          const double ud0 = -sb * fl.add + fl.Ppz + fl.ad * fl.Pex;
+          alpha_dot += -ud0 / Vc + u * (fl.Vd * ca - fl.V * fl.ad * sa) / (Vc * Vc);
+          rate_scale = body.length_m / (2.0 * fl.V);
+          const double qS = qS_unit * body.area_m2;
+          kN = qS * rate_scale * body.CN_alphadot / Vc;
+          kM = qS * body.length_m * rate_scale * body.Cm_alphadot / Vc;
+        }
+        const std::string what = fmt::format("body '{}'", body.mass);
+        const CurvePoint cn = EvaluateCurve(body.normal, alpha, what + " C_N");
+        const CurvePoint cm = EvaluateCurve(body.pitching, alpha, what + " C_m");
+        const double CN = cn.value + rate_scale * (body.CN_alphadot * alpha_dot + body.CN_q * qr);
+        const double Cm = cm.value + rate_scale * (body.Cm_alphadot * alpha_dot + body.Cm_q * qr);
+        const double qS = qS_unit * body.area_m2;
+        Nb = qS * CN;
+        Mb = qS * body.length_m * Cm;
+      }
+      f(i) += Nb;
+      f(n + i) += Mb - delta * Nb;
+      // N = Nb - kN (z'' - delta theta''), M = Mb - kM (z'' - delta theta'').
+      Eigen::Matrix2d& B = block[static_cast<std::size_t>(i)];
+      B(0, 0) += kN;
+      B(0, 1) -= kN * delta;
+      B(1, 0) += kM - delta * kN;
+      B(1, 1) -= (kM - delta * kN) * delta;
+      if (body.CA != 0.0) {
+        const double AF = qS_unit * body.area_m2 * body.CA;
+        f += AF * (aero_.shortening[k] * q);
+        f(i) -= AF * th;
+        f(n + i) -= AF * th * on.offset_m;
+      }
+      if (k == 0) {
+        N_model = Nb;
+        kN_model = kN;
+        delta_model = delta;
+      }
+    }
+    if (aero_.bodies.empty() && aero.measured_normal) {
+      // Measured loads and no body: they act at the model lump.
+      N_model = aero.measured_normal->Value(t);
+      f(model_lump_) += N_model;
+      if (aero.measured_moment) f(n + model_lump_) += aero.measured_moment->Value(t);
+    }
+    // Sting airloads follow the model's normal force (measured or modelled).
+    for (int j = 0; j < n && aero_.sum_C != 0.0; ++j) {
+      const double c = aero_.sting_C[static_cast<std::size_t>(j)];
+      if (c == 0.0) continue;
+      f(j) += c * N_model;
+      if (coupled_) {
+        coupling(j, model_lump_) += c * kN_model;
+        coupling(j, n + model_lump_) -= c * kN_model * delta_model;
+      }
+    }
+  }
+  // Friction of slipping DOFs; stuck DOFs have a = 0.
+  bool any_stuck = false;
+  for (int k = 0; k < N; ++k) {
+    if (!HasFriction(k)) continue;
+    const int mode = modes[static_cast<std::size_t>(k)];
+    if (mode == 0)
+      any_stuck = true;
+    else
+      f(k) -= mode * FrictionCapacity(k, q);
+  }
+  Eigen::VectorXd& a = *acc;
+  a.resize(N);
+  auto stuck = [&](int k) { return HasFriction(k) && modes[static_cast<std::size_t>(k)] == 0; };
+  if (!coupled_) {
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Matrix2d& B = block[static_cast<std::size_t>(i)];
+      const bool sz = stuck(i), st = stuck(n + i);
+      double az = 0.0, at = 0.0;
+      if (!sz && !st) {
+        const double det = B(0, 0) * B(1, 1) - B(0, 1) * B(1, 0);
+        az = (B(1, 1) * f(i) - B(0, 1) * f(n + i)) / det;
+        at = (B(0, 0) * f(n + i) - B(1, 0) * f(i)) / det;
+      } else if (sz && !st) {
+        at = f(n + i) / B(1, 1);
+      } else if (!sz && st) {
+        az = f(i) / B(0, 0);
+      }
+      a(i) = az;
+      a(n + i) = at;
+    }
+  } else {
+    Eigen::MatrixXd M = coupling;
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Matrix2d& B = block[static_cast<std::size_t>(i)];
+      M(i, i) += B(0, 0);
+      M(i, n + i) += B(0, 1);
+      M(n + i, i) += B(1, 0);
+      M(n + i, n + i) += B(1, 1);
+    }
+    std::vector<int> free;
+    for (int k = 0; k < N; ++k)
+      if (!stuck(k)) free.push_back(k);
+    const auto nf = static_cast<Eigen::Index>(free.size());
+    Eigen::MatrixXd Mf(nf, nf);
+    Eigen::VectorXd ff(nf);
+    for (Eigen::Index r = 0; r < nf; ++r) {
+      ff(r) = f(free[static_cast<std::size_t>(r)]);
+      for (Eigen::Index c = 0; c < nf; ++c)
+        Mf(r, c) = M(free[static_cast<std::size_t>(r)], free[static_cast<std::size_t>(c)]);
+    }
+    const Eigen::VectorXd af = Mf.partialPivLu().solve(ff);
+    a.setZero();
+    for (Eigen::Index r = 0; r < nf; ++r) a(free[static_cast<std::size_t>(r)]) = af(r);
+    if (reaction && any_stuck) {
+      *reaction = M * a - f;
+      return;
+    }
+  }
+  if (reaction) {
+    // r = M a - f on the stuck rows (the force the friction must supply).
+    reaction->setZero(N);
+    for (int i = 0; i < n && any_stuck; ++i) {
+      const Eigen::Matrix2d& B = block[static_cast<std::size_t>(i)];
+      (*reaction)(i) = B(0, 0) * a(i) + B(0, 1) * a(n + i) - f(i);
+      (*reaction)(n + i) = B(1, 0) * a(i) + B(1, 1) * a(n + i) - f(n + i);
+    }
+  }
+}
+
+double TransientModel::Energy(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const {
+  double T = 0.0;
+  for (int i = 0; i < n_; ++i) {
+    const Lump& l = lumps_[static_cast<std::size_t>(i)];
+    const double th = q(n_ + i);
+    const double p = l.cg_dx_m * std::cos(th) + l.cg_dz_m * std::sin(th);
+    const double zd = v(i), td = v(n_ + i);
+    T += 0.5 * l.mass_kg * zd * zd - l.mass_kg * p * zd * td +
+         0.5 * l.inertia_station_kgm2 * td * td;
+  }
+  return T + 0.5 * q.dot(K_ * q);
+}
+
+double TransientModel::MaxStress(const Eigen::VectorXd& q, double* x, int* section) const {
+  const Eigen::VectorXd M = stress_map_ * q;
+  double best = -1.0;
+  for (std::size_t s = 0; s < samples_.size(); ++s) {
+    const double sigma = std::fabs(M(static_cast<Eigen::Index>(s))) * samples_[s].c_over_I;
+    if (sigma > best) {
+      best = sigma;
+      if (x) *x = samples_[s].x;
+      if (section) *section = samples_[s].section;
+    }
+  }
+  return best;
+}
+
+double TransientModel::RootMoment(const Eigen::VectorXd& q) const { return root_map_.dot(q); }
+
+TransientResult Simulate(const Problem& problem, const BeamModel& model,
+                         const SimulationSettings& settings) {
+  return TransientModel(problem, model, settings).Simulate();
+}
+
+}  // namespace sting

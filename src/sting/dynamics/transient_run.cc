@@ -1,0 +1,414 @@
+// The integration loop of TransientModel::Simulate: Dormand-Prince 5(4) with
+// dense output (Boost.Odeint) or the report's fixed-step Runge-Kutta 4 with
+// cubic Hermite dense output; friction modes switched at located events;
+// output at the requested rate; stop on divergence; the summary statistics.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <boost/numeric/odeint.hpp>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <numbers>
+
+#include "sting/aero/static_aeroelastic.h"
+#include "sting/dynamics/transient.h"
+#include "sting/model/errors.h"
+
+namespace sting {
+namespace {
+
+namespace odeint = boost::numeric::odeint;
+using State = std::vector<double>;
+using System = std::function<void(const State&, State&, double)>;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+class Stepper {
+ public:
+  virtual ~Stepper() = default;
+  virtual void Initialize(const State& y, double t, double dt) = 0;
+  virtual std::pair<double, double> Step(const System& sys) = 0;
+  virtual void StateAt(double t, State& y) = 0;  // within the last step
+  virtual double Dt() const = 0;
+};
+
+class DopriStepper : public Stepper {
+ public:
+  DopriStepper(double abs_tol, double rel_tol)
+      : dense_(odeint::make_dense_output(abs_tol, rel_tol, odeint::runge_kutta_dopri5<State>())) {}
+  void Initialize(const State& y, double t, double dt) override { dense_.initialize(y, t, dt); }
+  std::pair<double, double> Step(const System& sys) override { return dense_.do_step(sys); }
+  void StateAt(double t, State& y) override { dense_.calc_state(t, y); }
+  double Dt() const override { return dense_.current_time_step(); }
+
+ private:
+  odeint::result_of::make_dense_output<odeint::runge_kutta_dopri5<State>>::type dense_;
+};
+
+// Classical Runge-Kutta 4 at a fixed step, with the cubic Hermite
+// interpolant of the step's end values and derivatives as dense output.
+class Rk4Stepper : public Stepper {
+ public:
+  explicit Rk4Stepper(double h) : h_(h) {}
+  void Initialize(const State& y, double t, double) override {
+    y1_ = y;
+    t1_ = t;
+    have_f_ = false;
+  }
+  std::pair<double, double> Step(const System& sys) override {
+    const std::size_t m = y1_.size();
+    if (!have_f_) {
+      f1_.resize(m);
+      sys(y1_, f1_, t1_);
+    }
+    y0_ = y1_;
+    f0_ = f1_;
+    t0_ = t1_;
+    State k2(m), k3(m), k4(m), tmp(m);
+    for (std::size_t i = 0; i < m; ++i) tmp[i] = y0_[i] + 0.5 * h_ * f0_[i];
+    sys(tmp, k2, t0_ + 0.5 * h_);
+    for (std::size_t i = 0; i < m; ++i) tmp[i] = y0_[i] + 0.5 * h_ * k2[i];
+    sys(tmp, k3, t0_ + 0.5 * h_);
+    for (std::size_t i = 0; i < m; ++i) tmp[i] = y0_[i] + h_ * k3[i];
+    sys(tmp, k4, t0_ + h_);
+    y1_.resize(m);
+    for (std::size_t i = 0; i < m; ++i)
+      y1_[i] = y0_[i] + h_ / 6.0 * (f0_[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    t1_ = t0_ + h_;
+    sys(y1_, f1_, t1_);
+    have_f_ = true;
+    return {t0_, t1_};
+  }
+  void StateAt(double t, State& y) override {
+    const double h = t1_ - t0_, u = (t - t0_) / h;
+    const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
+    const double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
+    y.resize(y1_.size());
+    for (std::size_t i = 0; i < y.size(); ++i)
+      y[i] = h00 * y0_[i] + h10 * h * f0_[i] + h01 * y1_[i] + h11 * h * f1_[i];
+  }
+  double Dt() const override { return h_; }
+
+ private:
+  double h_;
+  State y0_, y1_, f0_, f1_;
+  double t0_ = 0, t1_ = 0;
+  bool have_f_ = false;
+};
+
+// Least-squares line a + b t through (t_i, x_i).
+std::pair<double, double> Trend(const std::vector<double>& t, const std::vector<double>& x) {
+  const double n = static_cast<double>(t.size());
+  double st = 0, sx = 0, stt = 0, stx = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    st += t[i];
+    sx += x[i];
+    stt += t[i] * t[i];
+    stx += t[i] * x[i];
+  }
+  const double den = n * stt - st * st;
+  const double b = den > 0 ? (n * stx - st * sx) / den : 0.0;
+  return {(sx - b * st) / n, b};
+}
+
+SeriesSummary Summarise(const std::vector<double>& t, const std::vector<double>& x,
+                        std::pair<double, double> window, double settling_amplitude) {
+  SeriesSummary s;
+  if (t.empty()) return s;
+  std::size_t ipeak = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (std::fabs(x[i]) > std::fabs(x[ipeak])) ipeak = i;
+  s.peak = x[ipeak];
+  s.time_of_peak = t[ipeak];
+  std::vector<double> tw, xw;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= window.first - 1e-12 && t[i] <= window.second + 1e-12) {
+      tw.push_back(t[i]);
+      xw.push_back(x[i]);
+    }
+  if (tw.empty()) {
+    s.mean = s.oscillation_amplitude = s.frequency_hz = s.settling_time = kNaN;
+    s.window_worst_deviation = kNaN;
+    return s;
+  }
+  double sum = 0;
+  for (double v : xw) sum += v;
+  s.mean = sum / static_cast<double>(xw.size());
+  const auto [a, b] = Trend(tw, xw);
+  double lo = 0, hi = 0, worst = 0;
+  std::vector<double> d(xw.size());
+  for (std::size_t i = 0; i < xw.size(); ++i) {
+    d[i] = xw[i] - (a + b * tw[i]);
+    lo = std::min(lo, d[i]);
+    hi = std::max(hi, d[i]);
+    worst = std::max(worst, std::fabs(xw[i] - s.mean));
+  }
+  s.oscillation_amplitude = 0.5 * (hi - lo);
+  s.window_worst_deviation = worst;
+  // Upward zero crossings only, so that an offset of the line shifts every
+  // crossing alike.
+  std::vector<double> crossings;
+  for (std::size_t i = 1; i < d.size(); ++i)
+    if (d[i - 1] < 0.0 && d[i] >= 0.0)
+      crossings.push_back(tw[i - 1] + (tw[i] - tw[i - 1]) * d[i - 1] / (d[i - 1] - d[i]));
+  s.frequency_hz = crossings.size() >= 2
+                       ? static_cast<double>(crossings.size() - 1) /
+                             (crossings.back() - crossings.front())
+                       : kNaN;
+  s.settling_time = t.front();
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (std::fabs(x[i] - s.mean) > settling_amplitude) s.settling_time = t[i];
+  if (std::fabs(x.back() - s.mean) > settling_amplitude) s.settling_time = kNaN;
+  return s;
+}
+
+}  // namespace
+
+TransientResult TransientModel::Simulate() const {
+  const int n = n_, N = 2 * n;
+  const SimulationSettings& S = settings_;
+  const double L = length_;
+  TransientResult res;
+  res.n = n;
+  // Scaled state y = (z/L, theta, z'/L, theta').
+  auto unpack = [&](const State& y, Eigen::VectorXd& q, Eigen::VectorXd& v) {
+    q.resize(N);
+    v.resize(N);
+    for (int k = 0; k < N; ++k) {
+      const double scale = k < n ? L : 1.0;
+      q(k) = y[static_cast<std::size_t>(k)] * scale;
+      v(k) = y[static_cast<std::size_t>(N + k)] * scale;
+    }
+  };
+  std::vector<int> modes(static_cast<std::size_t>(N), 1);
+  long rhs = 0;
+  const System sys = [&](const State& y, State& dydt, double t) {
+    Eigen::VectorXd q, v, a;
+    unpack(y, q, v);
+    Accelerations(t, q, v, modes, &a);
+    ++rhs;
+    dydt.resize(y.size());
+    for (int k = 0; k < N; ++k) {
+      const double scale = k < n ? L : 1.0;
+      dydt[static_cast<std::size_t>(k)] = y[static_cast<std::size_t>(N + k)];
+      dydt[static_cast<std::size_t>(N + k)] = a(k) / scale;
+    }
+  };
+  // Initial state.
+  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(N), v0 = Eigen::VectorXd::Zero(N);
+  if (S.initial == SimulationSettings::Initial::kGiven) {
+    for (const auto* given : {&S.initial_z, &S.initial_theta}) {
+      if (given->values.empty()) continue;
+      if (static_cast<int>(given->values.size()) != n)
+        throw InputError(problem_.file, given->pointer,
+                         fmt::format("{} values for {} lumps", given->values.size(), n));
+      for (int i = 0; i < n; ++i)
+        q0((given == &S.initial_z ? 0 : n) + i) = given->values[static_cast<std::size_t>(i)];
+    }
+  } else if (S.initial == SimulationSettings::Initial::kStatic) {
+    if (problem_.aerodynamics && !aero_.bodies.empty()) {
+      TrimRequest r;
+      r.q_inf_Pa = problem_.aerodynamics->flow.q.Value(S.t_start_s);
+      r.alpha_p_rad = problem_.aerodynamics->flow.alpha_p.Value(S.t_start_s);
+      r.self_weight = S.self_weight;
+      q0 = SolveTrim(problem_, model_, aero_, C_, r).x;
+    } else if (S.self_weight) {
+      // Gravity alone: q = C Q_g with the lumps' weights at theta = 0.
+      const double alpha = problem_.aerodynamics
+                               ? problem_.aerodynamics->flow.alpha_p.Value(S.t_start_s)
+                               : 0.0;
+      Eigen::VectorXd Qg(N);
+      for (int i = 0; i < n; ++i) {
+        const Lump& l = lumps_[static_cast<std::size_t>(i)];
+        const double w = l.mass_kg * kStandardGravity;
+        Qg(i) = -w * std::cos(alpha);
+        Qg(n + i) = w * (l.cg_dz_m * std::sin(alpha) + l.cg_dx_m * std::cos(alpha));
+      }
+      q0 = C_ * Qg;
+    }
+  }
+  State y(static_cast<std::size_t>(2 * N));
+  for (int k = 0; k < N; ++k) {
+    const double scale = k < n ? L : 1.0;
+    y[static_cast<std::size_t>(k)] = q0(k) / scale;
+    y[static_cast<std::size_t>(N + k)] = v0(k) / scale;
+  }
+  // Initial friction modes: stuck where the holding force is within reach.
+  auto settle_modes = [&](double t, const State& ys, const std::vector<int>& which) {
+    Eigen::VectorXd q, v, a, r;
+    unpack(ys, q, v);
+    std::vector<int> trial = modes;
+    for (int k : which) trial[static_cast<std::size_t>(k)] = 0;
+    Accelerations(t, q, v, trial, &a, &r);
+    for (int k : which) {
+      const double cap = FrictionCapacity(k, q);
+      modes[static_cast<std::size_t>(k)] =
+          std::fabs(r(k)) <= cap ? 0 : (r(k) > 0 ? -1 : 1);
+    }
+  };
+  {
+    std::vector<int> at_rest;
+    for (int k = 0; k < N; ++k) {
+      if (!HasFriction(k)) continue;
+      if (v0(k) != 0.0)
+        modes[static_cast<std::size_t>(k)] = v0(k) > 0 ? 1 : -1;
+      else
+        at_rest.push_back(k);
+    }
+    if (!at_rest.empty()) settle_modes(S.t_start_s, y, at_rest);
+  }
+  std::unique_ptr<Stepper> stepper;
+  double dt0 = 0.01 / std::max(f_max_, 1e-6);
+  if (S.integrator == SimulationSettings::Integrator::kRk4) {
+    const double h = S.rk4_step_s > 0 ? S.rk4_step_s : 1.0 / (20.0 * f_max_);
+    stepper = std::make_unique<Rk4Stepper>(h);
+  } else {
+    stepper = std::make_unique<DopriStepper>(1e-3 * S.tolerance, S.tolerance);
+  }
+  stepper->Initialize(y, S.t_start_s, dt0);
+  res.window = S.window_s.value_or(std::make_pair(0.5 * (S.t_start_s + S.t_end_s), S.t_end_s));
+  // Output.
+  const double dt_out = 1.0 / S.output_rate_Hz;
+  const long samples = static_cast<long>(std::floor((S.t_end_s - S.t_start_s) / dt_out + 1e-9)) + 1;
+  long next = 0;
+  auto record = [&](double t, const State& ys) -> bool {
+    Eigen::VectorXd q, v;
+    unpack(ys, q, v);
+    if (!q.allFinite() || !v.allFinite()) {
+      res.diverged = true;
+      res.message = fmt::format("the state became non-finite at t = {:.6g} s", t);
+      return false;
+    }
+    double x = 0.0, plunge = 0.0;
+    int section = 0;
+    const double sigma = MaxStress(q, &x, &section);
+    res.t.push_back(t);
+    res.q.push_back(q);
+    res.v.push_back(v);
+    res.alpha_T1.push_back(AlphaT(0, t, q, v, &plunge));
+    res.alpha_plunge1.push_back(plunge);
+    res.z_nose.push_back(S.nose_x_m ? q(0) - (*S.nose_x_m - lumps_[0].x_m) * q(n) : q(0));
+    res.root_moment.push_back(RootMoment(q));
+    res.max_stress.push_back(sigma);
+    res.max_stress_x.push_back(x);
+    if (sigma > res.peak_stress || res.t.size() == 1) {
+      res.peak_stress = sigma;
+      res.peak_stress_time = t;
+      res.peak_stress_x = x;
+      res.peak_stress_section = section;
+    }
+    for (int i = 0; i < n; ++i)
+      if (std::fabs(q(n + i)) > S.stop_rotation_rad) {
+        res.diverged = true;
+        res.message = fmt::format(
+            "the sting diverged: theta_{} = {:.4g} deg at t = {:.6g} s passes the {:.4g} deg "
+            "bound of the small-deflection model",
+            i + 1, q(n + i) / kDeg, t, S.stop_rotation_rad / kDeg);
+        return false;
+      }
+    const double yield = model_.section(section).material.yield_stress_Pa;
+    if (sigma > S.stop_stress_factor * yield) {
+      res.diverged = true;
+      res.message = fmt::format(
+          "the sting would have broken: the stress {:.4g} MPa at x = {:.4g} m, t = {:.6g} s, "
+          "passes {:g} x the yield stress of {}",
+          sigma / 1e6, x, t, S.stop_stress_factor, model_.section(section).material.name);
+      return false;
+    }
+    return true;
+  };
+  bool running = record(S.t_start_s, y);
+  next = 1;
+  State ys(y.size());
+  long consecutive_zero = 0;
+  while (running && next < samples) {
+    const auto [ta, tb] = stepper->Step(sys);
+    ++res.steps;
+    // The earliest friction event in (ta, tb].
+    double te = tb;
+    int event_dof = -1;
+    auto g = [&](int k, double t) {
+      stepper->StateAt(t, ys);
+      Eigen::VectorXd q, v;
+      unpack(ys, q, v);
+      const int mode = modes[static_cast<std::size_t>(k)];
+      if (mode != 0) return mode * v(k);  // <= 0: the velocity reversed
+      Eigen::VectorXd a, r;
+      Accelerations(t, q, v, modes, &a, &r);
+      return FrictionCapacity(k, q) - std::fabs(r(k));  // < 0: breaks away
+    };
+    for (int k = 0; k < N; ++k) {
+      if (!HasFriction(k)) continue;
+      const int mode = modes[static_cast<std::size_t>(k)];
+      const double gb = g(k, tb);
+      if (!(mode != 0 ? gb <= 0.0 : gb < 0.0)) continue;
+      double lo = ta, hi = tb;
+      for (int it = 0; it < 60 && hi - lo > 1e-14 * std::max(1.0, std::fabs(hi)); ++it) {
+        const double mid = 0.5 * (lo + hi);
+        const double gm = g(k, mid);
+        ((mode != 0 ? gm <= 0.0 : gm < 0.0) ? hi : lo) = mid;
+      }
+      if (hi < te) {
+        te = hi;
+        event_dof = k;
+      }
+    }
+    // Outputs up to the event (or the step's end).
+    while (running && next < samples) {
+      const double to = S.t_start_s + static_cast<double>(next) * dt_out;
+      if (to > te + 1e-12 * std::max(1.0, std::fabs(te))) break;
+      stepper->StateAt(std::min(to, te), ys);
+      running = record(to, ys);
+      ++next;
+    }
+    if (!running) break;
+    if (event_dof >= 0) {
+      ++res.friction_events;
+      consecutive_zero = te - ta <= 1e-14 * std::max(1.0, std::fabs(te)) ? consecutive_zero + 1 : 0;
+      if (res.friction_events > 1000000 || consecutive_zero > 1000)
+        throw NumericalError(fmt::format(
+            "friction events accumulate at t = {:.9g} s (stick-slip chatter); loosen the "
+            "friction or the tolerance",
+            te));
+      stepper->StateAt(te, ys);
+      const auto k = static_cast<std::size_t>(event_dof);
+      if (modes[k] != 0) {
+        ys[static_cast<std::size_t>(N) + k] = 0.0;  // the DOF stops
+        settle_modes(te, ys, {event_dof});
+      } else {
+        Eigen::VectorXd q, v, a, r;
+        unpack(ys, q, v);
+        Accelerations(te, q, v, modes, &a, &r);
+        modes[k] = r(event_dof) > 0 ? -1 : 1;
+      }
+      stepper->Initialize(ys, te, std::max(stepper->Dt(), 1e-9 / std::max(f_max_, 1.0)));
+    }
+  }
+  res.rhs_evaluations = rhs;
+  // Summaries.
+  std::vector<double> th, z;
+  for (const auto& q : res.q) {
+    th.push_back(q(n));
+    z.push_back(q(0));
+  }
+  res.settling_amplitude_rad = S.settling_amplitude_rad.value_or(0.05 * kDeg);
+  res.theta_1 = Summarise(res.t, th, res.window, res.settling_amplitude_rad);
+  double z_amp = 0.02 * std::fabs(res.theta_1.mean);
+  {
+    // The z settling amplitude: the same fraction of z_1's mean as the
+    // theta amplitude is of theta_1's, or 2 % of the mean.
+    const SeriesSummary zs = Summarise(res.t, z, res.window, 0.0);
+    const double ratio = std::fabs(res.theta_1.mean) > 0
+                             ? res.settling_amplitude_rad / std::fabs(res.theta_1.mean)
+                             : 0.02;
+    z_amp = std::max(ratio * std::fabs(zs.mean), 1e-12);
+  }
+  res.z_1 = Summarise(res.t, z, res.window, z_amp);
+  res.peak_stress_margin = model_.AllowableStress(res.peak_stress_section) / res.peak_stress - 1.0;
+  if (!res.diverged) res.message = "completed";
+  return res;
+}
+
+}  // namespace sting
