@@ -111,10 +111,12 @@ TEST(Divergence, RigidModelOnUniformStingMatchesClosedForm) {
     const DivergenceResult f = c.Divergence(true);
     EXPECT_EQ(f.reduced_size, 2 * c.system.n);
     EXPECT_LT(Relative(f.q_divergence_Pa, expected), 1e-9);
-    // The divergent shape is the static shape under a tip load: z_1/theta_1
-    // = (L^3/3 + e L^2/2 + ...) is that of a force at -e; check the
-    // largest rotation is +1 deg and the model rotates most.
+    // The divergent shape is the static shape under a force at -e: at the
+    // model z / theta = (L^3/3 + e L^2/2) / (L^2/2 + e L) + e, and it is
+    // scaled to theta_1 = +1 deg.
     EXPECT_NEAR(d.shape(c.system.n), 1.0 * kDeg, 1e-15);
+    const double ratio = (L * L * L / 3 + e * L * L / 2) / (L * L / 2 + e * L) + e;
+    EXPECT_LT(Relative(d.shape(0) / d.shape(c.system.n), ratio), 1e-10);
   }
   // A centre of pressure far enough behind the station (e < -L/2) gives
   // no divergence at all.
@@ -125,6 +127,32 @@ TEST(Divergence, RigidModelOnUniformStingMatchesClosedForm) {
     EXPECT_FALSE(c.Divergence().diverges);
     EXPECT_TRUE(std::isinf(c.Divergence().q_divergence_Pa));
   }
+}
+
+TEST(Divergence, ReductionAgreesWithFullProblemForTwoBodies) {
+  // A second body on a balance at x = 0.6 m: two loaded rotations.
+  Case c = ModelOnUniformSting(0.0, 6);
+  Mass balance;
+  balance.name = "balance";
+  balance.x_m = 0.6;
+  balance.mass_kg = 5.0;
+  c.problem.masses.push_back(balance);
+  AeroBody b;
+  b.mass = "balance";
+  b.area_m2 = 0.05;
+  b.length_m = 0.2;
+  b.normal.slope_per_rad = 2.0;
+  b.pitching.slope_per_rad = 0.5;
+  b.mass_index = 1;
+  c.problem.aerodynamics->bodies.push_back(b);
+  c.problem.aerodynamics->bodies[0].pitching.slope_per_rad = 0.9;
+  c.Build();
+  const DivergenceResult reduced = c.Divergence(), full = c.Divergence(true);
+  EXPECT_EQ(reduced.reduced_size, 2);
+  ASSERT_TRUE(reduced.diverges);
+  EXPECT_LT(Relative(reduced.q_divergence_Pa, full.q_divergence_Pa), 1e-12);
+  EXPECT_LT((reduced.shape - full.shape).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT(reduced.residual, 1e-9);
 }
 
 TEST(Trim, LinearTrimMatchesClosedFormBothWays) {
@@ -237,6 +265,65 @@ TEST(Trim, NonlinearTableMatchesScalarRoot) {
     ADD_FAILURE() << "no error outside the table";
   } catch (const NumericalError& e) {
     EXPECT_NE(std::string(e.what()).find("/aerodynamics/bodies/0/CN"), std::string::npos);
+  }
+}
+
+TEST(Trim, InverseTrimOnAFlatteningTable) {
+  // A monotone-cubic C_N that flattens above 14 deg, on a sting at 0.8 q_D
+  // of its linear slope: the inverse trim finds the preset for 16 deg and
+  // the forward trim there returns 16 deg; a forward trim whose first Newton
+  // step would leave the table still converges.
+  Case c = ModelOnUniformSting(0.0);
+  auto& cn = c.problem.aerodynamics->bodies[0].normal;
+  cn.slope_per_rad = 0.0;
+  const double a_deg[] = {-5, 0, 5, 10, 14, 18, 22, 26};
+  const double v[] = {-0.26, 0.0, 0.26, 0.52, 0.70, 0.78, 0.80, 0.80};
+  for (int i = 0; i < 8; ++i) {
+    cn.alpha_rad.push_back(a_deg[i] * kDeg);
+    cn.value.push_back(v[i]);
+  }
+  cn.interpolation = Interpolation::kMonotoneCubic;
+  cn.pointer = "/aerodynamics/bodies/0/CN";
+  c.Build();
+  const double slope = 0.26 / (5 * kDeg);
+  const double q = 0.8 * UniformEI() / (0.1 * slope * 2.0);  // lambda 0.8 on the slope
+  const TrimResult inv = c.Trim(q, std::nullopt, 16.0 * kDeg);
+  EXPECT_NEAR(inv.forces.bodies[0].alpha_T_rad, 16.0 * kDeg, 1e-12);
+  const TrimResult fwd = c.Trim(q, inv.alpha_p_rad, std::nullopt);
+  EXPECT_NEAR(fwd.forces.bodies[0].alpha_T_rad, 16.0 * kDeg, 1e-10);
+  // theta_1 = q S C_N(alpha_T) L^2 / (2 EI) at the equilibrium.
+  const double cn16 = cn.Interpolant().Value(16.0 * kDeg);
+  EXPECT_LT(Relative(fwd.x(c.system.n), q * 0.1 * cn16 * 4.0 / (2 * UniformEI())), 1e-10);
+  // From alpha_p = 10 deg Newton's first step overshoots past 26 deg.
+  const TrimResult high = c.Trim(q, 10.0 * kDeg, std::nullopt);
+  const double aT = high.forces.bodies[0].alpha_T_rad;
+  EXPECT_LT(aT, 26.0 * kDeg);
+  EXPECT_NEAR(aT - 10.0 * kDeg, q * 0.1 * cn.Interpolant().Value(aT) * 4.0 / (2 * UniformEI()),
+              1e-12);
+}
+
+TEST(Trim, SelfWeightAloneIsTheStaticSelfWeight) {
+  Case c = ModelOnUniformSting(0.0);
+  c.problem.masses[0].cg_dz_m = 0.05;
+  c.Build();
+  for (double alpha_p : {0.0, 10.0 * kDeg}) {
+    TrimRequest r;
+    r.q_inf_Pa = 0.0;
+    r.alpha_p_rad = alpha_p;
+    r.self_weight = true;
+    const TrimResult t = SolveTrim(c.problem, *c.model, c.system, c.influence.C, r);
+    // The static solution under the weights pitched by alpha_p: the sting's
+    // own weight and the model's at its cg, W cos(a) normal to the sting and
+    // the moment W (dx cos a + dz sin a).
+    Loads g;
+    g.self_weight_gravity_m_per_s2 = kStandardGravity * std::cos(alpha_p);
+    const Mass& m = c.problem.masses[0];
+    const double W = m.mass_kg * kStandardGravity;
+    g.forces.push_back({0.0, -W * std::cos(alpha_p)});
+    g.moments.push_back({0.0, W * (m.cg_dx_m * std::cos(alpha_p) + m.cg_dz_m * std::sin(alpha_p))});
+    const StaticResult st = SolveStatic(*c.model, g, {0.0});
+    EXPECT_LT(Relative(t.x(c.system.n), st.tip_rotation_rad), 1e-10) << alpha_p;
+    EXPECT_LT(Relative(t.x(0), st.tip_deflection_m), 1e-10) << alpha_p;
   }
 }
 

@@ -7,12 +7,21 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+#include <cstdio>
+
 #include "cli_support.h"
 
 namespace sting::test {
 namespace {
 
 using nlohmann::json;
+
+std::string fmt_number(double v) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.17g", v);
+  return buffer;
+}
 
 json RunJson(const std::string& args, int expected_exit = 0) {
   ScratchDir dir;
@@ -107,13 +116,30 @@ TEST(AeroCli, CsvTraceErrorsNameTheLine) {
   WriteText(dir.path() / "q.csv", "t,q\n0,0\n0.1,20\n0.3,20\n");
   r = RunSting("trim p.json --target-alpha 8", dir.path());
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  // A Fourier fit of the trace reports its residual through the table it
-  // fits; here three points and one term fit exactly.
-  p["aerodynamics"]["flow"]["q"] = {{"type", "fourier_fit"}, {"file", "q.csv"}, {"terms", 1}};
+  // A Fourier fit of a trace: `check` reports its residual. The trace is
+  // 10 + 6 cos(w t) - 2 sin(2 w t) (period 0.4 s) sampled at 41 points, so a
+  // two-term fit is exact and a one-term fit leaves the sin(2 w t) term:
+  // rms 2/sqrt(2) (the samples cover one period, uniformly).
+  std::string csv = "t,q\n";
+  for (int i = 0; i < 40; ++i) {
+    const double t = 0.01 * i, w = 2 * 3.141592653589793 / 0.4;
+    csv += std::to_string(t) + "," + fmt_number(10 + 6 * std::cos(w * t) - 2 * std::sin(2 * w * t)) + "\n";
+  }
+  WriteText(dir.path() / "q.csv", csv);
   p["aerodynamics"]["q_max"] = 20;
-  WriteText(dir.path() / "p.json", p.dump());
-  r = RunSting("divergence p.json", dir.path());
-  EXPECT_EQ(r.exit_code, 0) << r.err;
+  for (int terms : {2, 1}) {
+    p["aerodynamics"]["flow"]["q"] = {{"type", "fourier_fit"}, {"file", "q.csv"}, {"terms", terms},
+                                      {"period", 0.4}};
+    WriteText(dir.path() / "p.json", p.dump());
+    r = RunSting("check p.json --json out.json", dir.path());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const json fit = json::parse(ReadText(dir.path() / "out.json"))["aerodynamics"]["histories"]["q"]["fit"];
+    EXPECT_EQ(fit["samples"], 40);
+    if (terms == 2)
+      EXPECT_LT(fit["rms"].get<double>(), 1e-5);  // the CSV holds 6 decimals of t
+    else
+      EXPECT_NEAR(fit["rms"].get<double>(), 2.0 / std::sqrt(2.0), 1e-4);
+  }
 }
 
 }  // namespace

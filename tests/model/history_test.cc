@@ -70,6 +70,20 @@ TEST(History, MonotoneCubicMatchesScipyPchip) {
     previous = v;
   }
   EXPECT_DOUBLE_EQ(p.MaxOver(0.0, 0.1), 10.0);
+  // The clipped end slope (|m0| > 3 |d0| where the secants change sign) and
+  // a zeroed end slope, against the same SciPy interpolant; the last knot
+  // takes the last piece's slope.
+  const auto c = TimeHistory::Table({0, 1, 2, 3}, {0, 1, -5, -5.5}, Interpolation::kMonotoneCubic);
+  EXPECT_NEAR(c.Value(0.25), 0.578125, 1e-14);
+  EXPECT_NEAR(c.At(0.25).rate, 1.6875, 1e-13);
+  EXPECT_NEAR(c.Value(0.5), 0.875, 1e-14);
+  EXPECT_NEAR(c.At(0.5).rate, 0.75, 1e-13);
+  EXPECT_NEAR(c.Value(2.5), -5.365384615384615, 1e-14);
+  EXPECT_NEAR(c.At(2.5).rate, -0.5192307692307692, 1e-13);
+  EXPECT_NEAR(c.At(3.0).rate, 0.0, 1e-14);
+  const auto lin = TimeHistory::Table({0, 1, 2}, {0, 1, 3}, Interpolation::kLinear);
+  EXPECT_DOUBLE_EQ(lin.At(2.0).rate, 2.0);
+  EXPECT_DOUBLE_EQ(lin.At(0.0).rate, 1.0);
 }
 
 TEST(History, FourierDerivativesAreExact) {
@@ -106,9 +120,14 @@ TEST(History, StepAndRamp) {
   EXPECT_DOUBLE_EQ(r.Value(0.3), 6.0);  // smootherstep is odd about u = 1/2
   // s'(1/2) = 30/16: the steepest slope.
   EXPECT_DOUBLE_EQ(r.At(0.3).rate, 8.0 * 30.0 / 16.0 / 0.4);
-  // C2 at both ends: rate and acceleration vanish there.
-  EXPECT_NEAR(r.At(0.1).rate, 0.0, 1e-12);
-  EXPECT_NEAR(r.At(0.5).acceleration, 0.0, 1e-9);
+  // C2 at both ends: rate and acceleration are continuous there (zero on
+  // the flat side, and tending to zero on the ramp side).
+  // rate ~ delta^2 and acceleration ~ delta a distance delta inside.
+  EXPECT_NEAR(r.At(0.1 + 1e-6).rate / r.At(0.1 + 1e-7).rate, 100.0, 1e-3);
+  EXPECT_NEAR(r.At(0.1 + 1e-6).acceleration / r.At(0.1 + 1e-7).acceleration, 10.0, 1e-4);
+  EXPECT_NEAR(r.At(0.5 - 1e-6).acceleration / r.At(0.5 - 1e-7).acceleration, 10.0, 1e-4);
+  EXPECT_EQ(r.At(0.1).acceleration, 0.0);
+  EXPECT_EQ(r.At(0.5).rate, 0.0);
   for (double t : {0.12, 0.25, 0.41, 0.49}) ExpectDerivatives(r, t, 1e-6, 1e-6);
 }
 
@@ -139,7 +158,27 @@ TEST(History, FourierFitRecoversKnownCoefficients) {
   const auto fit = FitFourier(t, y, 3, T);
   ASSERT_TRUE(fit.fit().has_value());
   EXPECT_LT(fit.fit()->rms, 1e-12);
+  const std::vector<double> a = {1.0, 0.0, -0.25}, b = {0.5, 0.3, 0.0};
+  ASSERT_EQ(fit.values().size(), 0u);  // coefficients are not table data
   for (double s : {0.013, 0.101, 0.187}) EXPECT_NEAR(fit.Value(s), truth.Value(s), 1e-11);
+  // The coefficients themselves: a0 from the mean over a period of the fit,
+  // a_k and b_k by projection on the basis (trapezoidal rule, exact for
+  // trigonometric polynomials on a uniform periodic grid).
+  for (int k = 0; k <= 3; ++k) {
+    double ca = 0.0, cb = 0.0;
+    const int M = 64;
+    for (int j = 0; j < M; ++j) {
+      const double tj = T * j / M, w = 2 * std::numbers::pi * k / T;
+      ca += fit.Value(tj) * std::cos(w * tj) * (k == 0 ? 1.0 : 2.0) / M;
+      cb += fit.Value(tj) * std::sin(w * tj) * 2.0 / M;
+    }
+    if (k == 0) {
+      EXPECT_NEAR(ca, 0.7, 1e-11);
+    } else {
+      EXPECT_NEAR(ca, a[static_cast<std::size_t>(k - 1)], 1e-11) << k;
+      EXPECT_NEAR(cb, b[static_cast<std::size_t>(k - 1)], 1e-11) << k;
+    }
+  }
   // With noise of standard deviation sigma, the residual's rms is close to
   // sigma sqrt((N - p)/N).
   std::mt19937 rng(7);

@@ -75,21 +75,15 @@ CurvePoint EvaluateCurve(const CoefficientCurve& c, double alpha, const std::str
   const auto& a = c.alpha_rad;
   const double tol = 1e-12 * (a.back() - a.front());
   if (!(alpha >= a.front() - tol && alpha <= a.back() + tol))
-    throw NumericalError(fmt::format(
+    throw TableRangeError(fmt::format(
         "{}: alpha_T = {:.6g} deg lies outside the table at {} ({:.6g} to {:.6g} deg); "
         "extend the table",
         what, alpha / kDeg, c.pointer, a.front() / kDeg, a.back() / kDeg));
-  // The table as a history in alpha: the same interpolants, exact slopes.
-  const TimeHistory h = TimeHistory::Table(a, c.value, c.interpolation);
+  // The table as a history in alpha: the same interpolants, exact slopes
+  // (at the last point, the last piece's).
+  const TimeHistory& h = c.Interpolant();
   const HistorySample s = h.At(std::clamp(alpha, a.front(), a.back()));
-  double slope = s.rate;
-  if (alpha >= a.back()) {  // the last point: the slope of the last piece
-    const std::size_t n = a.size();
-    slope = c.interpolation == Interpolation::kLinear
-                ? (c.value[n - 1] - c.value[n - 2]) / (a[n - 1] - a[n - 2])
-                : h.At(a.back() - 1e-9 * (a.back() - a[n - 2])).rate;
-  }
-  return {s.value, slope};
+  return {s.value, s.rate};
 }
 
 AeroSystem BuildAeroSystem(const Problem& problem, const BeamModel& model,

@@ -46,11 +46,18 @@
 
 #include "sting/beam/beam_model.h"
 #include "sting/beam/lumping.h"
+#include "sting/model/errors.h"
 #include "sting/model/problem.h"
 
 namespace sting {
 
-// C(alpha) and dC/dalpha. Throws NumericalError (naming the table's JSON
+// An angle of attack outside a coefficient table.
+class TableRangeError : public NumericalError {
+ public:
+  using NumericalError::NumericalError;
+};
+
+// C(alpha) and dC/dalpha. Throws TableRangeError (naming the table's JSON
 // pointer and `what`) when alpha lies outside a table.
 struct CurvePoint {
   double value = 0.0;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -15,6 +16,7 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kMaxTrimRotation = 45.0 * kDeg;
 
 // Scales a shape so that its largest |theta| is 1 deg, positive.
 Eigen::VectorXd NormaliseShape(const Eigen::VectorXd& x, int n) {
@@ -26,12 +28,19 @@ Eigen::VectorXd NormaliseShape(const Eigen::VectorXd& x, int n) {
 
 // Gravity loads with the sting pitched by alpha_p: every weight's component
 // normal to the sting, g cos(alpha_p).
+// A mass's weight W at its cg offset (dx, dz) gives the normal force
+// -W cos(alpha_p) and the moment W (dx cos(alpha_p) + dz sin(alpha_p)) about its
+// station; the sting's axial weight component is left out (no beam-column
+// effect in the statics).
 Loads PitchedGravity(const Problem& problem, double alpha_p) {
   Loads g = GravityLoads(problem, true);
   const double c = std::cos(alpha_p);
   g.self_weight_gravity_m_per_s2 *= c;
   for (auto& f : g.forces) f.fz_N *= c;
   for (auto& m : g.moments) m.my_Nm *= c;
+  for (const Mass& m : problem.masses)
+    if (m.cg_dz_m != 0.0)
+      g.moments.push_back({m.x_m, m.mass_kg * kStandardGravity * m.cg_dz_m * std::sin(alpha_p)});
   return g;
 }
 
@@ -51,13 +60,23 @@ Eigen::VectorXd GravityDeflection(const Problem& problem, const BeamModel& model
   return x;
 }
 
-double LargestRealEigenvalue(const Eigen::MatrixXd& M) {
+// Eigenvalues with |Im| <= 1e-6 |mu| count as real (a defective real
+// eigenvalue splits by about sqrt(eps)).
+bool IsReal(const std::complex<double>& mu) {
+  return std::fabs(mu.imag()) <= 1e-6 * std::abs(mu);
+}
+
+// The largest real eigenvalue of M (static stability: below 1) and the
+// largest real part of its complex ones (non-conservative loads).
+std::pair<double, double> StabilityOf(const Eigen::MatrixXd& M) {
   const Eigen::EigenSolver<Eigen::MatrixXd> es(M, false);
   if (es.info() != Eigen::Success) throw NumericalError("the eigenvalue solver failed");
-  double best = -kInf;
-  for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i)
-    best = std::max(best, es.eigenvalues()(i).real());
-  return best;
+  double real = -kInf, complex = -kInf;
+  for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) {
+    const std::complex<double> mu = es.eigenvalues()(i);
+    (IsReal(mu) ? real : complex) = std::max(IsReal(mu) ? real : complex, mu.real());
+  }
+  return {real, complex};
 }
 
 struct Equilibrium {
@@ -95,10 +114,17 @@ Equilibrium Solve(const AeroSystem& s, const Eigen::MatrixXd& C, double q_inf,
     Eigen::VectorXd trial;
     StaticAeroForces ft;
     Eigen::VectorXd Ft;
-    for (int h = 0; h < 30; ++h) {
+    for (int h = 0;; ++h) {
       trial = x - step * dx;
-      Ft = residual(trial, &ft);
-      if (Ft.norm() <= F.norm() || h == 29) break;
+      bool inside = true;
+      try {
+        Ft = residual(trial, &ft);
+      } catch (const TableRangeError&) {
+        // A trial step outside a coefficient table: step back toward x.
+        if (h >= 40) throw;
+        inside = false;
+      }
+      if (inside && (Ft.norm() <= F.norm() || h >= 30)) break;
       step *= 0.5;
     }
     x = trial;
@@ -158,8 +184,11 @@ DivergenceResult SolveDivergence(const AeroSystem& s, const Eigen::MatrixXd& C,
   const double scale = mu.cwiseAbs().maxCoeff();
   Eigen::Index best = -1;
   for (Eigen::Index i = 0; i < mu.size(); ++i) {
-    if (!(mu(i).real() > 1e-13 * scale) || std::fabs(mu(i).imag()) > 1e-9 * std::abs(mu(i)))
+    if (!IsReal(mu(i))) {
+      if (mu(i).real() > 1e-13 * scale) r.complex_real_part = std::max(r.complex_real_part, mu(i).real());
       continue;
+    }
+    if (!(mu(i).real() > 1e-13 * scale)) continue;
     if (best < 0 || mu(i).real() > mu(best).real()) best = i;
   }
   if (best < 0) return r;
@@ -200,24 +229,22 @@ TrimResult SolveTrim(const Problem& problem, const BeamModel& model, const AeroS
     e = Solve(s, C, req.q_inf_Pa, r.alpha_p_rad, xg, xg);
   } else {
     const double target = *req.target_alpha_T_rad;
-    // Predictor: the linearisation with every slope at alpha_T = target,
-    // where alpha_T1 = alpha_p (1 + v_theta1), v = J^-1 C dQ/dalpha_p.
-    const StaticAeroForces f0 = EvaluateStaticAero(s, req.q_inf_Pa, target, Eigen::VectorXd::Zero(N));
-    const Eigen::MatrixXd J = Eigen::MatrixXd::Identity(N, N) - C * f0.dQdq;
-    const Eigen::VectorXd v = J.partialPivLu().solve(C * f0.dQdalpha);
-    const double gain = 1.0 + v(t1);
-    if (!(gain > 0.0) || !std::isfinite(gain))
-      throw NumericalError(fmt::format(
-          "no preset angle gives alpha_T = {:.6g} deg: the sting is past divergence",
-          target / kDeg));
-    double alpha_p = target / gain;
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(N);
+    // Predictor: the loads frozen at alpha_T = target on an undeflected
+    // sting, x0 = C Q(alpha_p = target, x = 0) + x_g; then alpha_p =
+    // target - theta_1(x0), exact for one body without an axial force.
+    const Eigen::VectorXd xg0 = gravity(target);
+    const StaticAeroForces f0 =
+        EvaluateStaticAero(s, req.q_inf_Pa, target, Eigen::VectorXd::Zero(N));
+    const Eigen::VectorXd x0 = C * f0.Q + xg0;
+    double alpha_p = target - x0(t1);
+    Eigen::VectorXd x = x0;
+    double previous_g = kInf;
     for (int it = 0;; ++it) {
       if (std::fabs(alpha_p) >= 0.5 * std::numbers::pi)
         throw NumericalError(fmt::format(
             "the preset angle for alpha_T = {:.6g} deg left (-90, 90) deg", target / kDeg));
       const Eigen::VectorXd xg = gravity(alpha_p);
-      e = Solve(s, C, req.q_inf_Pa, alpha_p, xg, it == 0 ? xg : x);
+      e = Solve(s, C, req.q_inf_Pa, alpha_p, xg, x);
       x = e.x;
       const double g = alpha_p + x(t1) - target;
       r.outer_iterations = it + 1;
@@ -229,7 +256,11 @@ TrimResult SolveTrim(const Problem& problem, const BeamModel& model, const AeroS
       const double slope = 1.0 + dx(t1);
       if (!(slope > 0.0))
         throw NumericalError("alpha_T no longer grows with alpha_p: past divergence");
-      alpha_p -= g / slope;
+      // Newton on alpha_p, halved when it would not reduce the miss.
+      const double step = std::fabs(g) < std::fabs(previous_g) || it == 0 ? g / slope
+                                                                           : 0.5 * g / slope;
+      previous_g = g;
+      alpha_p -= step;
     }
     r.alpha_p_rad = alpha_p;
   }
@@ -237,12 +268,20 @@ TrimResult SolveTrim(const Problem& problem, const BeamModel& model, const AeroS
   r.forces = e.forces;
   r.iterations = e.iterations;
   r.residual = e.residual;
-  r.stability = LargestRealEigenvalue(C * e.forces.dQdq);
-  if (r.stability >= 1.0)
+  const auto [real, complex] = StabilityOf(C * e.forces.dQdq);
+  r.stability = real;
+  r.complex_real_part = complex;
+  if (r.stability >= 1.0 - 1e-9)
     throw NumericalError(fmt::format(
-        "the equilibrium is statically unstable (C dQ/dq has an eigenvalue {:.6g} >= 1): "
-        "q is past divergence",
+        "the equilibrium is statically unstable (C dQ/dq has the real eigenvalue {:.9g}, "
+        "not below 1): q is at or past divergence",
         r.stability));
+  for (int i = 0; i < n; ++i)
+    if (std::fabs(r.x(n + i)) > kMaxTrimRotation)
+      throw NumericalError(fmt::format(
+          "the equilibrium rotation theta_{} = {:.4g} deg passes the {:.0f} deg bound of the "
+          "small-deflection model (q too close to divergence)",
+          i + 1, r.x(n + i) / kDeg, kMaxTrimRotation / kDeg));
   // The stresses: the generalized forces as point loads at the lump
   // stations, with gravity when asked.
   Loads loads = req.self_weight ? PitchedGravity(problem, r.alpha_p_rad) : Loads{};

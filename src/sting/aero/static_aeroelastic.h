@@ -24,6 +24,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,6 +43,10 @@ struct DivergenceResult {
   Eigen::VectorXd shape;  // largest |theta| = 1 deg, positive
   int reduced_size = 0;   // r of the reduced problem (2n: full)
   double residual = 0.0;  // |K x - q_D A x| / |K x|
+  // The largest real part of a complex pair of C A (-inf when none): the
+  // follower force can make the loads non-conservative, and above
+  // 1 / complex_real_part a static analysis no longer tells the whole story.
+  double complex_real_part = -std::numeric_limits<double>::infinity();
   Eigen::MatrixXd A;      // per unit q_inf
 };
 
@@ -66,9 +71,11 @@ struct TrimResult {
   int iterations = 0;       // Newton steps of the last equilibrium
   int outer_iterations = 0; // alpha_p iterations of an inverse trim
   double residual = 0.0;    // |F(x)| / max(|x|, tiny)
-  // Largest real part of the eigenvalues of C dQ/dx at the equilibrium:
-  // below 1 the equilibrium is statically stable.
+  // The largest real eigenvalue of C dQ/dx at the equilibrium: below 1 the
+  // equilibrium is statically stable. And the largest real part of a
+  // complex pair (non-conservative; -inf when none).
   double stability = 0.0;
+  double complex_real_part = -std::numeric_limits<double>::infinity();
   StaticResult structure;  // stresses along the sting under the trim loads
 };
 

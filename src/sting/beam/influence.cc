@@ -119,7 +119,8 @@ Eigen::MatrixXd RotationInfluence(const BeamModel& model,
   }
   auto index_of = [&](double x) {
     const int k = FindBreakpoint(d, std::clamp(x, 0.0, L), L);
-    return static_cast<std::size_t>(std::max(k, 0));
+    if (k < 0) throw std::logic_error("RotationInfluence: a point is no breakpoint");
+    return static_cast<std::size_t>(k);
   };
   const int n = static_cast<int>(a.size());
   const double tol = 1e-12 * L;

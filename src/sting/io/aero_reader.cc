@@ -321,6 +321,26 @@ double HistoryMax(const JsonNode& q_node, const TimeHistory& q) {
 
 }  // namespace
 
+void CheckRunHistories(const JsonNode& aero_node, const Aerodynamics& a, double t0, double t1) {
+  const JsonNode flow = aero_node.At("flow");
+  auto sample = [&](const TimeHistory& h, const char* key, auto ok, const char* what) {
+    if (h.kind() != TimeHistory::Kind::kFourier && h.kind() != TimeHistory::Kind::kPolynomial)
+      return;
+    for (int i = 0; i <= 4096; ++i) {
+      const double t = t0 + (t1 - t0) * i / 4096.0;
+      if (!ok(h.Value(t)))
+        flow.At(key).Fail(fmt::format("{} at t = {:.6g} s, inside the run", what, t));
+    }
+  };
+  sample(a.flow.q, "q", [](double v) { return v >= 0.0; }, "the dynamic pressure is negative");
+  if (flow.Has("V"))
+    sample(a.flow.V, "V", [](double v) { return v > 0.0; }, "the velocity is not positive");
+  if (flow.Has("alpha_p"))
+    sample(a.flow.alpha_p, "alpha_p",
+           [](double v) { return std::fabs(v) < std::numbers::pi / 2; },
+           "the sting pitch leaves (-90, 90) deg");
+}
+
 Aerodynamics ReadAerodynamics(const JsonNode& node, const Problem& problem) {
   node.ExpectObject({"flow", "q_max", "bodies", "sting_loads", "measured_loads"});
   Aerodynamics a;
@@ -333,20 +353,26 @@ Aerodynamics ReadAerodynamics(const JsonNode& node, const Problem& problem) {
   if (auto v = flow.Find("alpha_p")) a.flow.alpha_p = ReadHistory(*v, QK::kAngle, base);
   if (auto v = flow.Find("x_o")) a.flow.x_o = ReadHistory(*v, QK::kLength, base);
   if (auto v = flow.Find("z_o")) a.flow.z_o = ReadHistory(*v, QK::kLength, base);
-  if (a.flow.q.kind() == TimeHistory::Kind::kTable)
-    for (std::size_t i = 0; i < a.flow.q.values().size(); ++i)
-      if (a.flow.q.values()[i] < 0.0)
-        qn.Fail(fmt::format("the dynamic pressure is negative at t = {} s",
-                            a.flow.q.times()[i]));
-  if (flow.Has("V")) {
-    const TimeHistory& V = a.flow.V;
-    bool positive = true;
-    if (V.kind() == TimeHistory::Kind::kTable)
-      for (double v : V.values()) positive = positive && v > 0.0;
-    else if (V.kind() != TimeHistory::Kind::kFourier && V.kind() != TimeHistory::Kind::kPolynomial)
-      positive = V.Value(-1e300) > 0.0 && V.Value(1e300) > 0.0;  // both levels
-    if (!positive) flow.At("V").Fail("the velocity must be positive throughout");
-  }
+  // Levels of the bounded forms; Fourier and polynomial forms are sampled
+  // over the run when the simulation block is read (CheckRunHistories).
+  auto levels = [](const TimeHistory& h) {
+    std::vector<double> v = h.values();
+    if (h.kind() != TimeHistory::Kind::kTable) v = {h.Value(-1e300), h.Value(1e300)};
+    return v;
+  };
+  auto sampled = [](const TimeHistory& h) {
+    return h.kind() == TimeHistory::Kind::kFourier || h.kind() == TimeHistory::Kind::kPolynomial;
+  };
+  if (!sampled(a.flow.q))
+    for (double v : levels(a.flow.q))
+      if (v < 0.0) qn.Fail("the dynamic pressure must not be negative");
+  if (auto ap = flow.Find("alpha_p"); ap && !sampled(a.flow.alpha_p))
+    for (double v : levels(a.flow.alpha_p))
+      if (!(std::fabs(v) < std::numbers::pi / 2))
+        ap->Fail("the sting pitch must lie between -90 and 90 deg");
+  if (flow.Has("V") && !sampled(a.flow.V))
+    for (double v : levels(a.flow.V))
+      if (!(v > 0.0)) flow.At("V").Fail("the velocity must be positive throughout");
   if (auto qm = node.Find("q_max")) {
     a.q_max_Pa = qm->PositiveQuantity(QK::kStress);
   } else {
@@ -372,6 +398,20 @@ Aerodynamics ReadAerodynamics(const JsonNode& node, const Problem& problem) {
     a.sting = ReadStingLoads(*s, problem);
     if (a.bodies.empty() && a.sting.mode == StingAirloads::Mode::kEstimated)
       s->Fail("the estimate needs the model's C_N: give a body, or C per segment");
+    if (a.sting.mode == StingAirloads::Mode::kEstimated) {
+      const JsonNode ref = s->At("estimate").At("alpha_ref");
+      const CoefficientCurve& cn = a.bodies.front().normal;
+      const double alpha = a.sting.alpha_ref_rad;
+      if (cn.IsTable() && (alpha < cn.alpha_rad.front() || alpha > cn.alpha_rad.back()))
+        ref.Fail(fmt::format("{} lies outside the model's C_N table ({:.6g} to {:.6g} deg)",
+                             ref.Describe(alpha, QK::kAngle),
+                             cn.alpha_rad.front() * 180 / std::numbers::pi,
+                             cn.alpha_rad.back() * 180 / std::numbers::pi));
+      const double value = cn.IsTable() ? cn.Interpolant().Value(alpha) : cn.slope_per_rad * alpha;
+      if (!(value > 0.0))
+        ref.Fail(fmt::format("the model's C_N there is {:.6g}: the estimate needs it positive",
+                             value));
+    }
   }
   const bool dynamic_terms = std::any_of(a.bodies.begin(), a.bodies.end(), [](const AeroBody& b) {
     return b.CN_alphadot != 0.0 || b.CN_q != 0.0 || b.Cm_alphadot != 0.0 || b.Cm_q != 0.0;

@@ -25,4 +25,9 @@ TimeHistory ReadHistory(const JsonNode& node, QuantityKind kind,
 // already read (bodies name masses, sting loads follow the lumping).
 Aerodynamics ReadAerodynamics(const JsonNode& node, const Problem& problem);
 
+// Samples the Fourier and polynomial flow histories over the run [t0, t1]:
+// q must not be negative, V must be positive, alpha_p within (-90, 90) deg.
+void CheckRunHistories(const JsonNode& aerodynamics_node, const Aerodynamics& a, double t0,
+                       double t1);
+
 }  // namespace sting

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "sting/io/results.h"
@@ -60,6 +61,10 @@ nlohmann::json DivergenceJson(const Problem& problem, const std::vector<Lump>& l
       {"lambda", d.diverges ? d.q_max_Pa / d.q_divergence_Pa : 0.0},
       {"alpha_p_deg", d.alpha_p_rad * kRadToDeg},
       {"eigenproblem_size", d.reduced_size},
+      {"complex_real_part", Finite(d.complex_real_part)},
+      {"q_nonconservative", Finite(d.complex_real_part > 0
+                                       ? o(1.0 / d.complex_real_part, QK::kStress)
+                                       : std::numeric_limits<double>::infinity())},
       {"residual", d.residual},
       {"shape", {{"normalisation", "largest |theta| = 1 deg"},
                  {"stations", stations}, {"z", z}, {"theta_deg", theta}}}};
@@ -88,6 +93,10 @@ std::string DivergenceTable(const Problem& problem, const std::vector<Lump>& lum
   t += fmt::format("  amplification at q_max: 1 / (1 - q_max/q_D) = {:.4g}\n",
                    d.margin > 0 ? 1.0 / (1.0 - d.q_max_Pa / d.q_divergence_Pa)
                                 : std::numeric_limits<double>::infinity());
+  if (d.complex_real_part > 0)
+    t += fmt::format("  note: C A has a complex pair (non-conservative axial force); above\n"
+                     "  q = {:.6g} {} the static analysis is not the whole story\n",
+                     o(1.0 / d.complex_real_part, QK::kStress), P);
   t += "\n  divergent shape (largest |theta| = 1 deg)\n";
   t += fmt::format("  {:>3} {:>12} {:>14} {:>12}  {}\n", "#", "x [" + L + "]", "z [" + L + "]",
                    "theta [deg]", "lump");
@@ -135,8 +144,10 @@ nlohmann::json TrimJson(const Problem& problem, const BeamModel& model,
       {"q", o(t.q_inf_Pa, QK::kStress)},
       {"alpha_p_deg", t.alpha_p_rad * kRadToDeg},
       {"alpha_T_deg", t.forces.bodies.front().alpha_T_rad * kRadToDeg},
-      {"theta_1_deg", t.x(s.n) * kRadToDeg},
-      {"z_1", o(t.x(0), QK::kLength)},
+      {"theta_1_deg", t.x(s.n + s.bodies.front().lump) * kRadToDeg},
+      {"z_1", o(t.x(s.bodies.front().lump), QK::kLength)},
+      {"model_lump", s.bodies.front().lump + 1},
+      {"complex_real_part", Finite(t.complex_real_part)},
       {"lambda", lambda},
       {"q_divergence", Finite(o(d.q_divergence_Pa, QK::kStress))},
       {"stability", t.stability},
@@ -165,8 +176,9 @@ std::string TrimTable(const Problem& problem, const BeamModel& model,
                    P, Maybe(o(d.q_divergence_Pa, QK::kStress)), P,
                    d.diverges ? t.q_inf_Pa / d.q_divergence_Pa : 0.0);
   r += fmt::format("  alpha_p  {:10.5f} deg   (sting preset)\n", t.alpha_p_rad * kRadToDeg);
-  r += fmt::format("  theta_1  {:10.5f} deg   z_1 = {:.6g} {}\n", t.x(s.n) * kRadToDeg,
-                   o(t.x(0), QK::kLength), L);
+  const int m = s.bodies.front().lump;
+  r += fmt::format("  theta_1  {:10.5f} deg   z_1 = {:.6g} {}   (lump {})\n",
+                   t.x(s.n + m) * kRadToDeg, o(t.x(m), QK::kLength), L, m + 1);
   r += fmt::format("  alpha_T1 {:10.5f} deg\n", t.forces.bodies.front().alpha_T_rad * kRadToDeg);
   for (std::size_t k = 0; k < t.forces.bodies.size(); ++k) {
     const BodyLoads& b = t.forces.bodies[k];

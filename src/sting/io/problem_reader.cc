@@ -445,6 +445,9 @@ Problem ReadProblem(const nlohmann::json& json, const std::string& file) {
         "a massless sting (0 segments) needs a mass off the root to have any lump");
   if (auto a = root.Find("aerodynamics")) p.aerodynamics = ReadAerodynamics(*a, p);
   if (auto s = root.Find("simulation")) p.simulation = ReadSimulation(*s, p);
+  if (p.aerodynamics && p.simulation)
+    CheckRunHistories(root.At("aerodynamics"), *p.aerodynamics, p.simulation->t_start_s,
+                      p.simulation->t_end_s);
   if (auto sf = root.Find("safety_factor")) {
     p.safety_factor = sf->Number();
     if (!(p.safety_factor > 0.0))

@@ -84,6 +84,37 @@ nlohmann::json UnitsJson(UnitSystem units) {
 
 // ---------------------------------------------------------------- check
 
+namespace {
+// The time histories of the aerodynamics block: their form, span and, for a
+// least-squares fit, its residual (in the history's own units).
+nlohmann::json HistoryJson(const TimeHistory& h, QK kind, const Out& o) {
+  nlohmann::json j = {{"form", h.Describe()}};
+  if (h.IsBounded()) j["span"] = {h.Span().first, h.Span().second};
+  if (h.fit())
+    j["fit"] = {{"samples", h.fit()->samples},
+                {"rms", o(h.fit()->rms, kind)},
+                {"max_abs", o(h.fit()->max_abs, kind)},
+                {"data_rms", o(h.fit()->data_rms, kind)}};
+  return j;
+}
+
+nlohmann::json AerodynamicsJson(const Problem& problem) {
+  if (!problem.aerodynamics) return nullptr;
+  const Out o{problem.units};
+  const Aerodynamics& a = *problem.aerodynamics;
+  nlohmann::json h = {{"q", HistoryJson(a.flow.q, QK::kStress, o)},
+                      {"V", HistoryJson(a.flow.V, QK::kVelocity, o)},
+                      {"alpha_p", HistoryJson(a.flow.alpha_p, QK::kAngle, o)},
+                      {"x_o", HistoryJson(a.flow.x_o, QK::kLength, o)},
+                      {"z_o", HistoryJson(a.flow.z_o, QK::kLength, o)}};
+  if (a.measured_normal) h["N_T1"] = HistoryJson(*a.measured_normal, QK::kForce, o);
+  if (a.measured_moment) h["M_T1"] = HistoryJson(*a.measured_moment, QK::kMoment, o);
+  nlohmann::json bodies = nlohmann::json::array();
+  for (const auto& b : a.bodies) bodies.push_back(b.mass);
+  return {{"q_max", o(a.q_max_Pa, QK::kStress)}, {"bodies", bodies}, {"histories", h}};
+}
+}  // namespace
+
 nlohmann::json CheckJson(const Problem& problem, const BeamModel& model,
                          const std::vector<Lump>& lumps) {
   const Out o{problem.units};
@@ -146,7 +177,8 @@ nlohmann::json CheckJson(const Problem& problem, const BeamModel& model,
           {"masses", masses},
           {"load_cases", cases},
           {"lumps", lump_json},
-          {"safety_factor", problem.safety_factor}};
+          {"safety_factor", problem.safety_factor},
+          {"aerodynamics", AerodynamicsJson(problem)}};
 }
 
 std::string CheckTable(const Problem& problem, const BeamModel& model,

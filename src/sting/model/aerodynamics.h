@@ -4,6 +4,7 @@
 // measured model loads. Plain data in SI (Pa, m, m/s, rad, N, N m).
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,6 +24,16 @@ struct CoefficientCurve {
   std::string pointer;  // JSON pointer of the table, for messages
 
   bool IsTable() const { return !alpha_rad.empty(); }
+  // The table's interpolant, built on first use (tables are set once).
+  const TimeHistory& Interpolant() const {
+    if (!interpolant_ || interpolant_->times() != alpha_rad || interpolant_->values() != value)
+      interpolant_ = std::make_shared<const TimeHistory>(
+          TimeHistory::Table(alpha_rad, value, interpolation));
+    return *interpolant_;
+  }
+
+ private:
+  mutable std::shared_ptr<const TimeHistory> interpolant_;
 };
 
 // The flow and the prescribed rigid-body motion of the sting.

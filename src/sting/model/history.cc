@@ -218,10 +218,13 @@ HistorySample TimeHistory::At(double t) const {
     }
     case Kind::kTable: {
       const std::size_t n = t_.size();
-      if (t <= t_.front()) {
+      // Outside the table its end values hold; at a knot the piece to the
+      // right gives the rates (the last knot: the last piece).
+      if (t < t_.front()) {
         s.value = v_.front();
-        if (t < t_.front()) return s;
-      } else if (t >= t_.back()) {
+        return s;
+      }
+      if (t > t_.back()) {
         s.value = v_.back();
         return s;
       }
