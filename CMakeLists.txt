@@ -78,6 +78,7 @@ add_library(sting_core
   src/sting/io/plot.cc
   src/sting/io/modes_results.cc
   src/sting/io/aero_results.cc
+  src/sting/io/transient_results.cc
 )
 add_library(sting::core ALIAS sting_core)
 target_include_directories(sting_core PUBLIC
@@ -96,6 +97,7 @@ add_executable(sting_cli
   cli/cmd_modes.cc
   cli/cmd_divergence.cc
   cli/cmd_trim.cc
+  cli/cmd_simulate.cc
 )
 set_target_properties(sting_cli PROPERTIES OUTPUT_NAME sting
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   sting::cli::SetupModes(app, &runner);
   sting::cli::SetupDivergence(app, &runner);
   sting::cli::SetupTrim(app, &runner);
+  sting::cli::SetupSimulate(app, &runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -80,6 +80,19 @@ TransientModel::TransientModel(const Problem& problem, const BeamModel& model,
   const ModalResult modes = SolveLumpedModes(C_, M0_, stations, N);
   f_min_ = modes.frequencies_Hz.front();
   f_max_ = modes.frequencies_Hz.back();
+  int retained = N;
+  if (settings.modal_count > 0) retained = std::min(settings.modal_count, N);
+  if (settings.modal_cutoff_Hz > 0.0) {
+    retained = 0;
+    while (retained < N &&
+           modes.frequencies_Hz[static_cast<std::size_t>(retained)] <= settings.modal_cutoff_Hz)
+      ++retained;
+    retained = std::max(retained, 1);
+  }
+  reduced_ = retained < N;
+  basis_ = reduced_ ? Eigen::MatrixXd(modes.shapes.leftCols(retained))
+                    : Eigen::MatrixXd(Eigen::MatrixXd::Identity(N, N));
+  f_retained_ = modes.frequencies_Hz[static_cast<std::size_t>(retained - 1)];
   // Viscous damping: Rayleigh a M + b K, and modal M Phi diag(2 zeta w) Phi^T M
   // (Phi mass-normalised), which gives mode k exactly the ratio zeta_k.
   const DampingSettings& d = settings.damping;
@@ -191,15 +204,18 @@ double TransientModel::AlphaT(int i, double t, const Eigen::VectorXd& q,
   return f.a + q(n_ + i) + p;
 }
 
-void TransientModel::Accelerations(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-                                   const std::vector<int>& modes, Eigen::VectorXd* acc,
-                                   Eigen::VectorXd* reaction) const {
+void TransientModel::Assemble(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                              const std::vector<int>& modes, Eigen::VectorXd* f_out,
+                              std::vector<Eigen::Matrix2d>* block_out,
+                              Eigen::MatrixXd* coupling_out) const {
   const int n = n_, N = 2 * n;
   const Flow fl = FlowAt(problem_, t);
-  Eigen::VectorXd f = -(K_ * q);
+  Eigen::VectorXd& f = *f_out;
+  f = -(K_ * q);
   if (damping_.size() > 0) f.noalias() -= damping_ * v;
   // Block mass matrix (2 x 2 per lump) plus the aerodynamic coupling.
-  std::vector<Eigen::Matrix2d> block(static_cast<std::size_t>(n));
+  std::vector<Eigen::Matrix2d>& block = *block_out;
+  block.resize(static_cast<std::size_t>(n));
   const double g = settings_.self_weight ? kStandardGravity : 0.0;
   const double ca = std::cos(fl.a), sa = std::sin(fl.a);
   for (int i = 0; i < n; ++i) {
@@ -216,8 +232,8 @@ void TransientModel::Accelerations(double t, const Eigen::VectorXd& q, const Eig
     f(n + i) += -m * r * Ax0 + m * p * az0 - I * fl.add + m * g * (r * sa + p * ca);
     block[static_cast<std::size_t>(i)] << m, -m * p, -m * p, I;
   }
-  Eigen::MatrixXd coupling;  // dense extra mass terms across lumps
-  if (coupled_) coupling = Eigen::MatrixXd::Zero(N, N);
+  Eigen::MatrixXd& coupling = *coupling_out;  // dense extra mass terms across lumps
+  if (coupled_) coupling.setZero(N, N);
   if (problem_.aerodynamics) {
     const Aerodynamics& aero = *problem_.aerodynamics;
     const double qS_unit = fl.q;
@@ -295,16 +311,23 @@ void TransientModel::Accelerations(double t, const Eigen::VectorXd& q, const Eig
       }
     }
   }
-  // Friction of slipping DOFs; stuck DOFs have a = 0.
+  // Friction of slipping DOFs.
+  for (int k = 0; k < N; ++k)
+    if (HasFriction(k) && modes[static_cast<std::size_t>(k)] != 0)
+      f(k) -= modes[static_cast<std::size_t>(k)] * FrictionCapacity(k, q);
+}
+
+void TransientModel::Accelerations(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                                   const std::vector<int>& modes, Eigen::VectorXd* acc,
+                                   Eigen::VectorXd* reaction) const {
+  const int n = n_, N = 2 * n;
+  Eigen::VectorXd f;
+  std::vector<Eigen::Matrix2d> block;
+  Eigen::MatrixXd coupling;
+  Assemble(t, q, v, modes, &f, &block, &coupling);
   bool any_stuck = false;
-  for (int k = 0; k < N; ++k) {
-    if (!HasFriction(k)) continue;
-    const int mode = modes[static_cast<std::size_t>(k)];
-    if (mode == 0)
-      any_stuck = true;
-    else
-      f(k) -= mode * FrictionCapacity(k, q);
-  }
+  for (int k = 0; k < N; ++k)
+    any_stuck = any_stuck || (HasFriction(k) && modes[static_cast<std::size_t>(k)] == 0);
   Eigen::VectorXd& a = *acc;
   a.resize(N);
   auto stuck = [&](int k) { return HasFriction(k) && modes[static_cast<std::size_t>(k)] == 0; };
@@ -361,6 +384,66 @@ void TransientModel::Accelerations(double t, const Eigen::VectorXd& q, const Eig
       (*reaction)(i) = B(0, 0) * a(i) + B(0, 1) * a(n + i) - f(i);
       (*reaction)(n + i) = B(1, 0) * a(i) + B(1, 1) * a(n + i) - f(n + i);
     }
+  }
+}
+
+void TransientModel::ModalAccelerations(double t, const Eigen::VectorXd& eta,
+                                        const Eigen::VectorXd& eta_dot,
+                                        const std::vector<int>& modes, Eigen::VectorXd* acc,
+                                        Eigen::VectorXd* reaction) const {
+  // Galerkin projection on the retained modes: q = Phi eta,
+  //   Phi^T M(q) Phi eta'' = Phi^T f + G lambda,  G^T eta'' = 0,
+  // G = Phi^T E_s the rows of Phi of the stuck DOFs, lambda their holding
+  // forces (the full problem is the case Phi = I).
+  const int n = n_, N = 2 * n;
+  const auto r = basis_.cols();
+  const Eigen::VectorXd q = basis_ * eta, v = basis_ * eta_dot;
+  Eigen::VectorXd f;
+  std::vector<Eigen::Matrix2d> block;
+  Eigen::MatrixXd coupling;
+  Assemble(t, q, v, modes, &f, &block, &coupling);
+  Eigen::MatrixXd MPhi(N, r);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Matrix2d& B = block[static_cast<std::size_t>(i)];
+    MPhi.row(i) = B(0, 0) * basis_.row(i) + B(0, 1) * basis_.row(n + i);
+    MPhi.row(n + i) = B(1, 0) * basis_.row(i) + B(1, 1) * basis_.row(n + i);
+  }
+  if (coupled_) MPhi.noalias() += coupling * basis_;
+  std::vector<int> stuck;
+  for (int k = 0; k < N; ++k)
+    if (HasFriction(k) && modes[static_cast<std::size_t>(k)] == 0) stuck.push_back(k);
+  const auto s = static_cast<Eigen::Index>(stuck.size());
+  const Eigen::MatrixXd Mr = basis_.transpose() * MPhi;
+  const Eigen::VectorXd fr = basis_.transpose() * f;
+  if (s == 0) {
+    *acc = Mr.partialPivLu().solve(fr);
+    if (reaction) reaction->setZero(N);
+    return;
+  }
+  // The stuck DOFs' rows of Phi, G^T (s x r), may outnumber the modes or
+  // be dependent: accelerate in the null space of G^T, and take the holding
+  // forces as the least-squares (minimum-norm) solution of G lambda =
+  // Mr eta'' - fr.
+  Eigen::MatrixXd Gt(s, r);
+  for (Eigen::Index j = 0; j < s; ++j) Gt.row(j) = basis_.row(stuck[static_cast<std::size_t>(j)]);
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Gt, Eigen::ComputeFullV);
+  const double tol = 1e-12 * std::max(1.0, svd.singularValues().maxCoeff());
+  Eigen::Index rank = 0;
+  for (Eigen::Index j = 0; j < svd.singularValues().size(); ++j)
+    if (svd.singularValues()(j) > tol) ++rank;
+  const Eigen::MatrixXd Z = svd.matrixV().rightCols(r - rank);  // null space of G^T
+  if (Z.cols() == 0) {
+    acc->setZero(r);
+  } else {
+    const Eigen::MatrixXd MZ = Z.transpose() * Mr * Z;
+    *acc = Z * MZ.partialPivLu().solve(Z.transpose() * fr);
+  }
+  if (reaction) {
+    reaction->setZero(N);
+    const Eigen::VectorXd lambda =
+        Gt.transpose().completeOrthogonalDecomposition().solve(Mr * (*acc) - fr);
+    for (Eigen::Index j = 0; j < s; ++j)
+      (*reaction)(stuck[static_cast<std::size_t>(j)]) = lambda(j);
   }
 }
 

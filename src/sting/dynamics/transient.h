@@ -72,8 +72,8 @@ struct SeriesSummary {
   // Half the peak-to-peak of the signal less its least-squares line over the
   // window.
   double oscillation_amplitude = 0.0;
-  // From the upward zero crossings of the detrended signal in the window;
-  // NaN when fewer than two.
+  // One over the median interval between upward zero crossings of the
+  // detrended signal in the window; NaN when fewer than two crossings.
   double frequency_hz = 0.0;
   // The last time |x - mean| exceeds the settling amplitude (t_start if
   // never; NaN if the last sample still does).
@@ -114,6 +114,7 @@ class TransientModel {
   const Eigen::MatrixXd& mass_matrix() const { return M0_; }  // at theta = 0
   double highest_frequency_hz() const { return f_max_; }
   double lowest_frequency_hz() const { return f_min_; }
+  double highest_retained_frequency_hz() const { return f_retained_; }
 
   // Accelerations at (t, q, v) with the friction modes given (+1/-1
   // slipping, 0 stuck; size 2n, ignored where there is no friction);
@@ -121,6 +122,14 @@ class TransientModel {
   void Accelerations(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                      const std::vector<int>& modes, Eigen::VectorXd* a,
                      Eigen::VectorXd* reaction = nullptr) const;
+  // The same in the retained modal coordinates (q = Phi eta) of a reduced
+  // model; `reaction` receives the holding forces of the stuck physical DOFs.
+  void ModalAccelerations(double t, const Eigen::VectorXd& eta, const Eigen::VectorXd& eta_dot,
+                          const std::vector<int>& modes, Eigen::VectorXd* acc,
+                          Eigen::VectorXd* reaction = nullptr) const;
+  // The retained modes (mass-normalised columns; all 2n when not reduced).
+  const Eigen::MatrixXd& basis() const { return basis_; }
+  bool reduced() const { return reduced_; }
   // Friction capacity of DOF k at q (0 where none).
   double FrictionCapacity(int k, const Eigen::VectorXd& q) const;
   bool HasFriction(int k) const { return friction_kind_[static_cast<std::size_t>(k)] != 0; }
@@ -141,6 +150,9 @@ class TransientModel {
   TransientResult Simulate() const;
 
  private:
+  void Assemble(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                const std::vector<int>& modes, Eigen::VectorXd* f,
+                std::vector<Eigen::Matrix2d>* block, Eigen::MatrixXd* coupling) const;
   struct Sample {
     double x = 0.0, c_over_I = 0.0, allowable = 0.0, yield = 0.0;
     int section = 0;
@@ -160,6 +172,9 @@ class TransientModel {
   Eigen::MatrixXd stress_map_;  // moments at the samples = stress_map_ q
   Eigen::RowVectorXd root_map_;
   bool coupled_ = false;  // accelerations coupled across lumps (aero)
+  Eigen::MatrixXd basis_;  // retained modes
+  bool reduced_ = false;
+  double f_retained_ = 0.0;  // highest retained frequency
   int model_lump_ = 0;
 };
 

@@ -34,10 +34,13 @@ class Stepper {
   virtual double Dt() const = 0;
 };
 
+// The step is capped: a motion that friction has brought to rest has no
+// error to control, and its step would grow without bound.
 class DopriStepper : public Stepper {
  public:
-  DopriStepper(double abs_tol, double rel_tol)
-      : dense_(odeint::make_dense_output(abs_tol, rel_tol, odeint::runge_kutta_dopri5<State>())) {}
+  DopriStepper(double abs_tol, double rel_tol, double max_dt)
+      : dense_(odeint::make_dense_output(abs_tol, rel_tol, max_dt,
+                                         odeint::runge_kutta_dopri5<State>())) {}
   void Initialize(const State& y, double t, double dt) override { dense_.initialize(y, t, dt); }
   std::pair<double, double> Step(const System& sys) override { return dense_.do_step(sys); }
   void StateAt(double t, State& y) override { dense_.calc_state(t, y); }
@@ -153,10 +156,20 @@ SeriesSummary Summarise(const std::vector<double>& t, const std::vector<double>&
   for (std::size_t i = 1; i < d.size(); ++i)
     if (d[i - 1] < 0.0 && d[i] >= 0.0)
       crossings.push_back(tw[i - 1] + (tw[i] - tw[i - 1]) * d[i - 1] / (d[i - 1] - d[i]));
-  s.frequency_hz = crossings.size() >= 2
-                       ? static_cast<double>(crossings.size() - 1) /
-                             (crossings.back() - crossings.front())
-                       : kNaN;
+  // One over the median period between them: robust against a stretch
+  // where the motion has stopped (stuck friction) or a stray crossing.
+  if (crossings.size() >= 2) {
+    std::vector<double> periods;
+    for (std::size_t i = 1; i < crossings.size(); ++i)
+      periods.push_back(crossings[i] - crossings[i - 1]);
+    std::sort(periods.begin(), periods.end());
+    const std::size_t h = periods.size() / 2;
+    const double median =
+        periods.size() % 2 ? periods[h] : 0.5 * (periods[h - 1] + periods[h]);
+    s.frequency_hz = 1.0 / median;
+  } else {
+    s.frequency_hz = kNaN;
+  }
   s.settling_time = t.front();
   for (std::size_t i = 0; i < t.size(); ++i)
     if (std::fabs(x[i] - s.mean) > settling_amplitude) s.settling_time = t[i];
@@ -172,28 +185,56 @@ TransientResult TransientModel::Simulate() const {
   const double L = length_;
   TransientResult res;
   res.n = n;
-  // Scaled state y = (z/L, theta, z'/L, theta').
+  // The state y = (coordinates, rates), scaled: in the full model
+  // (z/L, theta); in a reduced one the modal coordinates eta over
+  // sqrt(total mass) L (so both are of the size of a rotation).
+  const bool red = reduced_;
+  const int m = red ? static_cast<int>(basis_.cols()) : N;
+  const double eta_scale = std::sqrt(M0_.diagonal().head(n).sum()) * L;
+  auto scale_of = [&](int k) { return red ? eta_scale : (k < n ? L : 1.0); };
   auto unpack = [&](const State& y, Eigen::VectorXd& q, Eigen::VectorXd& v) {
-    q.resize(N);
-    v.resize(N);
-    for (int k = 0; k < N; ++k) {
-      const double scale = k < n ? L : 1.0;
-      q(k) = y[static_cast<std::size_t>(k)] * scale;
-      v(k) = y[static_cast<std::size_t>(N + k)] * scale;
+    Eigen::VectorXd c(m), r(m);
+    for (int k = 0; k < m; ++k) {
+      c(k) = y[static_cast<std::size_t>(k)] * scale_of(k);
+      r(k) = y[static_cast<std::size_t>(m + k)] * scale_of(k);
+    }
+    if (red) {
+      q = basis_ * c;
+      v = basis_ * r;
+    } else {
+      q = c;
+      v = r;
+    }
+  };
+  // Generalized accelerations (modal or physical) and the holding forces.
+  auto accelerations = [&](double t, const State& y, const std::vector<int>& md,
+                           Eigen::VectorXd* a, Eigen::VectorXd* reaction) {
+    if (red) {
+      Eigen::VectorXd c(m), r(m);
+      for (int k = 0; k < m; ++k) {
+        c(k) = y[static_cast<std::size_t>(k)] * eta_scale;
+        r(k) = y[static_cast<std::size_t>(m + k)] * eta_scale;
+      }
+      ModalAccelerations(t, c, r, md, a, reaction);
+    } else {
+      Eigen::VectorXd q, v;
+      unpack(y, q, v);
+      Accelerations(t, q, v, md, a, reaction);
     }
   };
   std::vector<int> modes(static_cast<std::size_t>(N), 1);
+  std::vector<bool> held_anyway(static_cast<std::size_t>(N), false);
+  bool any_friction = false;
+  for (int k = 0; k < N; ++k) any_friction = any_friction || HasFriction(k);
   long rhs = 0;
   const System sys = [&](const State& y, State& dydt, double t) {
-    Eigen::VectorXd q, v, a;
-    unpack(y, q, v);
-    Accelerations(t, q, v, modes, &a);
+    Eigen::VectorXd a;
+    accelerations(t, y, modes, &a, nullptr);
     ++rhs;
     dydt.resize(y.size());
-    for (int k = 0; k < N; ++k) {
-      const double scale = k < n ? L : 1.0;
-      dydt[static_cast<std::size_t>(k)] = y[static_cast<std::size_t>(N + k)];
-      dydt[static_cast<std::size_t>(N + k)] = a(k) / scale;
+    for (int k = 0; k < m; ++k) {
+      dydt[static_cast<std::size_t>(k)] = y[static_cast<std::size_t>(m + k)];
+      dydt[static_cast<std::size_t>(m + k)] = a(k) / scale_of(k);
     }
   };
   // Initial state.
@@ -229,11 +270,15 @@ TransientResult TransientModel::Simulate() const {
       q0 = C_ * Qg;
     }
   }
-  State y(static_cast<std::size_t>(2 * N));
-  for (int k = 0; k < N; ++k) {
-    const double scale = k < n ? L : 1.0;
-    y[static_cast<std::size_t>(k)] = q0(k) / scale;
-    y[static_cast<std::size_t>(N + k)] = v0(k) / scale;
+  State y(static_cast<std::size_t>(2 * m));
+  {
+    // The reduced model starts from the mass-orthogonal projection of q0.
+    const Eigen::VectorXd c0 = red ? Eigen::VectorXd(basis_.transpose() * (M0_ * q0)) : q0;
+    const Eigen::VectorXd r0 = red ? Eigen::VectorXd(basis_.transpose() * (M0_ * v0)) : v0;
+    for (int k = 0; k < m; ++k) {
+      y[static_cast<std::size_t>(k)] = c0(k) / scale_of(k);
+      y[static_cast<std::size_t>(m + k)] = r0(k) / scale_of(k);
+    }
   }
   // Initial friction modes: stuck where the holding force is within reach.
   auto settle_modes = [&](double t, const State& ys, const std::vector<int>& which) {
@@ -241,12 +286,24 @@ TransientResult TransientModel::Simulate() const {
     unpack(ys, q, v);
     std::vector<int> trial = modes;
     for (int k : which) trial[static_cast<std::size_t>(k)] = 0;
-    Accelerations(t, q, v, trial, &a, &r);
+    accelerations(t, ys, trial, &a, &r);
     for (int k : which) {
       const double cap = FrictionCapacity(k, q);
       modes[static_cast<std::size_t>(k)] =
           std::fabs(r(k)) <= cap ? 0 : (r(k) > 0 ? -1 : 1);
     }
+  };
+  // A DOF released while the other held DOFs still fix it (a reduced model
+  // has fewer modes than held DOFs) would not move: it stays held until the
+  // set of held DOFs changes. Returns whether the release stands.
+  auto check_release = [&](double t, const State& ys_now, int k) {
+    Eigen::VectorXd a;
+    accelerations(t, ys_now, modes, &a, nullptr);
+    const double ak = red ? basis_.row(k).dot(a) : a(k);
+    if (ak * modes[static_cast<std::size_t>(k)] > 0.0) return true;
+    modes[static_cast<std::size_t>(k)] = 0;
+    held_anyway[static_cast<std::size_t>(k)] = true;
+    return false;
   };
   {
     std::vector<int> at_rest;
@@ -260,12 +317,13 @@ TransientResult TransientModel::Simulate() const {
     if (!at_rest.empty()) settle_modes(S.t_start_s, y, at_rest);
   }
   std::unique_ptr<Stepper> stepper;
-  double dt0 = 0.01 / std::max(f_max_, 1e-6);
+  double dt0 = 0.01 / std::max(f_retained_, 1e-6);
   if (S.integrator == SimulationSettings::Integrator::kRk4) {
-    const double h = S.rk4_step_s > 0 ? S.rk4_step_s : 1.0 / (20.0 * f_max_);
+    const double h = S.rk4_step_s > 0 ? S.rk4_step_s : 1.0 / (20.0 * f_retained_);
     stepper = std::make_unique<Rk4Stepper>(h);
   } else {
-    stepper = std::make_unique<DopriStepper>(1e-3 * S.tolerance, S.tolerance);
+    stepper = std::make_unique<DopriStepper>(1e-3 * S.tolerance, S.tolerance,
+                                             0.05 / std::max(f_min_, 1e-6));
   }
   stepper->Initialize(y, S.t_start_s, dt0);
   res.window = S.window_s.value_or(std::make_pair(0.5 * (S.t_start_s + S.t_end_s), S.t_end_s));
@@ -336,21 +394,43 @@ TransientResult TransientModel::Simulate() const {
       const int mode = modes[static_cast<std::size_t>(k)];
       if (mode != 0) return mode * v(k);  // <= 0: the velocity reversed
       Eigen::VectorXd a, r;
-      Accelerations(t, q, v, modes, &a, &r);
+      accelerations(t, ys, modes, &a, &r);
       return FrictionCapacity(k, q) - std::fabs(r(k));  // < 0: breaks away
     };
-    for (int k = 0; k < N; ++k) {
-      if (!HasFriction(k)) continue;
+    // All event functions at the step's end from one evaluation; only the
+    // DOFs whose function changed sign are located, the earliest first
+    // (a located time bounds the search of the others).
+    std::vector<int> candidates;
+    if (any_friction) {
+      stepper->StateAt(tb, ys);
+      Eigen::VectorXd q, v, a, r;
+      unpack(ys, q, v);
+      bool any_stuck = false;
+      for (int k = 0; k < N; ++k)
+        any_stuck = any_stuck || (HasFriction(k) && modes[static_cast<std::size_t>(k)] == 0);
+      if (any_stuck) accelerations(tb, ys, modes, &a, &r);
+      for (int k = 0; k < N; ++k) {
+        if (!HasFriction(k)) continue;
+        const int mode = modes[static_cast<std::size_t>(k)];
+        if (mode == 0 && held_anyway[static_cast<std::size_t>(k)]) continue;
+        const bool fired = mode != 0 ? mode * v(k) <= 0.0
+                                     : FrictionCapacity(k, q) - std::fabs(r(k)) < 0.0;
+        if (fired) candidates.push_back(k);
+      }
+    }
+    for (int k : candidates) {
       const int mode = modes[static_cast<std::size_t>(k)];
-      const double gb = g(k, tb);
-      if (!(mode != 0 ? gb <= 0.0 : gb < 0.0)) continue;
-      double lo = ta, hi = tb;
-      for (int it = 0; it < 60 && hi - lo > 1e-14 * std::max(1.0, std::fabs(hi)); ++it) {
+      double lo = ta, hi = te;
+      if (hi < tb) {  // is it before the earliest so far?
+        const double gh = g(k, hi);
+        if (!(mode != 0 ? gh <= 0.0 : gh < 0.0)) continue;
+      }
+      for (int it = 0; it < 60 && hi - lo > 1e-11 * std::max(1.0, std::fabs(hi)); ++it) {
         const double mid = 0.5 * (lo + hi);
         const double gm = g(k, mid);
         ((mode != 0 ? gm <= 0.0 : gm < 0.0) ? hi : lo) = mid;
       }
-      if (hi < te) {
+      if (hi < te || event_dof < 0) {
         te = hi;
         event_dof = k;
       }
@@ -375,15 +455,43 @@ TransientResult TransientModel::Simulate() const {
       stepper->StateAt(te, ys);
       const auto k = static_cast<std::size_t>(event_dof);
       if (modes[k] != 0) {
-        ys[static_cast<std::size_t>(N) + k] = 0.0;  // the DOF stops
+        // The DOF stops: its velocity exactly 0. In a reduced model the
+        // modal rates are projected on the null space of the rows of every
+        // DOF that is now held (the smallest change in the kinetic metric,
+        // which the mass-normalised modes make the identity), so that the
+        // DOFs held before stay held.
+        if (red) {
+          std::vector<int> held = {event_dof};
+          for (int j = 0; j < N; ++j)
+            if (j != event_dof && HasFriction(j) && modes[static_cast<std::size_t>(j)] == 0)
+              held.push_back(j);
+          Eigen::MatrixXd Gt(static_cast<Eigen::Index>(held.size()), m);
+          for (std::size_t j = 0; j < held.size(); ++j)
+            Gt.row(static_cast<Eigen::Index>(j)) = basis_.row(held[j]);
+          const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Gt, Eigen::ComputeFullV);
+          const double tol = 1e-12 * std::max(1.0, svd.singularValues().maxCoeff());
+          Eigen::Index rank = 0;
+          for (Eigen::Index j = 0; j < svd.singularValues().size(); ++j)
+            if (svd.singularValues()(j) > tol) ++rank;
+          const Eigen::MatrixXd Z = svd.matrixV().rightCols(m - rank);
+          Eigen::VectorXd rate(m);
+          for (int j = 0; j < m; ++j) rate(j) = ys[static_cast<std::size_t>(m + j)];
+          rate = Z * (Z.transpose() * rate);
+          for (int j = 0; j < m; ++j) ys[static_cast<std::size_t>(m + j)] = rate(j);
+        } else {
+          ys[static_cast<std::size_t>(N) + k] = 0.0;
+        }
         settle_modes(te, ys, {event_dof});
+        std::fill(held_anyway.begin(), held_anyway.end(), false);
+        if (modes[k] != 0) check_release(te, ys, event_dof);
       } else {
-        Eigen::VectorXd q, v, a, r;
-        unpack(ys, q, v);
-        Accelerations(te, q, v, modes, &a, &r);
+        Eigen::VectorXd a, r;
+        accelerations(te, ys, modes, &a, &r);
         modes[k] = r(event_dof) > 0 ? -1 : 1;
+        if (check_release(te, ys, event_dof))
+          std::fill(held_anyway.begin(), held_anyway.end(), false);
       }
-      stepper->Initialize(ys, te, std::max(stepper->Dt(), 1e-9 / std::max(f_max_, 1.0)));
+      stepper->Initialize(ys, te, std::max(stepper->Dt(), 1e-9 / std::max(f_retained_, 1.0)));
     }
   }
   res.rhs_evaluations = rhs;

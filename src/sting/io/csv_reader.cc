@@ -80,9 +80,11 @@ CsvTable ParseCsvText(const std::string& text, const std::string& file) {
   while (std::getline(in, line)) {
     ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::size_t first = line.find_first_not_of(" \t");
-    if (first == std::string::npos || line[first] == '#') continue;
+    std::size_t first = 0;
+    while (first < line.size() && std::isspace(static_cast<unsigned char>(line[first]))) ++first;
+    if (first == line.size() || line[first] == '#') continue;
     std::vector<std::string> cells = SplitCells(line);
+    if (cells.empty()) continue;
     const std::string where = fmt::format("line {}", number);
     if (width == 0) {
       width = cells.size();

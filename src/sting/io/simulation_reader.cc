@@ -26,7 +26,7 @@ PerLump ReadPerLump(const JsonNode& node, QK kind) {
 SimulationSettings ReadSimulation(const JsonNode& node, const Problem& problem) {
   node.ExpectObject({"t_start", "t_end", "output_rate", "integrator", "tolerance", "step",
                      "initial", "self_weight", "nose_x", "window", "settling_amplitude",
-                     "stop", "damping"});
+                     "stop", "damping", "reduction"});
   SimulationSettings s;
   if (auto t = node.Find("t_start")) s.t_start_s = t->Quantity(QK::kTime);
   const JsonNode end = node.At("t_end");
@@ -104,6 +104,13 @@ SimulationSettings ReadSimulation(const JsonNode& node, const Problem& problem) 
       s.stop_stress_factor = f->Number();
       if (!(s.stop_stress_factor > 0.0)) f->Fail("the stress factor must be positive");
     }
+  }
+  if (auto red = node.Find("reduction")) {
+    red->ExpectObject({"cutoff", "modes"});
+    if (red->Has("cutoff") == red->Has("modes"))
+      red->Fail("give either cutoff (a frequency) or modes (a count)");
+    if (auto c = red->Find("cutoff")) s.modal_cutoff_Hz = c->PositiveQuantity(QK::kFrequency);
+    if (auto m = red->Find("modes")) s.modal_count = static_cast<int>(m->Integer(1, 1002));
   }
   if (auto d = node.Find("damping")) {
     d->ExpectObject({"fcof", "fcom", "coulomb_force", "coulomb_moment", "modal", "rayleigh"});

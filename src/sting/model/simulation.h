@@ -57,6 +57,10 @@ struct SimulationSettings {
   double stop_rotation_rad = 0.7853981633974483;  // 45 deg
   double stop_stress_factor = 2.0;                // x yield
   DampingSettings damping;
+  // Modal reduction (the stiff-capable option): keep the lumped modes up to
+  // this frequency (0: all, the full 2n-DOF model) or this many modes.
+  double modal_cutoff_Hz = 0.0;
+  int modal_count = 0;
 };
 
 }  // namespace sting

@@ -1,0 +1,106 @@
+// sting simulate PROBLEM: the transient motion of the sting and model (the
+// report's SMD2NDOF) over the problem's `simulation` block: summary table,
+// --json summary, --csv time history, --plot theta_1 and z_1. Exit 1 when the
+// sting diverges (the results up to that time are still written).
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "common.h"
+#include "sting/dynamics/transient.h"
+#include "sting/io/problem_reader.h"
+#include "sting/io/results.h"
+#include "sting/io/transient_results.h"
+#include "sting/model/errors.h"
+
+namespace sting::cli {
+namespace {
+
+struct SimulateCommandOptions {
+  std::string problem, json, csv, plot, t_end, integrator, tolerance, alpha_p;
+};
+
+int RunSimulate(const SimulateCommandOptions& options) {
+  CheckDistinctOutputs({options.json, options.csv});
+  Problem problem = ReadProblemFile(options.problem);
+  if (!options.alpha_p.empty()) {
+    if (!problem.aerodynamics)
+      throw InputError(problem.file, "/aerodynamics", "--alpha-p needs an aerodynamics block");
+    const double a =
+        ParseOptionQuantity(options.alpha_p, QuantityKind::kAngle, problem.units, "--alpha-p");
+    if (!(std::fabs(a) < 1.5707963267948966))
+      throw InputError("", "--alpha-p", fmt::format("'{}' is not between -90 and 90 deg", options.alpha_p));
+    problem.aerodynamics->flow.alpha_p = TimeHistory::Constant(a);
+  }
+  if (!problem.simulation && options.t_end.empty())
+    throw InputError(problem.file, "/simulation",
+                     "`sting simulate` needs a simulation block (or --t-end)");
+  SimulationSettings settings = problem.simulation.value_or(SimulationSettings{});
+  if (!options.t_end.empty()) {
+    settings.t_end_s = ParseOptionQuantity(options.t_end, QuantityKind::kTime, problem.units, "--t-end");
+    if (!(settings.t_end_s > settings.t_start_s))
+      throw InputError("", "--t-end", "the run must end after it starts");
+    if ((settings.t_end_s - settings.t_start_s) * settings.output_rate_Hz > 2e6)
+      throw InputError("", "--t-end", "more than 2e6 output samples");
+    if (settings.window_s && settings.window_s->second > settings.t_end_s)
+      settings.window_s.reset();
+  }
+  if (!options.integrator.empty()) {
+    if (options.integrator == "dopri5")
+      settings.integrator = SimulationSettings::Integrator::kDopri5;
+    else if (options.integrator == "rk4")
+      settings.integrator = SimulationSettings::Integrator::kRk4;
+    else
+      throw InputError("", "--integrator",
+                       fmt::format("unknown integrator '{}' (dopri5, rk4)", options.integrator));
+  }
+  if (!options.tolerance.empty()) {
+    char* end = nullptr;
+    settings.tolerance = std::strtod(options.tolerance.c_str(), &end);
+    if (*end != '\0' || !(settings.tolerance >= 1e-13 && settings.tolerance <= 1e-2))
+      throw InputError("", "--tolerance", fmt::format("'{}' is not in [1e-13, 1e-2]", options.tolerance));
+  }
+  const BeamModel model(problem);
+  const TransientModel system(problem, model, settings);
+  const TransientResult r = system.Simulate();
+  const nlohmann::json json = SimulateJson(problem, model, system, settings, r);
+  CheckFinite(json, "simulate");
+  std::vector<std::pair<std::string, std::string>> outputs;
+  if (!options.json.empty()) outputs.emplace_back(options.json, json.dump(2) + "\n");
+  if (!options.csv.empty()) outputs.emplace_back(options.csv, SimulateCsv(problem, r));
+  if (options.json != "-" && options.csv != "-")
+    outputs.emplace_back("-", SimulateTable(problem, model, system, settings, r));
+  WriteOutputs(outputs);
+  if (!options.plot.empty())
+    for (const PlotOutcome& p : PlotSimulation(options.plot, problem, r))
+      if (!p.message.empty()) fmt::print(stderr, "note: {}\n", p.message);
+  if (r.diverged) {
+    fmt::print(stderr, "check failed: {}\n", r.message);
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+void SetupSimulate(CLI::App& app, Runner* runner) {
+  auto options = std::make_shared<SimulateCommandOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "simulate", "Transient sting-model motion (SMD2NDOF) over the problem's simulation "
+                  "block. Exit 1 if the sting diverges.");
+  sub->add_option("problem", options->problem, "Problem JSON file with a simulation block")
+      ->required();
+  sub->add_option("--json", options->json, "Write the summary as JSON to FILE ('-': stdout)");
+  sub->add_option("--csv", options->csv, "Write the time history as CSV to FILE ('-': stdout)");
+  sub->add_option("--plot", options->plot, "Write theta_1 and z_1 plots (CSV, PNG, SVG) into DIR");
+  sub->add_option("--t-end", options->t_end, "End of the run, s (overrides simulation.t_end)");
+  sub->add_option("--integrator", options->integrator, "dopri5 (default) or rk4");
+  sub->add_option("--alpha-p", options->alpha_p,
+                  "A constant sting preset angle, deg or with a unit (replaces flow.alpha_p)");
+  sub->add_option("--tolerance", options->tolerance, "Relative tolerance of dopri5, 1e-13 to 1e-2");
+  sub->callback([options, runner] { *runner = [options] { return RunSimulate(*options); }; });
+}
+
+}  // namespace sting::cli

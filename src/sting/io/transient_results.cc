@@ -1,0 +1,170 @@
+#include "sting/io/transient_results.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "sting/io/results.h"
+
+namespace sting {
+namespace {
+
+using QK = QuantityKind;
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+struct Units {
+  UnitSystem system;
+  double operator()(double si, QK kind) const { return si / SystemUnit(system, kind).to_si; }
+  std::string label(QK kind) const { return SystemUnit(system, kind).label; }
+};
+
+nlohmann::json Finite(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+// A summary in output units: `scale` converts SI to them.
+nlohmann::json SummaryJson(const SeriesSummary& s, double scale) {
+  return {{"peak", s.peak * scale},
+          {"time_of_peak", s.time_of_peak},
+          {"mean", Finite(s.mean * scale)},
+          {"oscillation_amplitude", Finite(s.oscillation_amplitude * scale)},
+          {"frequency_hz", Finite(s.frequency_hz)},
+          {"settling_time", Finite(s.settling_time)},
+          {"window_worst_deviation", Finite(s.window_worst_deviation * scale)}};
+}
+
+std::string Opt(double v, const char* unit) {
+  return std::isfinite(v) ? fmt::format("{:.6g}{}", v, unit) : std::string("none");
+}
+
+}  // namespace
+
+nlohmann::json SimulateJson(const Problem& problem, const BeamModel& model,
+                            const TransientModel& system, const SimulationSettings& s,
+                            const TransientResult& r) {
+  const Units o{problem.units};
+  const double to_len = 1.0 / SystemUnit(problem.units, QK::kLength).to_si;
+  nlohmann::json lumps = nlohmann::json::array();
+  for (const auto& l : system.lump_list())
+    lumps.push_back({{"x", o(l.x_m, QK::kLength)}, {"label", l.label}});
+  double plunge = 0.0;
+  for (double p : r.alpha_plunge1) plunge = std::fabs(p) > std::fabs(plunge) ? p : plunge;
+  const std::string& material = model.section(r.peak_stress_section).material.name;
+  nlohmann::json summary = {
+      {"theta_1", SummaryJson(r.theta_1, kRadToDeg)},
+      {"z_1", SummaryJson(r.z_1, to_len)},
+      {"max_stress", {{"value", o(r.peak_stress, QK::kStress)},
+                      {"time", r.peak_stress_time},
+                      {"x", o(r.peak_stress_x, QK::kLength)},
+                      {"material", material},
+                      {"allowable", o(model.AllowableStress(r.peak_stress_section), QK::kStress)},
+                      {"margin", Finite(r.peak_stress_margin)}}},
+      {"alpha_plunge_1_peak_deg", plunge * kRadToDeg},
+      {"diverged", r.diverged},
+      {"message", r.message}};
+  nlohmann::json sim = {
+      {"t_start", s.t_start_s},
+      {"t_end", s.t_end_s},
+      {"t_last", r.t.empty() ? s.t_start_s : r.t.back()},
+      {"samples", r.t.size()},
+      {"output_rate_hz", s.output_rate_Hz},
+      {"integrator", s.integrator == SimulationSettings::Integrator::kRk4 ? "rk4" : "dopri5"},
+      {"tolerance", s.tolerance},
+      {"lumps", system.lumps()},
+      {"lowest_frequency_hz", system.lowest_frequency_hz()},
+      {"highest_frequency_hz", system.highest_frequency_hz()},
+      {"steps", r.steps},
+      {"rhs_evaluations", r.rhs_evaluations},
+      {"friction_events", r.friction_events},
+      {"window", {r.window.first, r.window.second}},
+      {"settling_amplitude_deg", r.settling_amplitude_rad * kRadToDeg}};
+  return {{"units", UnitsJson(problem.units)},
+          {"simulation", sim},
+          {"lumps", lumps},
+          {"summary", summary}};
+}
+
+std::string SimulateTable(const Problem& problem, const BeamModel& model,
+                          const TransientModel& system, const SimulationSettings& s,
+                          const TransientResult& r) {
+  const Units o{problem.units};
+  const std::string L = o.label(QK::kLength), P = o.label(QK::kStress);
+  std::string t = fmt::format("{}: transient, {} lumps, {} to {} s ({} units)\n", problem.name,
+                              system.lumps(), s.t_start_s, s.t_end_s, ToString(problem.units));
+  t += fmt::format("  {} steps, {} evaluations, {} friction events; lumped frequencies "
+                   "{:.4g} to {:.4g} Hz\n",
+                   r.steps, r.rhs_evaluations, r.friction_events, system.lowest_frequency_hz(),
+                   system.highest_frequency_hz());
+  t += fmt::format("  data window {} to {} s\n\n", r.window.first, r.window.second);
+  auto row = [&](const char* name, const SeriesSummary& x, double scale, const std::string& unit) {
+    return fmt::format(
+        "  {:<8} peak {:>11.5g} {} at {:.5g} s; mean {} ; oscillation {} ; {} ; settled {}\n",
+        name, x.peak * scale, unit, x.time_of_peak, Opt(x.mean * scale, (" " + unit).c_str()),
+        Opt(x.oscillation_amplitude * scale, (" " + unit).c_str()),
+        Opt(x.frequency_hz, " Hz"), Opt(x.settling_time, " s"));
+  };
+  t += row("theta_1", r.theta_1, kRadToDeg, "deg");
+  t += row("z_1", r.z_1, 1.0 / SystemUnit(problem.units, QK::kLength).to_si, L);
+  t += fmt::format("  max stress {:.6g} {} at x = {:.5g} {} ({}), t = {:.5g} s, margin {:+.4f}\n",
+                   o(r.peak_stress, QK::kStress), P, o(r.peak_stress_x, QK::kLength), L,
+                   model.section(r.peak_stress_section).material.name, r.peak_stress_time,
+                   r.peak_stress_margin);
+  t += fmt::format("  {}\n", r.diverged ? "DIVERGED: " + r.message : r.message);
+  return t;
+}
+
+std::string SimulateCsv(const Problem& problem, const TransientResult& r) {
+  const Units o{problem.units};
+  const std::string L = o.label(QK::kLength);
+  std::string c = fmt::format(
+      "t [s],theta_1_deg,z_1 [{0}],alpha_T_1_deg,alpha_plunge_1_deg,z_nose [{0}],root_moment "
+      "[{1}],max_stress [{2}]",
+      L, o.label(QK::kMoment), o.label(QK::kStress));
+  for (int i = 1; i <= r.n; ++i) c += fmt::format(",z_{} [{}],theta_{}_deg", i, L, i);
+  c += "\n";
+  for (std::size_t k = 0; k < r.t.size(); ++k) {
+    const auto& q = r.q[k];
+    c += fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}", r.t[k],
+                     q(r.n) * kRadToDeg, o(q(0), QK::kLength), r.alpha_T1[k] * kRadToDeg,
+                     r.alpha_plunge1[k] * kRadToDeg, o(r.z_nose[k], QK::kLength),
+                     o(r.root_moment[k], QK::kMoment), o(r.max_stress[k], QK::kStress));
+    for (int i = 0; i < r.n; ++i)
+      c += fmt::format(",{:.9g},{:.9g}", o(q(i), QK::kLength), q(r.n + i) * kRadToDeg);
+    c += "\n";
+  }
+  return c;
+}
+
+std::vector<PlotOutcome> PlotSimulation(const std::string& directory, const Problem& problem,
+                                        const TransientResult& r) {
+  const Units o{problem.units};
+  std::vector<PlotOutcome> out;
+  auto plot = [&](const char* name, const char* title, const std::string& y_label,
+                  const SeriesSummary& s, double scale, int dof) {
+    PlotSpec spec;
+    spec.name = name;
+    spec.title = title;
+    spec.x_label = "t [s]";
+    spec.y_label = y_label;
+    PlotSeries trace{title, {}, {}, false};
+    for (std::size_t k = 0; k < r.t.size(); ++k) {
+      trace.x.push_back(r.t[k]);
+      trace.y.push_back(r.q[k](dof) * scale);
+    }
+    spec.series.push_back(trace);
+    if (std::isfinite(s.mean)) {
+      const double m = s.mean * scale, a = s.oscillation_amplitude * scale;
+      spec.series.push_back({"window mean", {r.window.first, r.window.second}, {m, m}, false});
+      spec.series.push_back({"envelope", {r.window.first, r.window.second}, {m + a, m + a}, false});
+      spec.series.push_back({"", {r.window.first, r.window.second}, {m - a, m - a}, false});
+    }
+    out.push_back(WritePlot(directory, spec));
+  };
+  plot("theta_1", "theta_1 (model rotation)", "theta_1 [deg]", r.theta_1, kRadToDeg, r.n);
+  plot("z_1", "z_1 (model deflection)", "z_1 [" + o.label(QK::kLength) + "]", r.z_1,
+       1.0 / SystemUnit(problem.units, QK::kLength).to_si, 0);
+  return out;
+}
+
+}  // namespace sting
