@@ -86,10 +86,15 @@ TEST(Problems, EveryShippedProblemRunsEveryCommand) {
       const CliResult r = RunSting(std::string(cmd) + " '" + entry.path().string() + "'", dir.path());
       EXPECT_EQ(r.exit_code, 0) << cmd << " " << entry.path() << ": " << r.err;
     }
-    // Problems with aerodynamics run the static aeroelastic commands too.
-    if (ReadText(entry.path()).find("\"aerodynamics\"") == std::string::npos) continue;
-    for (const char* cmd : {"divergence", "trim", "trim --target-alpha 8"}) {
-      const CliResult r = RunSting(std::string(cmd) + " '" + entry.path().string() + "'", dir.path());
+    // Problems with aerodynamic bodies run the static aeroelastic commands,
+    // problems with a simulation block the transient.
+    const std::string text = ReadText(entry.path());
+    std::vector<std::string> more;
+    if (text.find("\"bodies\"") != std::string::npos)
+      more = {"divergence", "trim", "trim --target-alpha 8"};
+    if (text.find("\"simulation\"") != std::string::npos) more.push_back("simulate");
+    for (const std::string& cmd : more) {
+      const CliResult r = RunSting(cmd + " '" + entry.path().string() + "'", dir.path());
       EXPECT_EQ(r.exit_code, 0) << cmd << " " << entry.path() << ": " << r.err;
     }
   }

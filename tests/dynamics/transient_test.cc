@@ -288,6 +288,37 @@ TEST(Transient, SlowLoadFollowsTheStaticTrim) {
   EXPECT_LT(Relative(r.q.back()(0), trim.x(0)), 1e-3);
 }
 
+TEST(Transient, ModalReductionConvergesToTheFullModel) {
+  // A smooth load on a 6-segment sting: keeping more modes brings the model
+  // rotation to the full 14-DOF answer, and keeping them all is the full
+  // model.
+  Problem p = ModelOnSting(6);
+  ApplyMeasured(&p, TimeHistory::Ramp(0.0, 2000.0, 0.0, 0.02), TimeHistory::Constant(0.0));
+  const BeamModel model(p);
+  const SimulationSettings full = RunFor(0.1, 2000.0, 1e-11);
+  const TransientResult ref = TransientModel(p, model, full).Simulate();
+  const int N = 2 * TransientModel(p, model, full).lumps();
+  double previous = 1.0;
+  for (int modes : {1, 2, 4, N}) {
+    SimulationSettings s = full;
+    s.modal_count = modes;
+    const TransientModel tm(p, model, s);
+    EXPECT_EQ(tm.reduced(), modes < N);
+    const TransientResult r = tm.Simulate();
+    double worst = 0.0, scale = 0.0;
+    for (std::size_t k = 0; k < r.t.size(); ++k) {
+      worst = std::max(worst, std::fabs(r.q[k](N / 2) - ref.q[k](N / 2)));
+      scale = std::max(scale, std::fabs(ref.q[k](N / 2)));
+    }
+    const double error = worst / scale;
+    if (modes == N)
+      EXPECT_LT(error, 1e-9);
+    else
+      EXPECT_LT(error, previous) << modes;
+    previous = error;
+  }
+}
+
 TEST(Transient, IntegratorsConvergeAtTheirOrder) {
   Problem p = ModelOnSting(3);
   ApplyMeasured(&p, TimeHistory::Ramp(0.0, 500.0, 0.0, 0.01), TimeHistory::Constant(0.0));

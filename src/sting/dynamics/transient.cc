@@ -474,6 +474,22 @@ double TransientModel::MaxStress(const Eigen::VectorXd& q, double* x, int* secti
   return best;
 }
 
+double TransientModel::MinMargin(const Eigen::VectorXd& q, double* x, int* section) const {
+  const Eigen::VectorXd M = stress_map_ * q;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t s = 0; s < samples_.size(); ++s) {
+    const double sigma = std::fabs(M(static_cast<Eigen::Index>(s))) * samples_[s].c_over_I;
+    const double margin = sigma > 0 ? samples_[s].allowable / sigma - 1.0
+                                    : std::numeric_limits<double>::infinity();
+    if (margin < best) {
+      best = margin;
+      if (x) *x = samples_[s].x;
+      if (section) *section = samples_[s].section;
+    }
+  }
+  return best;
+}
+
 double TransientModel::RootMoment(const Eigen::VectorXd& q) const { return root_map_.dot(q); }
 
 TransientResult Simulate(const Problem& problem, const BeamModel& model,

@@ -54,6 +54,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -92,6 +93,11 @@ struct TransientResult {
   double peak_stress = 0.0, peak_stress_time = 0.0, peak_stress_x = 0.0;
   double peak_stress_margin = 0.0;
   int peak_stress_section = 0;
+  // The smallest margin allowable / stress - 1 anywhere, any time (it
+  // differs from the peak stress's where materials differ).
+  double min_margin = std::numeric_limits<double>::infinity();
+  double min_margin_time = 0.0, min_margin_x = 0.0;
+  int min_margin_section = 0;
   std::pair<double, double> window;
   double settling_amplitude_rad = 0.0;
   bool diverged = false;
@@ -142,6 +148,8 @@ class TransientModel {
   // station and section; and the root bending moment.
   double MaxStress(const Eigen::VectorXd& q, double* x, int* section) const;
   double RootMoment(const Eigen::VectorXd& q) const;
+  // The smallest margin over the sample points, its station and section.
+  double MinMargin(const Eigen::VectorXd& q, double* x, int* section) const;
 
   // alpha_T at lump i and the plunge part of it.
   double AlphaT(int lump, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,

@@ -357,6 +357,17 @@ TransientResult TransientModel::Simulate() const {
       res.peak_stress_x = x;
       res.peak_stress_section = section;
     }
+    {
+      double mx = 0.0;
+      int ms = 0;
+      const double margin = MinMargin(q, &mx, &ms);
+      if (margin < res.min_margin) {
+        res.min_margin = margin;
+        res.min_margin_time = t;
+        res.min_margin_x = mx;
+        res.min_margin_section = ms;
+      }
+    }
     for (int i = 0; i < n; ++i)
       if (std::fabs(q(n + i)) > S.stop_rotation_rad) {
         res.diverged = true;

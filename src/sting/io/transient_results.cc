@@ -60,6 +60,10 @@ nlohmann::json SimulateJson(const Problem& problem, const BeamModel& model,
                       {"material", material},
                       {"allowable", o(model.AllowableStress(r.peak_stress_section), QK::kStress)},
                       {"margin", Finite(r.peak_stress_margin)}}},
+      {"min_margin", {{"value", Finite(r.min_margin)},
+                      {"time", r.min_margin_time},
+                      {"x", o(r.min_margin_x, QK::kLength)},
+                      {"material", model.section(r.min_margin_section).material.name}}},
       {"alpha_plunge_1_peak_deg", plunge * kRadToDeg},
       {"diverged", r.diverged},
       {"message", r.message}};
@@ -110,6 +114,10 @@ std::string SimulateTable(const Problem& problem, const BeamModel& model,
                    o(r.peak_stress, QK::kStress), P, o(r.peak_stress_x, QK::kLength), L,
                    model.section(r.peak_stress_section).material.name, r.peak_stress_time,
                    r.peak_stress_margin);
+  t += fmt::format("  min margin {:+.4f} at x = {:.5g} {} ({}), t = {:.5g} s{}\n", r.min_margin,
+                   o(r.min_margin_x, QK::kLength), L,
+                   model.section(r.min_margin_section).material.name, r.min_margin_time,
+                   r.min_margin < 0 ? "  EXCEEDS THE ALLOWABLE" : "");
   t += fmt::format("  {}\n", r.diverged ? "DIVERGED: " + r.message : r.message);
   return t;
 }
