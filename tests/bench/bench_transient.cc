@@ -5,6 +5,8 @@
 //     --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+
 #include "sting/dynamics/transient.h"
 #include "sting/io/problem_reader.h"
 
@@ -20,16 +22,27 @@ Problem Load(const char* name) {
 }
 
 // The HIRT carbide-steel sting with the model alone (n = 1, a massless
-// sting) under the Ludwieg-tube q(t) rise, 0.3 s, 10 kHz output.
+// sting) under the Ludwieg-tube q(t) rise, 0.3 s, 10 kHz output; the
+// argument is the tolerance's exponent (1e-6, 1e-8). The model is built
+// once (as an optimiser would reuse it); BM_HirtN1Setup times that.
 void BM_HirtN1(benchmark::State& state) {
   const Problem p = Load("hirt_composite_n1.json");
   const BeamModel model(p);
   SimulationSettings s = *p.simulation;
   s.t_end_s = 0.3;
   s.window_s.reset();
-  for (auto _ : state) benchmark::DoNotOptimize(TransientModel(p, model, s).Simulate());
+  s.tolerance = std::pow(10.0, -static_cast<double>(state.range(0)));
+  const TransientModel tm(p, model, s);
+  for (auto _ : state) benchmark::DoNotOptimize(tm.Simulate());
 }
-BENCHMARK(BM_HirtN1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_HirtN1)->Arg(6)->Arg(8)->Unit(benchmark::kMicrosecond);
+
+void BM_HirtN1Setup(benchmark::State& state) {
+  const Problem p = Load("hirt_composite_n1.json");
+  const BeamModel model(p);
+  for (auto _ : state) benchmark::DoNotOptimize(TransientModel(p, model, *p.simulation));
+}
+BENCHMARK(BM_HirtN1Setup)->Unit(benchmark::kMicrosecond);
 
 // The Tunnel-F-like case: n = 15, measured loads, sting airloads, the
 // report's structural damping; the shipped settings (modal reduction at
@@ -40,7 +53,8 @@ void TunnelF(benchmark::State& state, bool full, double tolerance) {
   SimulationSettings s = *p.simulation;
   if (full) s.modal_cutoff_Hz = 0.0, s.modal_count = 0;
   s.tolerance = tolerance;
-  for (auto _ : state) benchmark::DoNotOptimize(TransientModel(p, model, s).Simulate());
+  const TransientModel tm(p, model, s);
+  for (auto _ : state) benchmark::DoNotOptimize(tm.Simulate());
 }
 void BM_TunnelF(benchmark::State& state) { TunnelF(state, false, 1e-6); }
 void BM_TunnelFFull(benchmark::State& state) { TunnelF(state, true, 1e-6); }

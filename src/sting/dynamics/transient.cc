@@ -211,7 +211,7 @@ void TransientModel::Assemble(double t, const Eigen::VectorXd& q, const Eigen::V
   const int n = n_, N = 2 * n;
   const Flow fl = FlowAt(problem_, t);
   Eigen::VectorXd& f = *f_out;
-  f = -(K_ * q);
+  f.noalias() = -(K_ * q);
   if (damping_.size() > 0) f.noalias() -= damping_ * v;
   // Block mass matrix (2 x 2 per lump) plus the aerodynamic coupling.
   std::vector<Eigen::Matrix2d>& block = *block_out;
@@ -321,9 +321,10 @@ void TransientModel::Accelerations(double t, const Eigen::VectorXd& q, const Eig
                                    const std::vector<int>& modes, Eigen::VectorXd* acc,
                                    Eigen::VectorXd* reaction) const {
   const int n = n_, N = 2 * n;
-  Eigen::VectorXd f;
-  std::vector<Eigen::Matrix2d> block;
-  Eigen::MatrixXd coupling;
+  // The workspace keeps the right-hand side free of allocations.
+  Eigen::VectorXd& f = work_.f;
+  std::vector<Eigen::Matrix2d>& block = work_.block;
+  Eigen::MatrixXd& coupling = work_.coupling;
   Assemble(t, q, v, modes, &f, &block, &coupling);
   bool any_stuck = false;
   for (int k = 0; k < N; ++k)
@@ -397,12 +398,16 @@ void TransientModel::ModalAccelerations(double t, const Eigen::VectorXd& eta,
   // forces (the full problem is the case Phi = I).
   const int n = n_, N = 2 * n;
   const auto r = basis_.cols();
-  const Eigen::VectorXd q = basis_ * eta, v = basis_ * eta_dot;
-  Eigen::VectorXd f;
-  std::vector<Eigen::Matrix2d> block;
-  Eigen::MatrixXd coupling;
+  Eigen::VectorXd& q = work_.q;
+  Eigen::VectorXd& v = work_.v;
+  q.noalias() = basis_ * eta;
+  v.noalias() = basis_ * eta_dot;
+  Eigen::VectorXd& f = work_.f;
+  std::vector<Eigen::Matrix2d>& block = work_.block;
+  Eigen::MatrixXd& coupling = work_.coupling;
   Assemble(t, q, v, modes, &f, &block, &coupling);
-  Eigen::MatrixXd MPhi(N, r);
+  Eigen::MatrixXd& MPhi = work_.MPhi;
+  MPhi.resize(N, r);
   for (int i = 0; i < n; ++i) {
     const Eigen::Matrix2d& B = block[static_cast<std::size_t>(i)];
     MPhi.row(i) = B(0, 0) * basis_.row(i) + B(0, 1) * basis_.row(n + i);
@@ -413,10 +418,13 @@ void TransientModel::ModalAccelerations(double t, const Eigen::VectorXd& eta,
   for (int k = 0; k < N; ++k)
     if (HasFriction(k) && modes[static_cast<std::size_t>(k)] == 0) stuck.push_back(k);
   const auto s = static_cast<Eigen::Index>(stuck.size());
-  const Eigen::MatrixXd Mr = basis_.transpose() * MPhi;
-  const Eigen::VectorXd fr = basis_.transpose() * f;
+  Eigen::MatrixXd& Mr = work_.Mr;
+  Eigen::VectorXd& fr = work_.fr;
+  Mr.noalias() = basis_.transpose() * MPhi;
+  fr.noalias() = basis_.transpose() * f;
   if (s == 0) {
-    *acc = Mr.partialPivLu().solve(fr);
+    work_.lu.compute(Mr);
+    *acc = work_.lu.solve(fr);
     if (reaction) reaction->setZero(N);
     return;
   }
@@ -472,6 +480,28 @@ double TransientModel::MaxStress(const Eigen::VectorXd& q, double* x, int* secti
     }
   }
   return best;
+}
+
+void TransientModel::ScanStress(const Eigen::VectorXd& q, StressScan* out) const {
+  Eigen::VectorXd& M = work_.moments;
+  M.noalias() = stress_map_ * q;
+  out->max_stress = -1.0;
+  out->min_margin = std::numeric_limits<double>::infinity();
+  for (std::size_t s = 0; s < samples_.size(); ++s) {
+    const double sigma = std::fabs(M(static_cast<Eigen::Index>(s))) * samples_[s].c_over_I;
+    if (sigma > out->max_stress) {
+      out->max_stress = sigma;
+      out->max_x = samples_[s].x;
+      out->max_section = samples_[s].section;
+    }
+    const double margin = sigma > 0 ? samples_[s].allowable / sigma - 1.0
+                                    : std::numeric_limits<double>::infinity();
+    if (margin < out->min_margin) {
+      out->min_margin = margin;
+      out->margin_x = samples_[s].x;
+      out->margin_section = samples_[s].section;
+    }
+  }
 }
 
 double TransientModel::MinMargin(const Eigen::VectorXd& q, double* x, int* section) const {

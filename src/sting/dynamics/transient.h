@@ -54,6 +54,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <limits>
 #include <optional>
 #include <string>
@@ -82,11 +83,31 @@ struct SeriesSummary {
   double window_worst_deviation = 0.0;  // max |x - mean| in the window
 };
 
+// Column k is the state at output k; r.q[k](i) reads like a vector of
+// vectors, stored in one block (no allocation per sample).
+class StateSeries {
+ public:
+  void Reserve(Eigen::Index rows, Eigen::Index cols) { data_.resize(rows, cols); }
+  void Push(const Eigen::VectorXd& x) {
+    if (count_ == data_.cols()) data_.conservativeResize(x.size(), std::max<Eigen::Index>(8, 2 * count_));
+    data_.col(count_++) = x;
+  }
+  Eigen::MatrixXd::ConstColXpr operator[](std::size_t k) const {
+    return data_.col(static_cast<Eigen::Index>(k));
+  }
+  Eigen::MatrixXd::ConstColXpr back() const { return data_.col(count_ - 1); }
+  std::size_t size() const { return static_cast<std::size_t>(count_); }
+
+ private:
+  Eigen::MatrixXd data_;
+  Eigen::Index count_ = 0;
+};
+
 struct TransientResult {
   int n = 0;
   std::vector<double> t;
-  std::vector<Eigen::VectorXd> q;  // per output: z_1..z_n, theta_1..theta_n
-  std::vector<Eigen::VectorXd> v;  // their rates
+  StateSeries q;  // per output: z_1..z_n, theta_1..theta_n
+  StateSeries v;  // their rates
   std::vector<double> alpha_T1, alpha_plunge1, z_nose, root_moment, max_stress;
   std::vector<double> max_stress_x;
   SeriesSummary theta_1, z_1;
@@ -150,11 +171,18 @@ class TransientModel {
   double RootMoment(const Eigen::VectorXd& q) const;
   // The smallest margin over the sample points, its station and section.
   double MinMargin(const Eigen::VectorXd& q, double* x, int* section) const;
+  // Both in one pass.
+  struct StressScan {
+    double max_stress = 0.0, max_x = 0.0, min_margin = 0.0, margin_x = 0.0;
+    int max_section = 0, margin_section = 0;
+  };
+  void ScanStress(const Eigen::VectorXd& q, StressScan* out) const;
 
   // alpha_T at lump i and the plunge part of it.
   double AlphaT(int lump, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                 double* plunge) const;
 
+  // Not reentrant: one Simulate at a time per model (a scratch workspace).
   TransientResult Simulate() const;
 
  private:
@@ -180,6 +208,15 @@ class TransientModel {
   Eigen::MatrixXd stress_map_;  // moments at the samples = stress_map_ q
   Eigen::RowVectorXd root_map_;
   bool coupled_ = false;  // accelerations coupled across lumps (aero)
+  // Scratch space of the right-hand side (one simulation at a time per
+  // model: Simulate is not reentrant on one TransientModel).
+  struct Work {
+    Eigen::VectorXd q, v, f, fr, moments;
+    std::vector<Eigen::Matrix2d> block;
+    Eigen::MatrixXd coupling, MPhi, Mr;
+    Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  };
+  mutable Work work_;
   Eigen::MatrixXd basis_;  // retained modes
   bool reduced_ = false;
   double f_retained_ = 0.0;  // highest retained frequency

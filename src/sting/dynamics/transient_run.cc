@@ -192,34 +192,40 @@ TransientResult TransientModel::Simulate() const {
   const int m = red ? static_cast<int>(basis_.cols()) : N;
   const double eta_scale = std::sqrt(M0_.diagonal().head(n).sum()) * L;
   auto scale_of = [&](int k) { return red ? eta_scale : (k < n ? L : 1.0); };
+  Eigen::VectorXd c_unpack(m), r_unpack(m);
   auto unpack = [&](const State& y, Eigen::VectorXd& q, Eigen::VectorXd& v) {
-    Eigen::VectorXd c(m), r(m);
+    Eigen::VectorXd& c = c_unpack;
+    Eigen::VectorXd& r = r_unpack;
     for (int k = 0; k < m; ++k) {
       c(k) = y[static_cast<std::size_t>(k)] * scale_of(k);
       r(k) = y[static_cast<std::size_t>(m + k)] * scale_of(k);
     }
+    q.resize(N);
+    v.resize(N);
     if (red) {
-      q = basis_ * c;
-      v = basis_ * r;
+      q.noalias() = basis_ * c;
+      v.noalias() = basis_ * r;
     } else {
       q = c;
       v = r;
     }
   };
   // Generalized accelerations (modal or physical) and the holding forces.
+  Eigen::VectorXd c_acc(m), r_acc(m), q_acc(N), v_acc(N);
   auto accelerations = [&](double t, const State& y, const std::vector<int>& md,
                            Eigen::VectorXd* a, Eigen::VectorXd* reaction) {
     if (red) {
-      Eigen::VectorXd c(m), r(m);
       for (int k = 0; k < m; ++k) {
-        c(k) = y[static_cast<std::size_t>(k)] * eta_scale;
-        r(k) = y[static_cast<std::size_t>(m + k)] * eta_scale;
+        c_acc(k) = y[static_cast<std::size_t>(k)] * eta_scale;
+        r_acc(k) = y[static_cast<std::size_t>(m + k)] * eta_scale;
       }
-      ModalAccelerations(t, c, r, md, a, reaction);
+      ModalAccelerations(t, c_acc, r_acc, md, a, reaction);
     } else {
-      Eigen::VectorXd q, v;
-      unpack(y, q, v);
-      Accelerations(t, q, v, md, a, reaction);
+      for (int k = 0; k < N; ++k) {
+        q_acc(k) = y[static_cast<std::size_t>(k)] * scale_of(k);
+        v_acc(k) = y[static_cast<std::size_t>(N + k)] * scale_of(k);
+      }
+      Accelerations(t, q_acc, v_acc, md, a, reaction);
     }
   };
   std::vector<int> modes(static_cast<std::size_t>(N), 1);
@@ -227,8 +233,9 @@ TransientResult TransientModel::Simulate() const {
   bool any_friction = false;
   for (int k = 0; k < N; ++k) any_friction = any_friction || HasFriction(k);
   long rhs = 0;
+  Eigen::VectorXd a_sys;
   const System sys = [&](const State& y, State& dydt, double t) {
-    Eigen::VectorXd a;
+    Eigen::VectorXd& a = a_sys;
     accelerations(t, y, modes, &a, nullptr);
     ++rhs;
     dydt.resize(y.size());
@@ -330,21 +337,30 @@ TransientResult TransientModel::Simulate() const {
   // Output.
   const double dt_out = 1.0 / S.output_rate_Hz;
   const long samples = static_cast<long>(std::floor((S.t_end_s - S.t_start_s) / dt_out + 1e-9)) + 1;
+  for (auto* v : {&res.t, &res.alpha_T1, &res.alpha_plunge1, &res.z_nose, &res.root_moment,
+                  &res.max_stress, &res.max_stress_x})
+    v->reserve(static_cast<std::size_t>(samples));
+  res.q.Reserve(N, samples);
+  res.v.Reserve(N, samples);
   long next = 0;
+  Eigen::VectorXd q_rec(N), v_rec(N);
   auto record = [&](double t, const State& ys) -> bool {
-    Eigen::VectorXd q, v;
+    Eigen::VectorXd& q = q_rec;
+    Eigen::VectorXd& v = v_rec;
     unpack(ys, q, v);
     if (!q.allFinite() || !v.allFinite()) {
       res.diverged = true;
       res.message = fmt::format("the state became non-finite at t = {:.6g} s", t);
       return false;
     }
-    double x = 0.0, plunge = 0.0;
-    int section = 0;
-    const double sigma = MaxStress(q, &x, &section);
+    double plunge = 0.0;
+    StressScan scan;
+    ScanStress(q, &scan);
+    const double sigma = scan.max_stress, x = scan.max_x;
+    const int section = scan.max_section;
     res.t.push_back(t);
-    res.q.push_back(q);
-    res.v.push_back(v);
+    res.q.Push(q);
+    res.v.Push(v);
     res.alpha_T1.push_back(AlphaT(0, t, q, v, &plunge));
     res.alpha_plunge1.push_back(plunge);
     res.z_nose.push_back(S.nose_x_m ? q(0) - (*S.nose_x_m - lumps_[0].x_m) * q(n) : q(0));
@@ -357,16 +373,11 @@ TransientResult TransientModel::Simulate() const {
       res.peak_stress_x = x;
       res.peak_stress_section = section;
     }
-    {
-      double mx = 0.0;
-      int ms = 0;
-      const double margin = MinMargin(q, &mx, &ms);
-      if (margin < res.min_margin) {
-        res.min_margin = margin;
-        res.min_margin_time = t;
-        res.min_margin_x = mx;
-        res.min_margin_section = ms;
-      }
+    if (scan.min_margin < res.min_margin) {
+      res.min_margin = scan.min_margin;
+      res.min_margin_time = t;
+      res.min_margin_x = scan.margin_x;
+      res.min_margin_section = scan.margin_section;
     }
     for (int i = 0; i < n; ++i)
       if (std::fabs(q(n + i)) > S.stop_rotation_rad) {
@@ -508,9 +519,9 @@ TransientResult TransientModel::Simulate() const {
   res.rhs_evaluations = rhs;
   // Summaries.
   std::vector<double> th, z;
-  for (const auto& q : res.q) {
-    th.push_back(q(n));
-    z.push_back(q(0));
+  for (std::size_t k = 0; k < res.q.size(); ++k) {
+    th.push_back(res.q[k](n));
+    z.push_back(res.q[k](0));
   }
   res.settling_amplitude_rad = S.settling_amplitude_rad.value_or(0.05 * kDeg);
   res.theta_1 = Summarise(res.t, th, res.window, res.settling_amplitude_rad);
