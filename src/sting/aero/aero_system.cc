@@ -70,15 +70,16 @@ void Planform(const BeamModel& model, double a, double b, double* cylinder,
 
 }  // namespace
 
-CurvePoint EvaluateCurve(const CoefficientCurve& c, double alpha, const std::string& what) {
+CurvePoint EvaluateCurve(const CoefficientCurve& c, double alpha, const std::string& body,
+                         const char* coefficient) {
   if (!c.IsTable()) return {c.slope_per_rad * alpha, c.slope_per_rad};
   const auto& a = c.alpha_rad;
   const double tol = 1e-12 * (a.back() - a.front());
   if (!(alpha >= a.front() - tol && alpha <= a.back() + tol))
     throw TableRangeError(fmt::format(
-        "{}: alpha_T = {:.6g} deg lies outside the table at {} ({:.6g} to {:.6g} deg); "
+        "body '{}' {}: alpha_T = {:.6g} deg lies outside the table at {} ({:.6g} to {:.6g} deg); "
         "extend the table",
-        what, alpha / kDeg, c.pointer, a.front() / kDeg, a.back() / kDeg));
+        body, coefficient, alpha / kDeg, c.pointer, a.front() / kDeg, a.back() / kDeg));
   // The table as a history in alpha: the same interpolants, exact slopes
   // (at the last point, the last piece's).
   const TimeHistory& h = c.Interpolant();
@@ -123,7 +124,7 @@ AeroSystem BuildAeroSystem(const Problem& problem, const BeamModel& model,
   } else if (st.mode == StingAirloads::Mode::kEstimated) {
     const AeroBody& model_body = a.bodies.front();
     const double cn_ref =
-        EvaluateCurve(model_body.normal, st.alpha_ref_rad, "the model's C_N at alpha_ref").value;
+        EvaluateCurve(model_body.normal, st.alpha_ref_rad, model_body.mass, "C_N at alpha_ref").value;
     if (!(cn_ref > 0.0))
       throw InputError(problem.file, "/aerodynamics/sting_loads/estimate/alpha_ref",
                        fmt::format("the model's C_N at {:.6g} deg is {:.6g}: the estimate "
@@ -168,9 +169,8 @@ StaticAeroForces EvaluateStaticAero(const AeroSystem& s, double q_inf, double al
     const int zi = on.lump, ti = n + on.lump;
     BodyLoads loads;
     loads.alpha_T_rad = alpha_p + x(ti);
-    const std::string what = fmt::format("body '{}'", body.mass);
-    const CurvePoint cn = EvaluateCurve(body.normal, loads.alpha_T_rad, what + " C_N");
-    const CurvePoint cm = EvaluateCurve(body.pitching, loads.alpha_T_rad, what + " C_m");
+    const CurvePoint cn = EvaluateCurve(body.normal, loads.alpha_T_rad, body.mass, "C_N");
+    const CurvePoint cm = EvaluateCurve(body.pitching, loads.alpha_T_rad, body.mass, "C_m");
     const double qS = q_inf * body.area_m2;
     loads.normal_N = qS * cn.value;
     loads.moment_Nm = qS * body.length_m * cm.value;

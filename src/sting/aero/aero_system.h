@@ -63,8 +63,10 @@ struct CurvePoint {
   double value = 0.0;
   double slope = 0.0;
 };
+// `body` and `coefficient` only name the curve in the error (no string is
+// built on the way: this runs in every right-hand side of the transient).
 CurvePoint EvaluateCurve(const CoefficientCurve& curve, double alpha_rad,
-                         const std::string& what);
+                         const std::string& body, const char* coefficient);
 
 struct BodyOnLump {
   int body = 0;      // index in aerodynamics.bodies

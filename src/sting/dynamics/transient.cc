@@ -37,6 +37,7 @@ struct Flow {
   double Pex = 0, Pez = 0;           // P' on e_x, e_z
   double Ppx = 0, Ppz = 0;           // P'' on e_x, e_z
   double q = 0, V = 0, Vd = 0;
+  double ca = 1, sa = 0;             // cos, sin of alpha_p
   bool has_V = false;
 };
 
@@ -49,6 +50,8 @@ Flow FlowAt(const Problem& p, double t) {
   f.ad = al.rate;
   f.add = al.acceleration;
   const double ca = std::cos(f.a), sa = std::sin(f.a);
+  f.ca = ca;
+  f.sa = sa;
   f.Pex = xo.rate * ca - zo.rate * sa;
   f.Pez = xo.rate * sa + zo.rate * ca;
   f.Ppx = xo.acceleration * ca - zo.acceleration * sa;
@@ -199,7 +202,7 @@ double TransientModel::AlphaT(int i, double t, const Eigen::VectorXd& q,
   const Flow f = FlowAt(problem_, t);
   const double s = lumps_[static_cast<std::size_t>(i)].x_m - x_pc_;
   const double u = v(i) - s * f.ad + f.Pez;
-  const double p = f.has_V ? -u / (f.V * std::cos(f.a)) : 0.0;
+  const double p = f.has_V ? -u / (f.V * f.ca) : 0.0;
   if (plunge) *plunge = p;
   return f.a + q(n_ + i) + p;
 }
@@ -211,13 +214,15 @@ void TransientModel::Assemble(double t, const Eigen::VectorXd& q, const Eigen::V
   const int n = n_, N = 2 * n;
   const Flow fl = FlowAt(problem_, t);
   Eigen::VectorXd& f = *f_out;
-  f.noalias() = -(K_ * q);
+  Eigen::VectorXd& Kq = work_.Kq;
+  Kq.noalias() = K_ * q;
+  f = -Kq;
   if (damping_.size() > 0) f.noalias() -= damping_ * v;
   // Block mass matrix (2 x 2 per lump) plus the aerodynamic coupling.
   std::vector<Eigen::Matrix2d>& block = *block_out;
   block.resize(static_cast<std::size_t>(n));
   const double g = settings_.self_weight ? kStandardGravity : 0.0;
-  const double ca = std::cos(fl.a), sa = std::sin(fl.a);
+  const double ca = fl.ca, sa = fl.sa;
   for (int i = 0; i < n; ++i) {
     const Lump& l = lumps_[static_cast<std::size_t>(i)];
     const double m = l.mass_kg, I = l.inertia_station_kgm2;
@@ -265,9 +270,8 @@ void TransientModel::Assemble(double t, const Eigen::VectorXd& q, const Eigen::V
           kN = qS * rate_scale * body.CN_alphadot / Vc;
           kM = qS * body.length_m * rate_scale * body.Cm_alphadot / Vc;
         }
-        const std::string what = fmt::format("body '{}'", body.mass);
-        const CurvePoint cn = EvaluateCurve(body.normal, alpha, what + " C_N");
-        const CurvePoint cm = EvaluateCurve(body.pitching, alpha, what + " C_m");
+        const CurvePoint cn = EvaluateCurve(body.normal, alpha, body.mass, "C_N");
+        const CurvePoint cm = EvaluateCurve(body.pitching, alpha, body.mass, "C_m");
         const double CN = cn.value + rate_scale * (body.CN_alphadot * alpha_dot + body.CN_q * qr);
         const double Cm = cm.value + rate_scale * (body.Cm_alphadot * alpha_dot + body.Cm_q * qr);
         const double qS = qS_unit * body.area_m2;
@@ -311,10 +315,14 @@ void TransientModel::Assemble(double t, const Eigen::VectorXd& q, const Eigen::V
       }
     }
   }
-  // Friction of slipping DOFs.
-  for (int k = 0; k < N; ++k)
-    if (HasFriction(k) && modes[static_cast<std::size_t>(k)] != 0)
-      f(k) -= modes[static_cast<std::size_t>(k)] * FrictionCapacity(k, q);
+  // Friction of slipping DOFs (the capacity from K q computed above).
+  for (int k = 0; k < N; ++k) {
+    const auto u = static_cast<std::size_t>(k);
+    if (friction_kind_[u] == 0 || modes[u] == 0) continue;
+    const double cap = friction_kind_[u] == 1 ? friction_value_[u]
+                                              : friction_value_[u] * std::fabs(Kq(k));
+    f(k) -= modes[u] * cap;
+  }
 }
 
 void TransientModel::Accelerations(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,

@@ -211,7 +211,7 @@ class TransientModel {
   // Scratch space of the right-hand side (one simulation at a time per
   // model: Simulate is not reentrant on one TransientModel).
   struct Work {
-    Eigen::VectorXd q, v, f, fr, moments;
+    Eigen::VectorXd q, v, f, fr, moments, Kq;
     std::vector<Eigen::Matrix2d> block;
     Eigen::MatrixXd coupling, MPhi, Mr;
     Eigen::PartialPivLU<Eigen::MatrixXd> lu;

@@ -195,14 +195,22 @@ HistorySample TimeHistory::At(double t) const {
       return s;
     }
     case Kind::kFourier: {
+      // cos and sin of k w t by the angle-addition recurrence from one
+      // sincos (every right-hand side of a transient evaluates this); the
+      // phase is reduced to one period first.
       const double w = kTwoPi / p_[1];
+      const double phase = w * (t - p_[1] * std::floor(t / p_[1]));
+      const double c1 = std::cos(phase), s1 = std::sin(phase);
+      double c = c1, sn = s1;
       s.value = p_[0];
       for (std::size_t k = 0; k < a_.size(); ++k) {
         const double kw = static_cast<double>(k + 1) * w;
-        const double c = std::cos(kw * t), sn = std::sin(kw * t);
         s.value += a_[k] * c + b_[k] * sn;
         s.rate += kw * (-a_[k] * sn + b_[k] * c);
         s.acceleration -= kw * kw * (a_[k] * c + b_[k] * sn);
+        const double next = c * c1 - sn * s1;
+        sn = sn * c1 + c * s1;
+        c = next;
       }
       return s;
     }
