@@ -33,7 +33,11 @@ void BM_HirtN1(benchmark::State& state) {
   s.window_s.reset();
   s.tolerance = std::pow(10.0, -static_cast<double>(state.range(0)));
   const TransientModel tm(p, model, s);
-  for (auto _ : state) benchmark::DoNotOptimize(tm.Simulate());
+  TransientResult r;
+  for (auto _ : state) {
+    tm.Simulate(&r);
+    benchmark::DoNotOptimize(r.theta_1.peak);
+  }
 }
 BENCHMARK(BM_HirtN1)->Arg(6)->Arg(8)->Unit(benchmark::kMicrosecond);
 
@@ -54,7 +58,11 @@ void TunnelF(benchmark::State& state, bool full, double tolerance) {
   if (full) s.modal_cutoff_Hz = 0.0, s.modal_count = 0;
   s.tolerance = tolerance;
   const TransientModel tm(p, model, s);
-  for (auto _ : state) benchmark::DoNotOptimize(tm.Simulate());
+  TransientResult r;
+  for (auto _ : state) {
+    tm.Simulate(&r);
+    benchmark::DoNotOptimize(r.theta_1.peak);
+  }
 }
 void BM_TunnelF(benchmark::State& state) { TunnelF(state, false, 1e-6); }
 void BM_TunnelFFull(benchmark::State& state) { TunnelF(state, true, 1e-6); }

@@ -319,6 +319,26 @@ TEST(Transient, ModalReductionConvergesToTheFullModel) {
   }
 }
 
+TEST(Transient, AReusedResultEqualsAFreshOne) {
+  // A long run, then a shorter one into the same result: the second keeps
+  // none of the first.
+  Problem p = ModelOnSting(3);
+  ApplyMeasured(&p, TimeHistory::Step(0.0, 300.0, 0.0), TimeHistory::Constant(0.0));
+  const BeamModel model(p);
+  TransientResult reused;
+  TransientModel(p, model, RunFor(0.2)).Simulate(&reused);
+  const TransientModel tm(p, model, RunFor(0.05));
+  tm.Simulate(&reused);
+  const TransientResult fresh = tm.Simulate();
+  ASSERT_EQ(reused.t.size(), fresh.t.size());
+  ASSERT_EQ(reused.q.size(), fresh.q.size());
+  for (std::size_t k = 0; k < fresh.t.size(); ++k)
+    EXPECT_EQ((reused.q[k] - fresh.q[k]).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(reused.theta_1.peak, fresh.theta_1.peak);
+  EXPECT_EQ(reused.steps, fresh.steps);
+  EXPECT_EQ(reused.peak_stress, fresh.peak_stress);
+}
+
 TEST(Transient, IntegratorsConvergeAtTheirOrder) {
   Problem p = ModelOnSting(3);
   ApplyMeasured(&p, TimeHistory::Ramp(0.0, 500.0, 0.0, 0.01), TimeHistory::Constant(0.0));

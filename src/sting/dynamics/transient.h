@@ -87,7 +87,11 @@ struct SeriesSummary {
 // vectors, stored in one block (no allocation per sample).
 class StateSeries {
  public:
-  void Reserve(Eigen::Index rows, Eigen::Index cols) { data_.resize(rows, cols); }
+  // Keeps the storage when it is large enough (a result reused run after run).
+  void Reserve(Eigen::Index rows, Eigen::Index cols) {
+    if (data_.rows() != rows || data_.cols() < cols) data_.resize(rows, cols);
+    count_ = 0;
+  }
   void Push(const Eigen::VectorXd& x) {
     if (count_ == data_.cols()) data_.conservativeResize(x.size(), std::max<Eigen::Index>(8, 2 * count_));
     data_.col(count_++) = x;
@@ -124,6 +128,8 @@ struct TransientResult {
   bool diverged = false;
   std::string message;
   long steps = 0, rhs_evaluations = 0, friction_events = 0;
+  // Back to the empty result, keeping the series' memory.
+  void Reset();
 };
 
 class TransientModel {
@@ -184,6 +190,9 @@ class TransientModel {
 
   // Not reentrant: one Simulate at a time per model (a scratch workspace).
   TransientResult Simulate() const;
+  // The same into `out`, reusing its memory (for loops over runs: an
+  // optimiser, a study, the benchmarks).
+  void Simulate(TransientResult* out) const;
 
  private:
   void Assemble(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,

@@ -180,10 +180,32 @@ SeriesSummary Summarise(const std::vector<double>& t, const std::vector<double>&
 }  // namespace
 
 TransientResult TransientModel::Simulate() const {
+  TransientResult result;
+  Simulate(&result);
+  return result;
+}
+
+void TransientResult::Reset() {
+  std::vector<std::vector<double>*> series = {&t, &alpha_T1, &alpha_plunge1, &z_nose,
+                                              &root_moment, &max_stress, &max_stress_x};
+  std::vector<std::vector<double>> keep(series.size());
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    series[i]->clear();
+    keep[i].swap(*series[i]);
+  }
+  StateSeries kq = std::move(q), kv = std::move(v);
+  *this = TransientResult{};
+  for (std::size_t i = 0; i < series.size(); ++i) series[i]->swap(keep[i]);
+  q = std::move(kq);
+  v = std::move(kv);
+}
+
+void TransientModel::Simulate(TransientResult* out) const {
   const int n = n_, N = 2 * n;
   const SimulationSettings& S = settings_;
   const double L = length_;
-  TransientResult res;
+  out->Reset();
+  TransientResult& res = *out;
   res.n = n;
   // The state y = (coordinates, rates), scaled: in the full model
   // (z/L, theta); in a reduced one the modal coordinates eta over
@@ -538,7 +560,6 @@ TransientResult TransientModel::Simulate() const {
   res.z_1 = Summarise(res.t, z, res.window, z_amp);
   res.peak_stress_margin = model_.AllowableStress(res.peak_stress_section) / res.peak_stress - 1.0;
   if (!res.diverged) res.message = "completed";
-  return res;
 }
 
 }  // namespace sting
