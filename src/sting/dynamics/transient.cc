@@ -16,8 +16,6 @@
 namespace sting {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // A per-lump setting expanded to every lump.
 std::vector<double> Expand(const PerLump& p, int n, const std::string& file) {
@@ -476,20 +474,6 @@ double TransientModel::Energy(const Eigen::VectorXd& q, const Eigen::VectorXd& v
   return T + 0.5 * q.dot(K_ * q);
 }
 
-double TransientModel::MaxStress(const Eigen::VectorXd& q, double* x, int* section) const {
-  const Eigen::VectorXd M = stress_map_ * q;
-  double best = -1.0;
-  for (std::size_t s = 0; s < samples_.size(); ++s) {
-    const double sigma = std::fabs(M(static_cast<Eigen::Index>(s))) * samples_[s].c_over_I;
-    if (sigma > best) {
-      best = sigma;
-      if (x) *x = samples_[s].x;
-      if (section) *section = samples_[s].section;
-    }
-  }
-  return best;
-}
-
 void TransientModel::ScanStress(const Eigen::VectorXd& q, StressScan* out) const {
   Eigen::VectorXd& M = work_.moments;
   M.noalias() = stress_map_ * q;
@@ -510,22 +494,6 @@ void TransientModel::ScanStress(const Eigen::VectorXd& q, StressScan* out) const
       out->margin_section = samples_[s].section;
     }
   }
-}
-
-double TransientModel::MinMargin(const Eigen::VectorXd& q, double* x, int* section) const {
-  const Eigen::VectorXd M = stress_map_ * q;
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t s = 0; s < samples_.size(); ++s) {
-    const double sigma = std::fabs(M(static_cast<Eigen::Index>(s))) * samples_[s].c_over_I;
-    const double margin = sigma > 0 ? samples_[s].allowable / sigma - 1.0
-                                    : std::numeric_limits<double>::infinity();
-    if (margin < best) {
-      best = margin;
-      if (x) *x = samples_[s].x;
-      if (section) *section = samples_[s].section;
-    }
-  }
-  return best;
 }
 
 double TransientModel::RootMoment(const Eigen::VectorXd& q) const { return root_map_.dot(q); }

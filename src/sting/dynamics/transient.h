@@ -171,13 +171,9 @@ class TransientModel {
   // motion of the frame), for the tests.
   double Energy(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const;
 
-  // Largest outer-fibre stress over the sample points for lump state q, its
-  // station and section; and the root bending moment.
-  double MaxStress(const Eigen::VectorXd& q, double* x, int* section) const;
+  // The root bending moment; the largest outer-fibre stress over the sample
+  // points and the smallest margin there, with their stations and sections.
   double RootMoment(const Eigen::VectorXd& q) const;
-  // The smallest margin over the sample points, its station and section.
-  double MinMargin(const Eigen::VectorXd& q, double* x, int* section) const;
-  // Both in one pass.
   struct StressScan {
     double max_stress = 0.0, max_x = 0.0, min_margin = 0.0, margin_x = 0.0;
     int max_section = 0, margin_section = 0;

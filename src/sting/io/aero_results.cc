@@ -14,15 +14,7 @@ namespace {
 using QK = QuantityKind;
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
-struct Units {
-  UnitSystem system;
-  double operator()(double si, QK kind) const { return si / SystemUnit(system, kind).to_si; }
-  std::string label(QK kind) const { return SystemUnit(system, kind).label; }
-};
-
-nlohmann::json Finite(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
+using Units = UnitConverter;
 
 std::string Maybe(double v, const char* format = "{:.6g}") {
   return std::isfinite(v) ? fmt::format(fmt::runtime(format), v) : std::string("none");
@@ -55,14 +47,14 @@ nlohmann::json DivergenceJson(const Problem& problem, const std::vector<Lump>& l
   }
   nlohmann::json div = {
       {"diverges", d.diverges},
-      {"q_divergence", Finite(o(d.q_divergence_Pa, QK::kStress))},
+      {"q_divergence", NumberOrNull(o(d.q_divergence_Pa, QK::kStress))},
       {"q_max", o(d.q_max_Pa, QK::kStress)},
-      {"margin", Finite(d.margin)},
+      {"margin", NumberOrNull(d.margin)},
       {"lambda", d.diverges ? d.q_max_Pa / d.q_divergence_Pa : 0.0},
       {"alpha_p_deg", d.alpha_p_rad * kRadToDeg},
       {"eigenproblem_size", d.reduced_size},
-      {"complex_real_part", Finite(d.complex_real_part)},
-      {"q_nonconservative", Finite(d.complex_real_part > 0
+      {"complex_real_part", NumberOrNull(d.complex_real_part)},
+      {"q_nonconservative", NumberOrNull(d.complex_real_part > 0
                                        ? o(1.0 / d.complex_real_part, QK::kStress)
                                        : std::numeric_limits<double>::infinity())},
       {"residual", d.residual},
@@ -147,9 +139,9 @@ nlohmann::json TrimJson(const Problem& problem, const BeamModel& model,
       {"theta_1_deg", t.x(s.n + s.bodies.front().lump) * kRadToDeg},
       {"z_1", o(t.x(s.bodies.front().lump), QK::kLength)},
       {"model_lump", s.bodies.front().lump + 1},
-      {"complex_real_part", Finite(t.complex_real_part)},
+      {"complex_real_part", NumberOrNull(t.complex_real_part)},
       {"lambda", lambda},
-      {"q_divergence", Finite(o(d.q_divergence_Pa, QK::kStress))},
+      {"q_divergence", NumberOrNull(o(d.q_divergence_Pa, QK::kStress))},
       {"stability", t.stability},
       {"iterations", t.iterations},
       {"alpha_p_iterations", t.outer_iterations},

@@ -13,17 +13,7 @@ namespace {
 using QK = QuantityKind;
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
-struct Out {
-  UnitSystem units;
-  double operator()(double si, QK kind) const {
-    return si / SystemUnit(units, kind).to_si;
-  }
-  std::string label(QK kind) const { return SystemUnit(units, kind).label; }
-};
-
-nlohmann::json NumberOrNull(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
+using Out = UnitConverter;
 
 const std::string& MaterialOf(const BeamModel& model, int section) {
   return model.section(section).material.name;
@@ -43,6 +33,10 @@ void FindNonFinite(const nlohmann::json& j, const std::string& path,
 }
 
 }  // namespace
+
+nlohmann::json NumberOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 void CheckFinite(const nlohmann::json& document, const std::string& what) {
   std::string found;

@@ -15,6 +15,18 @@
 
 namespace sting {
 
+// SI values in a file's unit system: o(value_si, kind) and o.label(kind).
+struct UnitConverter {
+  UnitSystem units;
+  double operator()(double si, QuantityKind kind) const {
+    return si / SystemUnit(units, kind).to_si;
+  }
+  std::string label(QuantityKind kind) const { return SystemUnit(units, kind).label; }
+};
+
+// A number, or null when it is not finite (no divergence, no margin).
+nlohmann::json NumberOrNull(double v);
+
 // {"system": "US", "length": "in", ...}: the unit of each kind of result.
 nlohmann::json UnitsJson(UnitSystem units);
 

@@ -13,25 +13,17 @@ namespace {
 using QK = QuantityKind;
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
-struct Units {
-  UnitSystem system;
-  double operator()(double si, QK kind) const { return si / SystemUnit(system, kind).to_si; }
-  std::string label(QK kind) const { return SystemUnit(system, kind).label; }
-};
-
-nlohmann::json Finite(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
+using Units = UnitConverter;
 
 // A summary in output units: `scale` converts SI to them.
 nlohmann::json SummaryJson(const SeriesSummary& s, double scale) {
   return {{"peak", s.peak * scale},
           {"time_of_peak", s.time_of_peak},
-          {"mean", Finite(s.mean * scale)},
-          {"oscillation_amplitude", Finite(s.oscillation_amplitude * scale)},
-          {"frequency_hz", Finite(s.frequency_hz)},
-          {"settling_time", Finite(s.settling_time)},
-          {"window_worst_deviation", Finite(s.window_worst_deviation * scale)}};
+          {"mean", NumberOrNull(s.mean * scale)},
+          {"oscillation_amplitude", NumberOrNull(s.oscillation_amplitude * scale)},
+          {"frequency_hz", NumberOrNull(s.frequency_hz)},
+          {"settling_time", NumberOrNull(s.settling_time)},
+          {"window_worst_deviation", NumberOrNull(s.window_worst_deviation * scale)}};
 }
 
 std::string Opt(double v, const char* unit) {
@@ -59,8 +51,8 @@ nlohmann::json SimulateJson(const Problem& problem, const BeamModel& model,
                       {"x", o(r.peak_stress_x, QK::kLength)},
                       {"material", material},
                       {"allowable", o(model.AllowableStress(r.peak_stress_section), QK::kStress)},
-                      {"margin", Finite(r.peak_stress_margin)}}},
-      {"min_margin", {{"value", Finite(r.min_margin)},
+                      {"margin", NumberOrNull(r.peak_stress_margin)}}},
+      {"min_margin", {{"value", NumberOrNull(r.min_margin)},
                       {"time", r.min_margin_time},
                       {"x", o(r.min_margin_x, QK::kLength)},
                       {"material", model.section(r.min_margin_section).material.name}}},
