@@ -51,12 +51,16 @@ BENCHMARK(BM_HirtN1Setup)->Unit(benchmark::kMicrosecond);
 // The Tunnel-F-like case: n = 15, measured loads, sting airloads, the
 // report's structural damping; the shipped settings (modal reduction at
 // 1 kHz), and the same at the full 30 DOF.
-void TunnelF(benchmark::State& state, bool full, double tolerance) {
+void TunnelF(benchmark::State& state, bool full, double tolerance, double rk4_step_s = 0.0) {
   const Problem p = Load("tunnel_f.json");
   const BeamModel model(p);
   SimulationSettings s = *p.simulation;
   if (full) s.modal_cutoff_Hz = 0.0, s.modal_count = 0;
   s.tolerance = tolerance;
+  if (rk4_step_s > 0) {
+    s.integrator = SimulationSettings::Integrator::kRk4;
+    s.rk4_step_s = rk4_step_s;
+  }
   const TransientModel tm(p, model, s);
   TransientResult r;
   for (auto _ : state) {
@@ -66,11 +70,20 @@ void TunnelF(benchmark::State& state, bool full, double tolerance) {
 }
 void BM_TunnelF(benchmark::State& state) { TunnelF(state, false, 1e-6); }
 void BM_TunnelFFull(benchmark::State& state) { TunnelF(state, true, 1e-6); }
+// RK4 at the step whose error (examples/integrator_accuracy: 5.9e-8 of the
+// peak theta_1 at 25 us) first matches Dormand-Prince's at 1e-6 (1.1e-7).
+void BM_TunnelFRk4(benchmark::State& state) {
+  TunnelF(state, false, 1e-6, static_cast<double>(state.range(0)) * 1e-7);
+}
 BENCHMARK(BM_TunnelF)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TunnelFRk4)->Arg(250)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TunnelFFull)->Unit(benchmark::kMillisecond)->Iterations(3);
 
-// The HIRT carbide-steel sting, n = 15, 0.4 s: Dormand-Prince against the
-// fixed-step RK4 at a step that reaches the same accuracy.
+// The HIRT carbide-steel sting, n = 15, 0.8 s: Dormand-Prince against the
+// fixed-step RK4 at 8 us, near its stability limit (h omega_max < 2.8 at
+// 56 kHz) and there already more accurate than Dormand-Prince at 1e-8
+// (examples/integrator_accuracy: 3.5e-13 against 1.2e-12): both are
+// limited by stability, not by accuracy.
 void HirtN15(benchmark::State& state, bool rk4) {
   const Problem p = Load("hirt_composite.json");
   const BeamModel model(p);
@@ -84,7 +97,7 @@ void HirtN15(benchmark::State& state, bool rk4) {
 void BM_HirtN15Dopri(benchmark::State& state) { HirtN15(state, false); }
 void BM_HirtN15Rk4(benchmark::State& state) { HirtN15(state, true); }
 BENCHMARK(BM_HirtN15Dopri)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_HirtN15Rk4)->Arg(20)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HirtN15Rk4)->Arg(80)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace sting

@@ -420,7 +420,8 @@ void TransientModel::ModalAccelerations(double t, const Eigen::VectorXd& eta,
     MPhi.row(n + i) = B(1, 0) * basis_.row(i) + B(1, 1) * basis_.row(n + i);
   }
   if (coupled_) MPhi.noalias() += coupling * basis_;
-  std::vector<int> stuck;
+  std::vector<int>& stuck = work_.stuck_now;
+  stuck.clear();
   for (int k = 0; k < N; ++k)
     if (HasFriction(k) && modes[static_cast<std::size_t>(k)] == 0) stuck.push_back(k);
   const auto s = static_cast<Eigen::Index>(stuck.size());
@@ -437,28 +438,39 @@ void TransientModel::ModalAccelerations(double t, const Eigen::VectorXd& eta,
   // The stuck DOFs' rows of Phi, G^T (s x r), may outnumber the modes or
   // be dependent: accelerate in the null space of G^T, and take the holding
   // forces as the least-squares (minimum-norm) solution of G lambda =
-  // Mr eta'' - fr.
-  Eigen::MatrixXd Gt(s, r);
-  for (Eigen::Index j = 0; j < s; ++j) Gt.row(j) = basis_.row(stuck[static_cast<std::size_t>(j)]);
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Gt, Eigen::ComputeFullV);
+  // Mr eta'' - fr. Both depend on the stuck set alone, which changes only
+  // at friction events: they are kept until it does.
+  if (stuck != work_.stuck) {
+    work_.stuck = stuck;
+    Eigen::MatrixXd Gt(s, r);
+    for (Eigen::Index j = 0; j < s; ++j) Gt.row(j) = basis_.row(stuck[static_cast<std::size_t>(j)]);
+    work_.null_space = NullSpace(Gt);
+    work_.reaction_map = Gt.transpose().completeOrthogonalDecomposition().pseudoInverse();
+  }
+  const Eigen::MatrixXd& Z = work_.null_space;
+  if (Z.cols() == 0) {
+    acc->setZero(r);
+  } else {
+    work_.MZ.noalias() = Z.transpose() * Mr * Z;
+    work_.zf.noalias() = Z.transpose() * fr;
+    work_.lu.compute(work_.MZ);
+    acc->noalias() = Z * work_.lu.solve(work_.zf);
+  }
+  if (reaction) {
+    reaction->setZero(N);
+    fr.noalias() -= Mr * (*acc);
+    for (Eigen::Index j = 0; j < s; ++j)
+      (*reaction)(stuck[static_cast<std::size_t>(j)]) = -work_.reaction_map.row(j).dot(fr);
+  }
+}
+
+Eigen::MatrixXd NullSpace(const Eigen::MatrixXd& A) {
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
   const double tol = 1e-12 * std::max(1.0, svd.singularValues().maxCoeff());
   Eigen::Index rank = 0;
   for (Eigen::Index j = 0; j < svd.singularValues().size(); ++j)
     if (svd.singularValues()(j) > tol) ++rank;
-  const Eigen::MatrixXd Z = svd.matrixV().rightCols(r - rank);  // null space of G^T
-  if (Z.cols() == 0) {
-    acc->setZero(r);
-  } else {
-    const Eigen::MatrixXd MZ = Z.transpose() * Mr * Z;
-    *acc = Z * MZ.partialPivLu().solve(Z.transpose() * fr);
-  }
-  if (reaction) {
-    reaction->setZero(N);
-    const Eigen::VectorXd lambda =
-        Gt.transpose().completeOrthogonalDecomposition().solve(Mr * (*acc) - fr);
-    for (Eigen::Index j = 0; j < s; ++j)
-      (*reaction)(stuck[static_cast<std::size_t>(j)]) = lambda(j);
-  }
+  return svd.matrixV().rightCols(A.cols() - rank);
 }
 
 double TransientModel::Energy(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const {

@@ -218,8 +218,12 @@ class TransientModel {
   struct Work {
     Eigen::VectorXd q, v, f, fr, moments, Kq;
     std::vector<Eigen::Matrix2d> block;
-    Eigen::MatrixXd coupling, MPhi, Mr;
+    Eigen::MatrixXd coupling, MPhi, Mr, MZ;
+    Eigen::VectorXd zf;
     Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+    // The stuck set of the last call, its null space and reaction map.
+    std::vector<int> stuck_now, stuck = {-1};
+    Eigen::MatrixXd null_space, reaction_map;
   };
   mutable Work work_;
   Eigen::MatrixXd basis_;  // retained modes
@@ -227,6 +231,10 @@ class TransientModel {
   double f_retained_ = 0.0;  // highest retained frequency
   int model_lump_ = 0;
 };
+
+// An orthonormal basis of the null space of A (rank by singular values
+// above 1e-12 of the largest).
+Eigen::MatrixXd NullSpace(const Eigen::MatrixXd& A);
 
 // Reads nothing: runs the problem's simulation block (which must exist).
 TransientResult Simulate(const Problem& problem, const BeamModel& model,

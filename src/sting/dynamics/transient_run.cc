@@ -512,12 +512,7 @@ void TransientModel::Simulate(TransientResult* out) const {
           Eigen::MatrixXd Gt(static_cast<Eigen::Index>(held.size()), m);
           for (std::size_t j = 0; j < held.size(); ++j)
             Gt.row(static_cast<Eigen::Index>(j)) = basis_.row(held[j]);
-          const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Gt, Eigen::ComputeFullV);
-          const double tol = 1e-12 * std::max(1.0, svd.singularValues().maxCoeff());
-          Eigen::Index rank = 0;
-          for (Eigen::Index j = 0; j < svd.singularValues().size(); ++j)
-            if (svd.singularValues()(j) > tol) ++rank;
-          const Eigen::MatrixXd Z = svd.matrixV().rightCols(m - rank);
+          const Eigen::MatrixXd Z = NullSpace(Gt);
           Eigen::VectorXd rate(m);
           for (int j = 0; j < m; ++j) rate(j) = ys[static_cast<std::size_t>(m + j)];
           rate = Z * (Z.transpose() * rate);
