@@ -19,12 +19,11 @@ find_package(Eigen3 3.4 CONFIG REQUIRED)
 find_package(nlohmann_json 3.11 CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt CONFIG REQUIRED)
-# Needed by the optimisation capability; found now so the build is ready.
-find_package(NLopt CONFIG QUIET)
-find_package(PkgConfig QUIET)
-if(PkgConfig_FOUND)
-  pkg_check_modules(IPOPT QUIET IMPORTED_TARGET ipopt)
-endif()
+find_package(Threads REQUIRED)
+# The optimisers (sting optimize).
+find_package(NLopt CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 add_library(sting_warnings INTERFACE)
 target_compile_options(sting_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
@@ -73,12 +72,16 @@ add_library(sting_core
   src/sting/io/csv_reader.cc
   src/sting/io/aero_reader.cc
   src/sting/io/simulation_reader.cc
+  src/sting/io/optimize_reader.cc
   src/sting/io/atomic_file.cc
   src/sting/io/results.cc
   src/sting/io/plot.cc
   src/sting/io/modes_results.cc
   src/sting/io/aero_results.cc
   src/sting/io/transient_results.cc
+  src/sting/io/optimize_results.cc
+  src/sting/optimize/evaluator.cc
+  src/sting/optimize/optimizer.cc
 )
 add_library(sting::core ALIAS sting_core)
 target_include_directories(sting_core PUBLIC
@@ -86,7 +89,7 @@ target_include_directories(sting_core PUBLIC
   PRIVATE ${PROJECT_BINARY_DIR}/generated)
 target_compile_definitions(sting_core PUBLIC JSON_DIAGNOSTICS=1)
 target_link_libraries(sting_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt
-  PRIVATE sting_warnings)
+  PRIVATE NLopt::nlopt PkgConfig::IPOPT Threads::Threads sting_warnings)
 
 add_executable(sting_cli
   cli/main.cc
@@ -98,6 +101,7 @@ add_executable(sting_cli
   cli/cmd_divergence.cc
   cli/cmd_trim.cc
   cli/cmd_simulate.cc
+  cli/cmd_optimize.cc
 )
 set_target_properties(sting_cli PROPERTIES OUTPUT_NAME sting
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   sting::cli::SetupDivergence(app, &runner);
   sting::cli::SetupTrim(app, &runner);
   sting::cli::SetupSimulate(app, &runner);
+  sting::cli::SetupOptimize(app, &runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

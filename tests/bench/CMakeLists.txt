@@ -5,3 +5,6 @@ target_link_libraries(bench_aero PRIVATE sting::core benchmark::benchmark sting_
 add_executable(bench_transient bench_transient.cc)
 target_link_libraries(bench_transient PRIVATE sting::core benchmark::benchmark sting_warnings)
 target_compile_definitions(bench_transient PRIVATE STING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(bench_optimize bench_optimize.cc)
+target_link_libraries(bench_optimize PRIVATE sting::core benchmark::benchmark sting_warnings)
+target_compile_definitions(bench_optimize PRIVATE STING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

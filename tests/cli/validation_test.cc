@@ -50,6 +50,26 @@ json Op(const char* op, const char* path, json value = nullptr) {
   return json::array({o});
 }
 
+// A minimal valid optimize block (one variable) merged with `change` (RFC
+// 7386: a null removes a key), added to the base problem.
+json Optimize(json change = json::object()) {
+  json block = {{"variables", {{{"section", 0}, {"field", "r_start"}, {"min", 1.0}, {"max", 2.0}}}}};
+  block.merge_patch(change);
+  return Op("add", "/optimize", block);
+}
+
+// An optimize block whose constraints are `constraints`.
+json Constrain(json constraints) { return Optimize({{"constraints", constraints}}); }
+json Solver(json solver) { return Optimize({{"solver", solver}}); }
+
+// Further patch operations after `first`.
+json Then(json first, const json& more) {
+  for (const auto& op : more) first.push_back(op);
+  return first;
+}
+
+const json kLengthVariable = {{"section", 1}, {"field", "length"}, {"min", 40}, {"max", 60}};
+
 const std::vector<Rule>& Rules() {
   static const std::vector<Rule> rules = {
       {"missing units", Op("remove", "/units"), "/units"},
@@ -206,6 +226,177 @@ const std::vector<Rule>& Rules() {
                                           {{"op", "remove"}, {"path", "/aerodynamics/bodies"}}}),
        "/aerodynamics/bodies", "trim"},
       {"trim validates too", Op("replace", "/aerodynamics/flow/q/t/2", 0.05), "/aerodynamics/flow/q/t/2", "trim"},
+      // The optimize block: every command validates it.
+      {"unknown key in optimize", Optimize({{"objectve", "mass"}}), "/optimize/objectve"},
+      {"optimize without variables", Optimize({{"variables", nullptr}}), "/optimize/variables"},
+      {"no variables", Optimize({{"variables", json::array()}}), "/optimize/variables"},
+      {"variable on a section past the end", Optimize({{"variables", {{{"section", 2}, {"field", "r_end"},
+                                                                       {"min", 1}, {"max", 2}}}}}),
+       "/optimize/variables/0/section"},
+      {"fractional section index", Optimize({{"variables", {{{"section", 0.5}, {"field", "r_end"},
+                                                              {"min", 1}, {"max", 2}}}}}),
+       "/optimize/variables/0/section"},
+      {"unknown section name", Optimize({{"variables", {{{"section", "nose"}, {"field", "r_end"},
+                                                          {"min", 1}, {"max", 2}}}}}),
+       "/optimize/variables/0/section"},
+      {"ambiguous section name",
+       Then(Optimize({{"variables", {{{"section", "a"}, {"field", "r_end"}, {"min", 1}, {"max", 2}}}}}),
+            json::array({{{"op", "add"}, {"path", "/sting/sections/0/name"}, {"value", "a"}},
+                         {{"op", "add"}, {"path", "/sting/sections/1/name"}, {"value", "a"}}})),
+       "/optimize/variables/0/section"},
+      {"unknown design field", Optimize({{"variables", {{{"section", 0}, {"field", "r_mid"},
+                                                          {"min", 1}, {"max", 2}}}}}),
+       "/optimize/variables/0/field"},
+      {"variable without max", Optimize({{"variables", {{{"section", 0}, {"field", "r_end"}, {"min", 1}}}}}),
+       "/optimize/variables/0/max"},
+      {"min not below max", Optimize({{"variables", {{{"section", 0}, {"field", "r_end"},
+                                                       {"min", 3}, {"max", "3 in"}}}}}),
+       "/optimize/variables/0/max"},
+      {"zero lower bound of a radius", Optimize({{"variables", {{{"section", 0}, {"field", "r_end"},
+                                                                  {"min", 0}, {"max", 2}}}}}),
+       "/optimize/variables/0/min"},
+      {"negative lower bound of a hole", Optimize({{"variables", {{{"section", 0}, {"field", "r_hole"},
+                                                                    {"min", -0.1}, {"max", 0.5}}}}}),
+       "/optimize/variables/0/min"},
+      {"bound in a wrong unit", Optimize({{"variables", {{{"section", 0}, {"field", "length"},
+                                                           {"min", 10}, {"max", "60 psi"}}}}}),
+       "/optimize/variables/0/max"},
+      {"variable given twice",
+       Optimize({{"variables", {{{"section", 1}, {"field", "r_end"}, {"min", 1}, {"max", 3}},
+                                {{"section", 1}, {"field", "r_end"}, {"min", 2}, {"max", 4}}}}}),
+       "/optimize/variables/1"},
+      {"link onto a variable",
+       Optimize({{"links", {{{"section", 0}, {"field", "r_start"}, {"equals", {{"section", 1}, {"field", "r_end"}}}}}}}),
+       "/optimize/links/0"},
+      {"two links onto one field",
+       Optimize({{"links", {{{"section", 1}, {"field", "r_start"}, {"equals", {{"section", 0}, {"field", "r_end"}}}},
+                            {{"section", 1}, {"field", "r_start"}, {"equals", {{"section", 0}, {"field", "r_start"}}}}}}}),
+       "/optimize/links/1"},
+      {"link onto itself",
+       Optimize({{"links", {{{"section", 1}, {"field", "r_end"}, {"equals", {{"section", 1}, {"field", "r_end"}}}}}}}),
+       "/optimize/links/0/equals"},
+      {"length following a radius",
+       Optimize({{"links", {{{"section", 1}, {"field", "length"}, {"equals", {{"section", 0}, {"field", "r_end"}}}}}}}),
+       "/optimize/links/0/equals/field"},
+      {"link on a later link's target",
+       Optimize({{"links", {{{"section", 1}, {"field", "r_end"}, {"equals", {{"section", 1}, {"field", "r_start"}}}},
+                            {{"section", 1}, {"field", "r_start"}, {"equals", {{"section", 0}, {"field", "r_start"}}}}}}}),
+       "/optimize/links/0/equals"},
+      {"link from an unknown section",
+       Optimize({{"links", {{{"section", 1}, {"field", "r_start"}, {"equals", {{"section", 7}, {"field", "r_end"}}}}}}}),
+       "/optimize/links/0/equals/section"},
+      {"unknown objective", Optimize({{"objective", "stiffness"}}), "/optimize/objective"},
+      {"objective of a wrong type", Optimize({{"objective", 3}}), "/optimize/objective"},
+      {"empty objective list", Optimize({{"objective", json::array()}}), "/optimize/objective"},
+      {"objective on an unknown load case", Optimize({{"objective", {{"type", "tip_rotation"}, {"load_case", "c8"}}}}),
+       "/optimize/objective/load_case"},
+      {"load case on a mass objective", Optimize({{"objective", {{"type", "mass"}, {"load_case", "c7"}}}}),
+       "/optimize/objective/load_case"},
+      {"model on a tip objective", Optimize({{"objective", {{"type", "tip_deflection"}, {"model", "lumped"}}}}),
+       "/optimize/objective/model"},
+      {"unknown frequency model", Optimize({{"objective", {{"type", "frequency"}, {"model", "fem"}}}}),
+       "/optimize/objective/model"},
+      {"transient objective without simulation",
+       Optimize({{"objective", {{{"type", "mass"}}, {{"type", "transient_peak"}}}}}), "/optimize/objective/1/type"},
+      {"settling time objective without simulation", Optimize({{"objective", "settling_time"}}),
+       "/optimize/objective"},
+      {"zero objective weight", Optimize({{"objective", {{{"type", "mass"}, {"weight", 0}}}}}),
+       "/optimize/objective/0/weight"},
+      {"objective scale in a wrong unit", Optimize({{"objective", {{"type", "tip_rotation"}, {"scale", "1 in"}}}}),
+       "/optimize/objective/scale"},
+      {"negative objective scale", Optimize({{"objective", {{"type", "mass"}, {"scale", "-1 kg"}}}}),
+       "/optimize/objective/scale"},
+      {"objective term given twice",
+       Optimize({{"objective", {{{"type", "tip_deflection"}, {"load_case", "c7"}}, "tip_deflection"}}}),
+       "/optimize/objective/1"},
+      {"default objective without load cases", Then(Optimize(), Op("remove", "/load_cases")),
+       "/optimize/objective"},
+      {"tip objective without load cases", Then(Optimize({{"objective", {{"type", "tip_rotation"}}}}),
+                                                Op("remove", "/load_cases")),
+       "/optimize/objective/type"},
+      {"stress constraint of a wrong type", Constrain({{"stress", "all"}}), "/optimize/constraints/stress"},
+      {"stress under an unknown load case", Constrain({{"stress", {{"load_cases", {"c7", "c9"}}}}}),
+       "/optimize/constraints/stress/load_cases/1"},
+      {"stress load case listed twice", Constrain({{"stress", {{"load_cases", {"c7", "c7"}}}}}),
+       "/optimize/constraints/stress/load_cases/1"},
+      {"stress without load cases",
+       Then(Optimize({{"objective", "mass"}, {"constraints", {{"stress", true}}}}), Op("remove", "/load_cases")),
+       "/optimize/constraints/stress"},
+      {"zero brittle safety factor", Constrain({{"brittle_safety_factor", 0}}),
+       "/optimize/constraints/brittle_safety_factor"},
+      {"divergence margin of -1", Constrain({{"divergence_margin", -1}}), "/optimize/constraints/divergence_margin"},
+      {"divergence margin without aerodynamics",
+       Then(Constrain({{"divergence_margin", 0.2}}), Op("remove", "/aerodynamics")),
+       "/optimize/constraints/divergence_margin"},
+      {"divergence margin without a body",
+       Then(Constrain({{"divergence_margin", 0.2}}),
+            json::array({{{"op", "remove"}, {"path", "/aerodynamics/sting_loads"}},
+                         {{"op", "remove"}, {"path", "/aerodynamics/bodies"}}})),
+       "/optimize/constraints/divergence_margin"},
+      {"zero minimum frequency", Constrain({{"min_frequency", 0}}), "/optimize/constraints/min_frequency"},
+      {"minimum frequency in a wrong unit", Constrain({{"min_frequency", "15 s"}}),
+       "/optimize/constraints/min_frequency"},
+      {"frequency model without a minimum", Constrain({{"frequency_model", "reference"}}),
+       "/optimize/constraints/frequency_model"},
+      {"unknown constraint frequency model", Constrain({{"min_frequency", 15}, {"frequency_model", "exact"}}),
+       "/optimize/constraints/frequency_model"},
+      {"max_mass and max_weight", Constrain({{"max_mass", "2000 kg"}, {"max_weight", 4000}}),
+       "/optimize/constraints/max_weight"},
+      {"negative maximum mass", Constrain({{"max_mass", "-1 kg"}}), "/optimize/constraints/max_mass"},
+      {"maximum weight in a wrong unit", Constrain({{"max_weight", "100 kg"}}), "/optimize/constraints/max_weight"},
+      {"empty envelope", Constrain({{"envelope", json::array()}}), "/optimize/constraints/envelope"},
+      {"envelope not increasing",
+       Constrain({{"envelope", {{{"x", 10}, {"r_max", 3}}, {{"x", 10}, {"r_max", 4}}}}}),
+       "/optimize/constraints/envelope/1/x"},
+      {"zero envelope radius", Constrain({{"envelope", {{{"x", 0}, {"r_max", 0}}}}}),
+       "/optimize/constraints/envelope/0/r_max"},
+      {"typo in an envelope point", Constrain({{"envelope", {{{"x", 0}, {"rmax", 3}}}}}),
+       "/optimize/constraints/envelope/0/rmax"},
+      {"zero minimum wall", Constrain({{"min_wall", 0}}), "/optimize/constraints/min_wall"},
+      {"total length without a length variable", Constrain({{"total_length", 100}}),
+       "/optimize/constraints/total_length"},
+      {"total length out of reach",
+       Optimize({{"variables", {kLengthVariable}}, {"constraints", {{"total_length", 120}}}}),
+       "/optimize/constraints/total_length"},
+      {"zero total length", Optimize({{"variables", {kLengthVariable}}, {"constraints", {{"total_length", 0}}}}),
+       "/optimize/constraints/total_length"},
+      {"settling before the window without simulation", Constrain({{"settle_before_window", true}}),
+       "/optimize/constraints/settle_before_window"},
+      {"settling before the window without a window",
+       Then(Constrain({{"settle_before_window", true}}), Op("add", "/simulation", json{{"t_end", 0.3}})),
+       "/optimize/constraints/settle_before_window"},
+      {"transient stress without simulation", Constrain({{"transient_stress", true}}),
+       "/optimize/constraints/transient_stress"},
+      {"transient stress not a boolean", Constrain({{"transient_stress", 1}}),
+       "/optimize/constraints/transient_stress"},
+      {"unknown constraint", Constrain({{"max_stress", 1}}), "/optimize/constraints/max_stress"},
+      {"unknown candidate material", Optimize({{"materials", {{{"section", 1}, {"candidates", {"steel", "mithril"}}}}}}),
+       "/optimize/materials/0/candidates/1"},
+      {"candidate listed twice", Optimize({{"materials", {{{"section", 1}, {"candidates", {"ti", "ti"}}}}}}),
+       "/optimize/materials/0/candidates/1"},
+      {"no candidates", Optimize({{"materials", {{{"section", 1}, {"candidates", json::array()}}}}}),
+       "/optimize/materials/0/candidates"},
+      {"candidates for a section twice",
+       Optimize({{"materials", {{{"section", 1}, {"candidates", {"steel"}}}, {{"section", 1}, {"candidates", {"ti"}}}}}}),
+       "/optimize/materials/1/section"},
+      {"unknown optimisation library", Solver({{"library", "scipy"}}), "/optimize/solver/library"},
+      {"unknown algorithm", Solver({{"algorithm", "LD_LBFGS"}}), "/optimize/solver/algorithm"},
+      {"algorithm with Ipopt", Solver({{"library", "ipopt"}, {"algorithm", "LD_SLSQP"}}), "/optimize/solver/algorithm"},
+      {"MMA with a total length",
+       Optimize({{"variables", {kLengthVariable}}, {"constraints", {{"total_length", 100}}},
+                 {"solver", {{"algorithm", "LD_MMA"}}}}),
+       "/optimize/solver/algorithm"},
+      {"tolerance of 0.1", Solver({{"tolerance", 0.1}}), "/optimize/solver/tolerance"},
+      {"zero tolerance", Solver({{"tolerance", 0}}), "/optimize/solver/tolerance"},
+      {"zero evaluations", Solver({{"max_evaluations", 0}}), "/optimize/solver/max_evaluations"},
+      {"too many starts", Solver({{"multistart", 1001}}), "/optimize/solver/multistart"},
+      {"gradient check not a boolean", Solver({{"gradient_check", "yes"}}), "/optimize/solver/gradient_check"},
+      {"too many threads", Solver({{"threads", 257}}), "/optimize/solver/threads"},
+      {"zero enumeration limit", Solver({{"max_enumeration", 0}}), "/optimize/solver/max_enumeration"},
+      {"seed beyond 32 bits", Solver({{"seed", 4294967296ll}}), "/optimize/solver/seed"},
+      {"negative seed", Solver({{"seed", -1}}), "/optimize/solver/seed"},
+      {"typo in a solver key", Solver({{"tolerence", 1e-6}}), "/optimize/solver/tolerence"},
+      {"check validates the optimize block", Optimize({{"objective", "stiffness"}}), "/optimize/objective", "check"},
   };
   return rules;
 }
@@ -245,6 +436,57 @@ TEST(Validation, TheBaseProblemIsValid) {
     const CliResult r = RunSting(std::string(cmd) + " p.json", dir.path());
     EXPECT_EQ(r.exit_code, 0) << cmd << ": " << r.err;
   }
+}
+
+// Every key of the optimize block, valid: `check` accepts it.
+TEST(Validation, AFullOptimizeBlockIsValid) {
+  json p = BaseProblem();
+  p["sting"]["sections"][0]["name"] = "front";
+  p["sting"]["sections"][1]["name"] = "rear";
+  p["simulation"] = {{"t_end", 0.3}, {"window", {0.2, 0.3}}};
+  p["optimize"] = json::parse(R"({
+    "variables": [{"section": "front", "field": "r_start", "min": 1.0, "max": "3 in"},
+                  {"section": 0, "field": "length", "min": 40, "max": "5 ft"},
+                  {"section": "rear", "field": "r_end", "min": 2, "max": 3.5},
+                  {"section": 1, "field": "r_hole", "min": 0, "max": 0.5}],
+    "links": [{"section": 1, "field": "r_start", "equals": {"section": 0, "field": "r_end"}},
+              {"section": 0, "field": "r_hole", "equals": {"section": "rear", "field": "r_hole"}}],
+    "objective": [{"type": "tip_deflection", "load_case": "c7", "weight": 2, "scale": "0.1 in"},
+                  {"type": "tip_rotation", "scale": "0.5 deg"},
+                  {"type": "frequency", "model": "reference", "scale": "20 Hz"},
+                  {"type": "mass", "weight": 0.5, "scale": "50 kg"},
+                  {"type": "transient_peak", "weight": 0.1},
+                  "settling_time"],
+    "constraints": {
+      "stress": {"load_cases": ["c7", "gravity"]},
+      "brittle_safety_factor": 1.5,
+      "divergence_margin": 0.2,
+      "min_frequency": "15 Hz",
+      "frequency_model": "lumped",
+      "max_weight": "2000 lbf",
+      "envelope": [{"x": 0, "r_max": 2.5}, {"x": 100, "r_max": 4}],
+      "min_wall": 0.5,
+      "total_length": 100,
+      "settle_before_window": true,
+      "transient_stress": true
+    },
+    "materials": [{"section": "front", "candidates": ["carbide", "steel"]},
+                  {"section": 1, "candidates": ["steel", "ti"]}],
+    "solver": {"library": "nlopt", "algorithm": "LN_COBYLA", "tolerance": 1e-6, "max_evaluations": 500,
+               "multistart": 4, "gradient_check": true, "threads": 2, "max_enumeration": 16,
+               "seed": 4294967295}
+  })");
+  ScratchDir dir;
+  WriteText(dir.path() / "p.json", p.dump(2));
+  const CliResult r = RunSting("check p.json", dir.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  // Ipopt without an algorithm, stress on every load case, the default objective.
+  p["optimize"]["solver"] = {{"library", "ipopt"}};
+  p["optimize"]["constraints"]["stress"] = true;
+  p["optimize"].erase("objective");
+  WriteText(dir.path() / "q.json", p.dump(2));
+  const CliResult q = RunSting("check q.json", dir.path());
+  EXPECT_EQ(q.exit_code, 0) << q.err;
 }
 
 TEST(Validation, SyntaxErrorsNameTheLine) {

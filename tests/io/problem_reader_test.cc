@@ -13,6 +13,7 @@
 #include "sting/beam/rayleigh.h"
 #include "sting/beam/statics.h"
 #include "sting/io/json_reader.h"
+#include "sting/io/optimize_reader.h"
 #include "sting/model/errors.h"
 #include "test_support.h"
 
@@ -150,6 +151,200 @@ TEST(ProblemReader, ErrorsCarryFileAndPointer) {
     EXPECT_EQ(e.pointer(), "/sting/sections/0/r_hole");
     EXPECT_EQ(e.message(), "2.6 in is not smaller than r_start 2.5 in");
   }
+}
+
+// The optimize block in SI: bounds, names of sections, links, the objective
+// terms, the constraints, the materials and the solver.
+const char* kOptimize = R"({"units": "US",
+  "materials": {"define": [{"name": "ti", "E": 16e6, "specific_weight": 0.17, "yield_stress": 170e3}]},
+  "sting": {"sections": [{"name": "front", "length": 48.5, "r_start": 1.5, "r_end": 2.25, "material": "carbide"},
+                         {"name": "rear", "length": 51.5, "r_start": 2.25, "r_end": 2.75, "r_hole": 0.375,
+                          "material": "steel"}]},
+  "masses": [{"name": "model", "x": 0, "weight": 400}],
+  "load_cases": [{"name": "c7", "forces": [{"x": 0, "fz": 24000}]}, {"name": "gravity", "self_weight": true}],
+  "simulation": {"t_end": 0.3, "window": [0.2, 0.3]},
+  "optimize": {
+    "variables": [{"section": "front", "field": "r_start", "min": 1.5, "max": "3 in"},
+                  {"section": 1, "field": "length", "min": "40 in", "max": "1.5 m"},
+                  {"section": "rear", "field": "r_hole", "min": 0, "max": 0.5}],
+    "links": [{"section": "rear", "field": "r_start", "equals": {"section": 0, "field": "r_end"}},
+              {"section": 0, "field": "length", "equals": {"section": 1, "field": "length"}}],
+    "objective": [{"type": "tip_rotation", "load_case": "gravity", "weight": 2, "scale": "0.5 deg"},
+                  {"type": "frequency", "model": "reference", "scale": "20 Hz"},
+                  {"type": "mass", "scale": "4 lbm"},
+                  "tip_deflection",
+                  {"type": "settling_time", "weight": 0.25, "scale": "10 ms"}],
+    "constraints": {"stress": {"load_cases": ["gravity"]}, "brittle_safety_factor": 2,
+                    "min_frequency": 15, "frequency_model": "reference", "max_weight": "2000 lbf",
+                    "envelope": [{"x": 0, "r_max": 2.5}, {"x": "1 m", "r_max": "4 in"}],
+                    "min_wall": "5 mm", "total_length": 90, "settle_before_window": true},
+    "materials": [{"section": "rear", "candidates": ["ti", "carbide"]}],
+    "solver": {"library": "ipopt", "tolerance": 1e-6, "max_evaluations": 200, "multistart": 3,
+               "gradient_check": true, "threads": 2, "max_enumeration": 12, "seed": 4294967295}}})";
+
+TEST(OptimizeReader, ReadsTheBlockInSi) {
+  const Problem p = FromText(kOptimize);
+  ASSERT_TRUE(p.optimize.has_value());
+  const OptimizeSettings& o = *p.optimize;
+  ASSERT_EQ(o.variables.size(), 3u);
+  EXPECT_EQ(o.variables[0].section, 0);
+  EXPECT_EQ(o.variables[0].field, DesignField::kRStart);
+  EXPECT_DOUBLE_EQ(o.variables[0].lower, 1.5 * kInch);
+  EXPECT_DOUBLE_EQ(o.variables[0].upper, 0.0762);
+  EXPECT_EQ(o.variables[0].pointer, "/optimize/variables/0");
+  EXPECT_EQ(o.variables[1].section, 1);
+  EXPECT_EQ(o.variables[1].field, DesignField::kLength);
+  EXPECT_DOUBLE_EQ(o.variables[1].lower, 40 * kInch);
+  EXPECT_DOUBLE_EQ(o.variables[1].upper, 1.5);
+  EXPECT_EQ(o.variables[2].section, 1);
+  EXPECT_EQ(o.variables[2].field, DesignField::kRHole);
+  EXPECT_EQ(o.variables[2].lower, 0.0);
+
+  ASSERT_EQ(o.links.size(), 2u);
+  EXPECT_EQ(o.links[0].section, 1);
+  EXPECT_EQ(o.links[0].field, DesignField::kRStart);
+  EXPECT_EQ(o.links[0].source_section, 0);
+  EXPECT_EQ(o.links[0].source_field, DesignField::kREnd);
+  EXPECT_EQ(o.links[0].pointer, "/optimize/links/0");
+  EXPECT_EQ(o.links[1].section, 0);
+  EXPECT_EQ(o.links[1].field, DesignField::kLength);
+  EXPECT_EQ(o.links[1].source_section, 1);
+  EXPECT_EQ(o.links[1].source_field, DesignField::kLength);
+
+  ASSERT_EQ(o.objective.size(), 5u);
+  EXPECT_EQ(o.objective[0].kind, ObjectiveKind::kTipRotation);
+  EXPECT_EQ(o.objective[0].load_case, "gravity");
+  EXPECT_DOUBLE_EQ(o.objective[0].weight, 2.0);
+  EXPECT_DOUBLE_EQ(*o.objective[0].scale, 0.5 * test::kPi / 180);
+  EXPECT_EQ(o.objective[1].kind, ObjectiveKind::kFrequency);
+  EXPECT_EQ(o.objective[1].frequency_model, FrequencyModel::kReference);
+  EXPECT_DOUBLE_EQ(*o.objective[1].scale, 20.0);
+  EXPECT_DOUBLE_EQ(o.objective[1].weight, 1.0);
+  EXPECT_EQ(o.objective[2].kind, ObjectiveKind::kMass);
+  EXPECT_LT(Relative(*o.objective[2].scale, 4 * 0.45359237), 1e-14);
+  EXPECT_EQ(o.objective[3].kind, ObjectiveKind::kTipDeflection);
+  EXPECT_EQ(o.objective[3].load_case, "c7");  // the first load case
+  EXPECT_FALSE(o.objective[3].scale.has_value());
+  EXPECT_EQ(o.objective[4].kind, ObjectiveKind::kSettlingTime);
+  EXPECT_DOUBLE_EQ(o.objective[4].weight, 0.25);
+  EXPECT_DOUBLE_EQ(*o.objective[4].scale, 0.01);
+
+  const OptimizeConstraints& c = o.constraints;
+  EXPECT_TRUE(c.stress);
+  EXPECT_EQ(c.stress_load_cases, std::vector<std::string>{"gravity"});
+  EXPECT_DOUBLE_EQ(*c.brittle_safety_factor, 2.0);
+  EXPECT_FALSE(c.min_divergence_margin.has_value());
+  EXPECT_DOUBLE_EQ(*c.min_frequency_Hz, 15.0);
+  EXPECT_EQ(c.frequency_model, FrequencyModel::kReference);
+  EXPECT_LT(Relative(*c.max_mass_kg, 2000 * kPoundForce / kStandardGravity), 1e-14);
+  ASSERT_EQ(c.envelope.size(), 2u);
+  EXPECT_DOUBLE_EQ(c.envelope[0].x_m, 0.0);
+  EXPECT_DOUBLE_EQ(c.envelope[0].r_max_m, 2.5 * kInch);
+  EXPECT_DOUBLE_EQ(c.envelope[1].x_m, 1.0);
+  EXPECT_DOUBLE_EQ(c.envelope[1].r_max_m, 4 * kInch);
+  EXPECT_DOUBLE_EQ(*c.min_wall_m, 0.005);
+  EXPECT_DOUBLE_EQ(*c.total_length_m, 90 * kInch);
+  EXPECT_TRUE(c.settle_before_window);
+  EXPECT_FALSE(c.transient_stress);
+
+  ASSERT_EQ(o.materials.size(), 1u);
+  EXPECT_EQ(o.materials[0].section, 1);
+  EXPECT_EQ(o.materials[0].pointer, "/optimize/materials/0");
+  ASSERT_EQ(o.materials[0].candidates.size(), 2u);
+  EXPECT_EQ(o.materials[0].candidates[0].name, "ti");
+  EXPECT_LT(Relative(o.materials[0].candidates[0].youngs_modulus_Pa, 16e6 * kPoundForce / (kInch * kInch)), 1e-14);
+  EXPECT_EQ(o.materials[0].candidates[1].name, "carbide");
+  EXPECT_TRUE(o.materials[0].candidates[1].brittle);
+
+  EXPECT_EQ(o.solver.library, OptimizerLibrary::kIpopt);
+  EXPECT_DOUBLE_EQ(o.solver.tolerance, 1e-6);
+  EXPECT_EQ(o.solver.max_evaluations, 200);
+  EXPECT_EQ(o.solver.multistart, 3);
+  EXPECT_TRUE(o.solver.gradient_check);
+  EXPECT_EQ(o.solver.threads, 2);
+  EXPECT_EQ(o.solver.max_enumeration, 12);
+  EXPECT_EQ(o.solver.seed, 4294967295u);
+}
+
+TEST(OptimizeReader, Defaults) {
+  nlohmann::json j = nlohmann::json::parse(kOptimize);
+  j["optimize"] = {{"variables", {{{"section", 0}, {"field", "r_end"}, {"min", "5 cm"}, {"max", 3}}}}};
+  const Problem p = ReadProblem(j, "t.json");
+  ASSERT_TRUE(p.optimize.has_value());
+  const OptimizeSettings& o = *p.optimize;
+  ASSERT_EQ(o.variables.size(), 1u);
+  EXPECT_DOUBLE_EQ(o.variables[0].lower, 0.05);
+  EXPECT_TRUE(o.links.empty());
+  ASSERT_EQ(o.objective.size(), 1u);  // the tip deflection under the first load case
+  EXPECT_EQ(o.objective[0].kind, ObjectiveKind::kTipDeflection);
+  EXPECT_EQ(o.objective[0].load_case, "c7");
+  EXPECT_DOUBLE_EQ(o.objective[0].weight, 1.0);
+  EXPECT_FALSE(o.objective[0].scale.has_value());
+  const OptimizeConstraints& c = o.constraints;
+  EXPECT_FALSE(c.stress);
+  EXPECT_TRUE(c.stress_load_cases.empty());
+  EXPECT_FALSE(c.brittle_safety_factor || c.min_divergence_margin || c.min_frequency_Hz ||
+               c.max_mass_kg || c.min_wall_m || c.total_length_m);
+  EXPECT_EQ(c.frequency_model, FrequencyModel::kLumped);
+  EXPECT_TRUE(c.envelope.empty());
+  EXPECT_FALSE(c.settle_before_window || c.transient_stress);
+  EXPECT_TRUE(o.materials.empty());
+  EXPECT_EQ(o.solver.library, OptimizerLibrary::kNlopt);
+  EXPECT_EQ(o.solver.algorithm, "LD_SLSQP");
+  EXPECT_DOUBLE_EQ(o.solver.tolerance, 1e-8);
+  EXPECT_EQ(o.solver.max_evaluations, 3000);
+  EXPECT_EQ(o.solver.multistart, 0);
+  EXPECT_FALSE(o.solver.gradient_check);
+  EXPECT_EQ(o.solver.threads, 0);
+  EXPECT_EQ(o.solver.max_enumeration, 729);
+  EXPECT_EQ(o.solver.seed, 1u);
+  // A single object, stress on all load cases, max_mass, the NLopt algorithm.
+  j["optimize"]["objective"] = {{"type", "frequency"}};
+  j["optimize"]["constraints"] = {{"stress", true}, {"max_mass", "2000 kg"}, {"divergence_margin", 0.2}};
+  j["optimize"]["solver"] = {{"algorithm", "GN_ISRES"}};
+  j["aerodynamics"] = {{"flow", {{"q", 10}}}, {"bodies", {{{"mass", "model"}, {"S", 1000}, {"CN_alpha", 0.1}}}}};
+  const OptimizeSettings o2 = *ReadProblem(j, "t.json").optimize;
+  ASSERT_EQ(o2.objective.size(), 1u);
+  EXPECT_EQ(o2.objective[0].kind, ObjectiveKind::kFrequency);
+  EXPECT_EQ(o2.objective[0].frequency_model, FrequencyModel::kLumped);
+  EXPECT_TRUE(o2.constraints.stress);
+  EXPECT_TRUE(o2.constraints.stress_load_cases.empty());
+  EXPECT_DOUBLE_EQ(*o2.constraints.max_mass_kg, 2000.0);
+  EXPECT_DOUBLE_EQ(*o2.constraints.min_divergence_margin, 0.2);
+  EXPECT_EQ(o2.solver.algorithm, "GN_ISRES");
+  // No optimize block, no settings.
+  j.erase("optimize");
+  EXPECT_FALSE(ReadProblem(j, "t.json").optimize.has_value());
+}
+
+TEST(OptimizeReader, ErrorsNameTheValue) {
+  nlohmann::json j = nlohmann::json::parse(kOptimize);
+  j["optimize"]["variables"][0]["section"] = "middle";
+  try {
+    ReadProblem(j, "t.json");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.pointer(), "/optimize/variables/0/section");
+    EXPECT_EQ(e.message(), "no section is named 'middle' (named: 'front', 'rear')");
+  }
+  j = nlohmann::json::parse(kOptimize);
+  j["optimize"]["materials"][0]["candidates"][1] = "unobtainium";
+  try {
+    ReadProblem(j, "t.json");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.pointer(), "/optimize/materials/0/candidates/1");
+    EXPECT_EQ(e.message().rfind("unknown material 'unobtainium' (known: aluminium, carbide, ", 0), 0u)
+        << e.message();
+  }
+}
+
+TEST(OptimizeReader, FieldNames) {
+  for (DesignField f : {DesignField::kRStart, DesignField::kREnd, DesignField::kRHole, DesignField::kLength})
+    EXPECT_EQ(DesignFieldFromString(ToString(f)), f);
+  EXPECT_EQ(ToString(DesignField::kRHole), "r_hole");
+  EXPECT_EQ(ToString(DesignField::kLength), "length");
+  EXPECT_FALSE(DesignFieldFromString("radius").has_value());
 }
 
 }  // namespace

@@ -215,13 +215,31 @@ void FindStressExtremes(const BeamModel& model, const Loads& loads,
     top_stress = std::max(top_stress, sp.ss[sp.best]);
     top_ratio = std::max(top_ratio, sp.ss[sp.best] / model.AllowableStress(p.section));
   }
+  // The piece of each section with the largest sampled stress is refined
+  // too, for the per-section maxima.
+  std::vector<std::size_t> section_best(static_cast<std::size_t>(model.section_count()),
+                                        d.pieces.size());
+  for (std::size_t i = 0; i < d.pieces.size(); ++i) {
+    std::size_t& b = section_best[static_cast<std::size_t>(d.pieces[i].section)];
+    if (b == d.pieces.size() || sampled[i].ss[sampled[i].best] > sampled[b].ss[sampled[b].best])
+      b = i;
+  }
+  result->section_max.assign(static_cast<std::size_t>(model.section_count()), StressExtreme{});
+  for (int k = 0; k < model.section_count(); ++k) {
+    StressExtreme& e = result->section_max[static_cast<std::size_t>(k)];
+    e.section = k;
+    e.x_m = model.section_start(k);
+    e.allowable_Pa = model.AllowableStress(k);
+    e.margin = Margin(e.allowable_Pa, 0.0);
+  }
   bool first = true;
   for (std::size_t i = 0; i < d.pieces.size(); ++i) {
     const Piece& p = d.pieces[i];
     const Sampled& sp = sampled[i];
     double x_best = sp.xs[sp.best], s_best = sp.ss[sp.best];
     const bool candidate = s_best >= 0.9 * top_stress ||
-                           s_best / model.AllowableStress(p.section) >= 0.9 * top_ratio;
+                           s_best / model.AllowableStress(p.section) >= 0.9 * top_ratio ||
+                           section_best[static_cast<std::size_t>(p.section)] == i;
     if (candidate && s_best > 0.0) {
       // Bracket the best sample by its neighbours (one side at a piece end).
       const std::size_t n = sp.xs.size();
@@ -246,6 +264,8 @@ void FindStressExtremes(const BeamModel& model, const Loads& loads,
       if (s_mid > s_best) { s_best = s_mid; x_best = x_mid; }
     }
     const StressExtreme e = Extreme(model, p.section, s_best, x_best);
+    StressExtreme& in_section = result->section_max[static_cast<std::size_t>(p.section)];
+    if (e.stress_Pa > in_section.stress_Pa) in_section = e;
     if (first || e.stress_Pa > result->max_stress.stress_Pa)
       result->max_stress = e;
     if (first || e.margin < result->min_margin.margin) result->min_margin = e;

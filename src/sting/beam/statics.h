@@ -90,6 +90,9 @@ struct StaticResult {
   std::vector<StationResult> stations;  // ascending x
   StressExtreme max_stress;  // largest stress anywhere on the sting
   StressExtreme min_margin;  // smallest margin anywhere on the sting
+  // The largest stress of each section over its whole length (a section
+  // without stress reports 0 at its start).
+  std::vector<StressExtreme> section_max;
 };
 
 struct StaticOptions {

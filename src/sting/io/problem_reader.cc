@@ -10,6 +10,7 @@
 
 #include "sting/io/aero_reader.h"
 #include "sting/io/json_reader.h"
+#include "sting/io/optimize_reader.h"
 #include "sting/io/simulation_reader.h"
 #include "sting/model/errors.h"
 #include "sting_embedded_materials.h"
@@ -416,7 +417,7 @@ Problem ReadProblem(const nlohmann::json& json, const std::string& file) {
   JsonNode root(json, file, "", UnitSystem::kSI);
   root.ExpectObject({"name", "description", "units", "materials", "sting",
                      "joints", "masses", "load_cases", "lumping",
-                     "safety_factor", "aerodynamics", "simulation"});
+                     "safety_factor", "aerodynamics", "simulation", "optimize"});
   Problem p;
   p.file = file;
   p.units = ReadUnits(root);
@@ -427,8 +428,11 @@ Problem ReadProblem(const nlohmann::json& json, const std::string& file) {
 
   const JsonNode sting = root.At("sting");
   sting.ExpectObject({"sections", "pitch_center", "joints"});
-  for (const JsonNode& s : sting.At("sections").Elements(true))
+  std::vector<std::string> section_names;
+  for (const JsonNode& s : sting.At("sections").Elements(true)) {
     p.sections.push_back(ReadSection(s, materials));
+    section_names.push_back(s.Has("name") ? s.At("name").String() : "");
+  }
   const double L = p.Length();
   if (auto pc = sting.Find("pitch_center")) p.pitch_center_m = Coordinate(*pc);
   if (sting.Has("joints") && root.Has("joints"))
@@ -454,6 +458,7 @@ Problem ReadProblem(const nlohmann::json& json, const std::string& file) {
       sf->Fail(fmt::format("the safety factor must be positive, found {}",
                            p.safety_factor));
   }
+  if (auto o = root.Find("optimize")) p.optimize = ReadOptimize(*o, p, materials, section_names);
   return p;
 }
 

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "sting/model/aerodynamics.h"
+#include "sting/model/material.h"
+#include "sting/model/optimize.h"
 #include "sting/model/simulation.h"
 #include "sting/model/units.h"
 
@@ -20,19 +22,6 @@ namespace sting {
 
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-struct Material {
-  std::string name;
-  double youngs_modulus_Pa = 0.0;
-  double density_kg_per_m3 = 0.0;
-  double yield_stress_Pa = 0.0;
-  // For the shear modulus G = E / (2 (1 + nu)) of the Timoshenko reference.
-  // Table 1 gives none; 0.3 unless a material says otherwise.
-  double poisson_ratio = 0.3;
-  bool brittle = false;
-  // A material's own safety factor wins over the problem's (brittle carbide).
-  std::optional<double> safety_factor;
-  std::string source;  // where the figures come from
-};
 
 // A cylinder (r_start == r_end) or a linear cone frustum with a concentric
 // constant hole. r_start is at the model-side end, r_end at the root side.
@@ -101,6 +90,7 @@ struct Problem {
   double safety_factor = 1.0;
   std::optional<Aerodynamics> aerodynamics;
   std::optional<SimulationSettings> simulation;
+  std::optional<OptimizeSettings> optimize;
 
   double Length() const {
     double total = 0.0;

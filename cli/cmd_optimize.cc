@@ -1,0 +1,133 @@
+// sting optimize PROBLEM: size the sting of the problem's `optimize` block
+// (radii, lengths, materials) with NLopt or Ipopt, re-check the optimal
+// design exactly from its written form, and report it. Exit 1 when no
+// candidate satisfies every constraint (the message names the violated
+// ones; the results are still written).
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <memory>
+
+#include "common.h"
+#include "sting/io/json_reader.h"
+#include "sting/io/optimize_results.h"
+#include "sting/io/results.h"
+#include "sting/io/problem_reader.h"
+#include "sting/model/errors.h"
+#include "sting/optimize/optimizer.h"
+
+namespace sting::cli {
+namespace {
+
+struct OptimizeCommandOptions {
+  std::string problem, json, out_problem, plot, library, algorithm;
+  int multistart = -1, threads = -1, max_evaluations = -1;
+  bool gradient_check = false;
+};
+
+int RunOptimize(const OptimizeCommandOptions& options) {
+  CheckDistinctOutputs({options.json, options.out_problem});
+  const nlohmann::json source = ReadJsonFile(options.problem);
+  Problem problem = ReadProblem(source, options.problem);
+  if (!problem.optimize)
+    throw InputError(problem.file, "/optimize",
+                     "`sting optimize` needs an optimize block (see README.md, \"sting optimize\")");
+  OptimizerSettings& s = problem.optimize->solver;
+  if (!options.library.empty()) {
+    if (options.library == "nlopt")
+      s.library = OptimizerLibrary::kNlopt;
+    else if (options.library == "ipopt")
+      s.library = OptimizerLibrary::kIpopt;
+    else
+      throw InputError("", "--library", fmt::format("unknown library '{}' (nlopt, ipopt)", options.library));
+  }
+  if (!options.algorithm.empty()) {
+    static const char* known[] = {"LD_SLSQP", "LD_MMA", "LD_CCSAQ", "LN_COBYLA", "GN_ISRES"};
+    if (std::none_of(std::begin(known), std::end(known),
+                     [&](const char* k) { return options.algorithm == k; }))
+      throw InputError("", "--algorithm",
+                       fmt::format("unknown NLopt algorithm '{}' (LD_SLSQP, LD_MMA, LD_CCSAQ, "
+                                   "LN_COBYLA, GN_ISRES)",
+                                   options.algorithm));
+    if ((options.algorithm == "LD_MMA" || options.algorithm == "LD_CCSAQ") &&
+        problem.optimize->constraints.total_length_m)
+      throw InputError("", "--algorithm",
+                       fmt::format("{} takes no equality constraint (total_length)", options.algorithm));
+    s.algorithm = options.algorithm;
+    if (options.library.empty()) s.library = OptimizerLibrary::kNlopt;
+  }
+  if (options.multistart >= 0) s.multistart = options.multistart;
+  if (options.threads >= 0) s.threads = options.threads;
+  if (options.max_evaluations > 0) s.max_evaluations = options.max_evaluations;
+  if (options.gradient_check) s.gradient_check = true;
+
+  const OptimizeResult result = Optimize(problem);
+  const CandidateResult& w = result.candidates[static_cast<std::size_t>(result.winner)];
+  const DesignSpace space(problem, w.materials);
+  const Problem design = space.Apply(w.x);
+  const nlohmann::json design_json = DesignJson(source, design);
+  // The exact re-check: the written design, read back and analysed again.
+  Recheck recheck;
+  {
+    Problem reread;
+    try {
+      reread = ReadProblem(design_json, problem.file);
+    } catch (const InputError& e) {
+      throw NumericalError(fmt::format("the optimal design is not a valid problem: {}", e.what()));
+    }
+    const Evaluator ev(space, ObjectiveScales(problem));
+    recheck.evaluation = ev.AnalyseProblem(reread);
+    if (!recheck.evaluation.ok)
+      throw NumericalError("the re-check of the optimal design failed: " + recheck.evaluation.error);
+    recheck.feasible = recheck.evaluation.max_violation <= 1e-6;
+    recheck.active = ActiveConstraints(recheck.evaluation);
+  }
+  const nlohmann::json json = OptimizeJson(problem, result, design_json, recheck);
+  CheckFinite(json, "optimize");
+  std::vector<std::pair<std::string, std::string>> outputs;
+  if (!options.json.empty()) outputs.emplace_back(options.json, json.dump(2) + "\n");
+  if (!options.out_problem.empty())
+    outputs.emplace_back(options.out_problem, design_json.dump(2) + "\n");
+  if (options.json != "-" && options.out_problem != "-")
+    outputs.emplace_back("-", OptimizeTable(problem, result, recheck));
+  WriteOutputs(outputs);
+  if (!options.plot.empty())
+    for (const PlotOutcome& p : PlotOptimum(options.plot, design, result))
+      if (!p.message.empty()) fmt::print(stderr, "note: {}\n", p.message);
+  if (!recheck.feasible) {
+    fmt::print(stderr, "check failed: {}\n", json["message"].get<std::string>());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+void SetupOptimize(CLI::App& app, Runner* runner) {
+  auto options = std::make_shared<OptimizeCommandOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "optimize", "Size the sting (radii, lengths, materials) under the problem's optimize "
+                  "block. Exit 1 if no design satisfies every constraint.");
+  sub->add_option("problem", options->problem, "Problem JSON file with an optimize block")
+      ->required();
+  sub->add_option("--json", options->json, "Write the results as JSON to FILE ('-': stdout)");
+  sub->add_option("--out-problem", options->out_problem,
+                  "Write the optimal design as a problem file to FILE ('-': stdout)");
+  sub->add_option("--plot", options->plot,
+                  "Write the radius profile and stress plots (CSV, PNG, SVG) into DIR");
+  sub->add_option("--library", options->library, "nlopt or ipopt (overrides solver.library)");
+  sub->add_option("--algorithm", options->algorithm,
+                  "NLopt algorithm: LD_SLSQP, LD_MMA, LD_CCSAQ, LN_COBYLA, GN_ISRES");
+  sub->add_option("--multistart", options->multistart, "Extra random starts per candidate")
+      ->check(CLI::Range(0, 1000));
+  sub->add_option("--threads", options->threads, "Candidate solves in parallel (0: all cores)")
+      ->check(CLI::Range(0, 256));
+  sub->add_option("--max-evaluations", options->max_evaluations,
+                  "Solver evaluations per continuous solve")
+      ->check(CLI::Range(1, 10000000));
+  sub->add_flag("--gradient-check", options->gradient_check,
+                "Compare the finite-difference gradients with a fourth-order stencil first");
+  sub->callback([options, runner] { *runner = [options] { return RunOptimize(*options); }; });
+}
+
+}  // namespace sting::cli

@@ -1,0 +1,40 @@
+// Results of `sting optimize` (README.md, "sting optimize"): the JSON
+// result, the readable table, the optimal design as a runnable problem file
+// and the plots of its radius and stress along the sting.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "sting/io/plot.h"
+#include "sting/model/problem.h"
+#include "sting/optimize/optimizer.h"
+
+namespace sting {
+
+// The source problem file's JSON with the candidate's sections (lengths,
+// radii, hole in the file's units) and materials put in; everything else,
+// the optimize block included, as it was. Relative paths in the source stay
+// relative to the source's folder: the design is written beside it unless
+// asked otherwise (README.md).
+nlohmann::json DesignJson(const nlohmann::json& source, const Problem& design);
+
+// The exact re-check of the written design: read back from its JSON and
+// analysed again.
+struct Recheck {
+  Evaluation evaluation;
+  bool feasible = false;
+  std::vector<std::string> active;
+};
+
+nlohmann::json OptimizeJson(const Problem& problem, const OptimizeResult& result,
+                            const nlohmann::json& design, const Recheck& recheck);
+std::string OptimizeTable(const Problem& problem, const OptimizeResult& result,
+                          const Recheck& recheck);
+// The radius profile (outer, hole, envelope) and the stress of each stress
+// load case against the allowable along the winning design.
+std::vector<PlotOutcome> PlotOptimum(const std::string& directory, const Problem& design,
+                                     const OptimizeResult& result);
+
+}  // namespace sting

@@ -1,0 +1,447 @@
+#include "sting/optimize/evaluator.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <numbers>
+
+#include "sting/aero/aero_system.h"
+#include "sting/aero/static_aeroelastic.h"
+#include "sting/beam/beam_model.h"
+#include "sting/beam/fem.h"
+#include "sting/beam/influence.h"
+#include "sting/beam/lumping.h"
+#include "sting/beam/modes.h"
+#include "sting/beam/statics.h"
+#include "sting/dynamics/transient.h"
+#include "sting/model/errors.h"
+
+namespace sting {
+namespace {
+
+double& FieldOf(Section& s, DesignField f) {
+  switch (f) {
+    case DesignField::kRStart: return s.r_start_m;
+    case DesignField::kREnd: return s.r_end_m;
+    case DesignField::kRHole: return s.r_hole_m;
+    case DesignField::kLength: return s.length_m;
+  }
+  return s.length_m;
+}
+
+// The envelope r_max(x): linear between its points, held beyond them.
+double EnvelopeAt(const std::vector<EnvelopePoint>& e, double x) {
+  if (x <= e.front().x_m) return e.front().r_max_m;
+  if (x >= e.back().x_m) return e.back().r_max_m;
+  for (std::size_t i = 1; i < e.size(); ++i)
+    if (x <= e[i].x_m) {
+      const double u = (x - e[i - 1].x_m) / (e[i].x_m - e[i - 1].x_m);
+      return e[i - 1].r_max_m + u * (e[i].r_max_m - e[i - 1].r_max_m);
+    }
+  return e.back().r_max_m;
+}
+
+// The sting's own mass: a frustum of radii r1, r2 and hole rh holds
+// pi L [(r1^2 + r1 r2 + r2^2)/3 - rh^2].
+double StingMass(const Problem& p) {
+  double m = 0.0;
+  for (const Section& s : p.sections) {
+    const double r1 = s.r_start_m, r2 = s.r_end_m;
+    m += s.material.density_kg_per_m3 * std::numbers::pi * s.length_m *
+         ((r1 * r1 + r1 * r2 + r2 * r2) / 3.0 - s.r_hole_m * s.r_hole_m);
+  }
+  return m;
+}
+
+const LoadCase& FindCase(const Problem& p, const std::string& name) {
+  for (const LoadCase& c : p.load_cases)
+    if (c.name == name) return c;
+  throw std::invalid_argument("no load case '" + name + "'");
+}
+
+// The wall kept for the analyses where a design's hole would reach its
+// outer radius (the wall constraint reports the violation).
+constexpr double kMinWallFraction = 1e-3;
+
+}  // namespace
+
+DesignSpace::DesignSpace(const Problem& base, std::vector<int> materials)
+    : base_(base), materials_(std::move(materials)) {
+  const OptimizeSettings& o = *base.optimize;
+  const auto n = static_cast<Eigen::Index>(o.variables.size());
+  lower_.resize(n);
+  upper_.resize(n);
+  initial_.resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const DesignVariable& v = o.variables[static_cast<std::size_t>(i)];
+    lower_(i) = v.lower;
+    upper_(i) = v.upper;
+    Section s = base.sections[static_cast<std::size_t>(v.section)];
+    initial_(i) = std::clamp(FieldOf(s, v.field), v.lower, v.upper);
+  }
+  if (materials_.size() != o.materials.size())
+    throw std::invalid_argument("DesignSpace: one material index per choice");
+}
+
+Problem DesignSpace::Apply(const Eigen::VectorXd& x) const {
+  const OptimizeSettings& o = *base_.optimize;
+  Problem p = base_;
+  const double length_before = p.Length();
+  for (std::size_t i = 0; i < o.variables.size(); ++i) {
+    const DesignVariable& v = o.variables[i];
+    FieldOf(p.sections[static_cast<std::size_t>(v.section)], v.field) =
+        x(static_cast<Eigen::Index>(i));
+  }
+  for (const DesignLink& l : o.links)
+    FieldOf(p.sections[static_cast<std::size_t>(l.section)], l.field) =
+        FieldOf(p.sections[static_cast<std::size_t>(l.source_section)], l.source_field);
+  for (std::size_t k = 0; k < o.materials.size(); ++k) {
+    const MaterialChoice& c = o.materials[k];
+    p.sections[static_cast<std::size_t>(c.section)].material =
+        c.candidates[static_cast<std::size_t>(materials_[k])];
+  }
+  if (o.constraints.brittle_safety_factor)
+    for (Section& s : p.sections)
+      if (s.material.brittle) s.material.safety_factor = *o.constraints.brittle_safety_factor;
+  const double length_after = p.Length();
+  if (length_after != length_before && !p.lump_boundaries_m.empty()) {
+    for (double& b : p.lump_boundaries_m) b *= length_after / length_before;
+    p.lump_boundaries_m.back() = length_after;
+  }
+  return p;
+}
+
+std::vector<std::string> DesignSpace::MaterialNames() const {
+  const Problem p = Apply(initial_);
+  std::vector<std::string> names;
+  for (const Section& s : p.sections) names.push_back(s.material.name);
+  return names;
+}
+
+Evaluator::Evaluator(const DesignSpace& space, std::vector<double> scales)
+    : space_(space), scales_(std::move(scales)) {
+  if (scales_.size() != space.base().optimize->objective.size())
+    throw std::invalid_argument("Evaluator: one scale per objective term");
+}
+
+std::vector<int> OwnMaterials(const Problem& problem) {
+  const OptimizeSettings& o = *problem.optimize;
+  std::vector<int> own(o.materials.size(), 0);
+  for (std::size_t k = 0; k < o.materials.size(); ++k) {
+    const auto& c = o.materials[k];
+    const std::string& name = problem.sections[static_cast<std::size_t>(c.section)].material.name;
+    for (std::size_t j = 0; j < c.candidates.size(); ++j)
+      if (c.candidates[j].name == name) own[k] = static_cast<int>(j);
+  }
+  return own;
+}
+
+std::vector<double> ObjectiveScales(const Problem& problem) {
+  const OptimizeSettings& o = *problem.optimize;
+  const DesignSpace space(problem, OwnMaterials(problem));
+  std::vector<double> scales(o.objective.size(), 1.0);
+  const Evaluator unscaled(space, scales);
+  const Evaluation e = unscaled.AnalyseProblem(space.Apply(space.initial()));
+  for (std::size_t k = 0; k < o.objective.size(); ++k) {
+    if (o.objective[k].scale)
+      scales[k] = *o.objective[k].scale;
+    else if (e.ok && k < e.terms.size() && std::isfinite(e.terms[k]) && std::fabs(e.terms[k]) > 0.0)
+      scales[k] = std::fabs(e.terms[k]);
+  }
+  return scales;
+}
+
+Evaluation Evaluator::Analyse(const Eigen::VectorXd& x) const {
+  return AnalyseProblem(space_.Apply(x));
+}
+
+Evaluation Evaluator::AnalyseProblem(Problem p) const {
+  const OptimizeSettings& o = *space_.base().optimize;
+  const OptimizeConstraints& oc = o.constraints;
+  Evaluation e;
+  if (oc.brittle_safety_factor)
+    for (Section& s : p.sections)
+      if (s.material.brittle) s.material.safety_factor = *oc.brittle_safety_factor;
+  // Geometric constraints first: they need no analysis.
+  std::vector<bool> touched(p.sections.size(), false);
+  for (const auto& v : o.variables) touched[static_cast<std::size_t>(v.section)] = true;
+  for (const auto& l : o.links) touched[static_cast<std::size_t>(l.section)] = true;
+  const double t_min = oc.min_wall_m.value_or(0.0);
+  for (std::size_t k = 0; k < p.sections.size(); ++k) {
+    if (!touched[k] && !oc.min_wall_m) continue;
+    const Section& s = p.sections[k];
+    const double r_min = std::min(s.r_start_m, s.r_end_m);
+    ConstraintValue c;
+    c.name = fmt::format("wall[section {}]", k);
+    c.kind = "wall";
+    c.quantity = r_min - s.r_hole_m;
+    c.limit = t_min;
+    c.value = (s.r_hole_m + t_min) / r_min - 1.0;
+    e.constraints.push_back(c);
+  }
+  if (!oc.envelope.empty()) {
+    double x0 = 0.0;
+    for (std::size_t k = 0; k < p.sections.size(); ++k) {
+      const Section& s = p.sections[k];
+      const double x1 = x0 + s.length_m;
+      auto radius = [&](double xx) {
+        return s.r_start_m + (s.r_end_m - s.r_start_m) * (xx - x0) / s.length_m;
+      };
+      std::vector<double> points = {x0, x1};
+      for (const auto& pt : oc.envelope)
+        if (pt.x_m > x0 && pt.x_m < x1) points.push_back(pt.x_m);
+      ConstraintValue c;
+      c.name = fmt::format("envelope[section {}]", k);
+      c.kind = "envelope";
+      c.value = -std::numeric_limits<double>::infinity();
+      for (double xx : points) {
+        const double r = radius(xx), r_max = EnvelopeAt(oc.envelope, xx);
+        if (r / r_max - 1.0 > c.value) {
+          c.value = r / r_max - 1.0;
+          c.quantity = r;
+          c.limit = r_max;
+        }
+      }
+      e.constraints.push_back(c);
+      x0 = x1;
+    }
+  }
+  if (oc.total_length_m) {
+    ConstraintValue c;
+    c.name = "total_length";
+    c.kind = "length";
+    c.equality = true;
+    c.quantity = p.Length();
+    c.limit = *oc.total_length_m;
+    c.value = p.Length() / *oc.total_length_m - 1.0;
+    e.constraints.push_back(c);
+  }
+  // Keep a wall for the analyses (the constraint above reports it).
+  for (Section& s : p.sections) {
+    const double r_min = std::min(s.r_start_m, s.r_end_m);
+    s.r_hole_m = std::min(s.r_hole_m, (1.0 - kMinWallFraction) * r_min);
+  }
+  e.mass_kg = StingMass(p);
+  try {
+    const BeamModel model(p);
+    // Static responses, one solution per load case used.
+    std::vector<std::string> cases;
+    for (const auto& t : o.objective)
+      if (t.kind == ObjectiveKind::kTipDeflection || t.kind == ObjectiveKind::kTipRotation)
+        cases.push_back(t.load_case);
+    std::vector<std::string> stress_cases = oc.stress_load_cases;
+    if (oc.stress && stress_cases.empty())
+      for (const auto& c : p.load_cases) stress_cases.push_back(c.name);
+    if (oc.stress) cases.insert(cases.end(), stress_cases.begin(), stress_cases.end());
+    std::vector<std::pair<std::string, StaticResult>> statics;
+    auto static_of = [&](const std::string& name) -> const StaticResult& {
+      for (const auto& [n, r] : statics)
+        if (n == name) return r;
+      statics.emplace_back(name, SolveLoadCase(p, model, FindCase(p, name)));
+      return statics.back().second;
+    };
+    for (const auto& name : cases) static_of(name);
+    if (oc.stress)
+      for (const auto& name : stress_cases) {
+        const StaticResult& r = static_of(name);
+        for (const StressExtreme& s : r.section_max) {
+          ConstraintValue c;
+          c.name = fmt::format("stress[{}, section {}]", name, s.section);
+          c.kind = "stress";
+          c.quantity = s.stress_Pa;
+          c.limit = s.allowable_Pa;
+          c.value = s.stress_Pa / s.allowable_Pa - 1.0;
+          e.constraints.push_back(c);
+        }
+      }
+    // Frequencies.
+    bool need_lumped = oc.min_frequency_Hz && oc.frequency_model == FrequencyModel::kLumped;
+    bool need_reference = oc.min_frequency_Hz && oc.frequency_model == FrequencyModel::kReference;
+    for (const auto& t : o.objective)
+      if (t.kind == ObjectiveKind::kFrequency)
+        (t.frequency_model == FrequencyModel::kLumped ? need_lumped : need_reference) = true;
+    double f_lumped = 0.0, f_reference = 0.0;
+    if (need_lumped) f_lumped = LumpedModes(p, model, 1).frequencies_Hz.at(0);
+    if (need_reference) {
+      ReferenceOptions ro;
+      ro.count = 1;
+      const ReferenceModes ref = ConvergedReference(p, model, ro);
+      if (!ref.converged) throw NumericalError("the finite-element reference did not converge");
+      f_reference = ref.solution.frequencies_Hz.at(0);
+    }
+    e.frequency_Hz = need_lumped ? f_lumped : f_reference;
+    if (oc.min_frequency_Hz) {
+      ConstraintValue c;
+      c.name = "frequency";
+      c.kind = "frequency";
+      c.quantity = oc.frequency_model == FrequencyModel::kLumped ? f_lumped : f_reference;
+      c.limit = *oc.min_frequency_Hz;
+      c.value = 1.0 - c.quantity / c.limit;
+      e.constraints.push_back(c);
+    }
+    if (oc.max_mass_kg) {
+      ConstraintValue c;
+      c.name = "mass";
+      c.kind = "mass";
+      c.quantity = e.mass_kg;
+      c.limit = *oc.max_mass_kg;
+      c.value = e.mass_kg / *oc.max_mass_kg - 1.0;
+      e.constraints.push_back(c);
+    }
+    // Divergence: g = (1 + margin_min) q_max / q_D - 1, smooth in 1/q_D
+    // (the eigenvalue of C A) and -1 when the sting cannot diverge.
+    if (oc.min_divergence_margin) {
+      const std::vector<Lump> lumps = BuildLumps(p, model);
+      std::vector<double> stations;
+      for (const auto& l : lumps) stations.push_back(l.x_m);
+      const InfluenceResult inf = ComputeInfluence(model, stations);
+      const AeroSystem sys = BuildAeroSystem(p, model, lumps, inf.K);
+      const Aerodynamics& a = *p.aerodynamics;
+      const DivergenceResult d =
+          SolveDivergence(sys, inf.C, inf.K, a.flow.alpha_p.Value(0.0), a.q_max_Pa);
+      ConstraintValue c;
+      c.name = "divergence_margin";
+      c.kind = "divergence";
+      c.quantity = d.margin;
+      c.limit = *oc.min_divergence_margin;
+      const double inv_qd = d.diverges ? 1.0 / d.q_divergence_Pa : 0.0;
+      c.value = (1.0 + *oc.min_divergence_margin) * a.q_max_Pa * inv_qd - 1.0;
+      if (d.diverges) e.q_divergence_Pa = d.q_divergence_Pa;
+      e.constraints.push_back(c);
+    }
+    // The transient.
+    bool need_transient = oc.settle_before_window || oc.transient_stress;
+    for (const auto& t : o.objective)
+      need_transient = need_transient || t.kind == ObjectiveKind::kTransientPeak ||
+                       t.kind == ObjectiveKind::kSettlingTime;
+    std::optional<TransientResult> tr;
+    if (need_transient) tr = TransientModel(p, model, *p.simulation).Simulate();
+    const SimulationSettings* sim = p.simulation ? &*p.simulation : nullptr;
+    auto settling = [&]() {
+      // Not settled by the end: the end plus the run (worse than any time).
+      const double span = sim->t_end_s - sim->t_start_s;
+      if (tr->diverged) return sim->t_end_s + 2.0 * span;
+      return std::isnan(tr->theta_1.settling_time) ? sim->t_end_s + span
+                                                   : tr->theta_1.settling_time;
+    };
+    if (oc.settle_before_window) {
+      ConstraintValue c;
+      c.name = "settle_before_window";
+      c.kind = "run_time";
+      c.quantity = settling();
+      c.limit = tr->window.first;
+      c.value = (c.quantity - c.limit) / (sim->t_end_s - sim->t_start_s);
+      e.constraints.push_back(c);
+    }
+    if (oc.transient_stress) {
+      ConstraintValue c;
+      c.name = "transient_stress";
+      c.kind = "run_time";
+      // At the point of least margin: the allowable there, and the stress.
+      c.limit = model.AllowableStress(tr->min_margin_section);
+      c.quantity = c.limit / (1.0 + tr->min_margin);
+      c.value = tr->diverged ? 10.0 : 1.0 / (1.0 + tr->min_margin) - 1.0;
+      e.constraints.push_back(c);
+    }
+    // The objective.
+    for (const auto& t : o.objective) {
+      double v = 0.0;
+      switch (t.kind) {
+        case ObjectiveKind::kTipDeflection:
+          v = std::fabs(static_of(t.load_case).tip_deflection_m);
+          e.tip_deflection_m = v;
+          break;
+        case ObjectiveKind::kTipRotation:
+          v = std::fabs(static_of(t.load_case).tip_rotation_rad);
+          e.tip_rotation_rad = v;
+          break;
+        case ObjectiveKind::kFrequency:
+          v = t.frequency_model == FrequencyModel::kLumped ? f_lumped : f_reference;
+          break;
+        case ObjectiveKind::kMass: v = e.mass_kg; break;
+        case ObjectiveKind::kTransientPeak:
+          v = tr->diverged ? 10.0 * sim->stop_rotation_rad : std::fabs(tr->theta_1.peak);
+          break;
+        case ObjectiveKind::kSettlingTime: v = settling(); break;
+      }
+      e.terms.push_back(v);
+    }
+  } catch (const std::exception& ex) {
+    e.ok = false;
+    e.error = ex.what();
+    return e;
+  }
+  const auto nt = static_cast<std::size_t>(o.objective.size());
+  double f = 0.0;
+  for (std::size_t k = 0; k < nt; ++k) {
+    const double sign = o.objective[k].kind == ObjectiveKind::kFrequency ? -1.0 : 1.0;
+    const double scale = k < scales_.size() ? scales_[k] : 1.0;
+    f += o.objective[k].weight * sign * e.terms[k] / scale;
+  }
+  e.objective = f;
+  for (const auto& c : e.constraints)
+    e.max_violation = std::max(e.max_violation, c.equality ? std::fabs(c.value) : c.value);
+  for (const auto& c : e.constraints)
+    if (!std::isfinite(c.value)) {
+      e.ok = false;
+      e.error = fmt::format("the constraint {} is not finite", c.name);
+    }
+  if (!std::isfinite(e.objective)) {
+    e.ok = false;
+    e.error = "the objective is not finite";
+  }
+  return e;
+}
+
+Evaluation Evaluator::Evaluate(const Eigen::VectorXd& x) {
+  Evaluation e = Analyse(x);
+  ++evaluations_;
+  history_.push_back(e.ok ? e.objective : std::numeric_limits<double>::quiet_NaN());
+  if (e.ok && e.max_violation <= tol_ && (!best_x_ || e.objective < best_f_)) {
+    best_x_ = x;
+    best_f_ = e.objective;
+  }
+  return e;
+}
+
+void Evaluator::Gradients(const Eigen::VectorXd& x, const Evaluation& at_x,
+                          Eigen::VectorXd* grad, Eigen::MatrixXd* jacobian) {
+  const auto n = x.size();
+  const auto m = static_cast<Eigen::Index>(at_x.constraints.size());
+  grad->setZero(n);
+  jacobian->setZero(m, n);
+  const Eigen::VectorXd& lo = space_.lower();
+  const Eigen::VectorXd& hi = space_.upper();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double h = 1e-6 * (hi(i) - lo(i));
+    Eigen::VectorXd xp = x, xm = x;
+    double step = 2.0 * h;
+    const bool central = x(i) - h >= lo(i) && x(i) + h <= hi(i);
+    if (central) {
+      xp(i) += h;
+      xm(i) -= h;
+    } else if (x(i) + h <= hi(i)) {
+      xp(i) += h;
+      step = h;
+    } else {
+      xm(i) -= h;
+      step = h;
+    }
+    const Evaluation ep = central || xp(i) != x(i) ? Analyse(xp) : at_x;
+    const Evaluation em = central || xm(i) != x(i) ? Analyse(xm) : at_x;
+    evaluations_ += (central ? 2 : 1);
+    if (!ep.ok || !em.ok)
+      throw NumericalError(fmt::format("an analysis failed beside the design point: {}",
+                                       !ep.ok ? ep.error : em.error));
+    (*grad)(i) = (ep.objective - em.objective) / step;
+    for (Eigen::Index j = 0; j < m; ++j)
+      (*jacobian)(j, i) = (ep.constraints[static_cast<std::size_t>(j)].value -
+                           em.constraints[static_cast<std::size_t>(j)].value) /
+                          step;
+  }
+}
+
+}  // namespace sting

@@ -1,0 +1,125 @@
+// The analyses that an optimisation of a sting calls: a design vector x
+// (the values of the `optimize` block's variables, SI) with a material
+// assignment becomes a Problem; its objective and constraints are computed by
+// the exact analyses of the other commands:
+//   tip deflection / rotation   statics (SolveLoadCase), |z(0)|, |theta(0)|;
+//   first frequency             lumped modes (C^-1 and the lumped masses) or
+//                               the converged finite-element reference;
+//   mass                        the sting's own mass (integral of rho A);
+//   stress                      the largest outer-fibre stress of each
+//                               section over its whole length (the statics'
+//                               continuous search: every sampled piece
+//                               refined by golden section), per load case;
+//   divergence                  q_D of the lumped system (SolveDivergence at
+//                               the flow's alpha_p at t = 0, q_max);
+//   run time                    the transient of the simulation block.
+// Every constraint is g(x) <= 0 in a dimensionless form (README.md lists
+// them): stress/allowable - 1, 1 - f/f_min, m/m_max - 1, r/r_max - 1,
+// 1 - wall/wall_min, margin_min - margin (divergence), and so on; the total
+// length is an equality h(x) = L/L_target - 1 = 0.
+//
+// Gradients are central finite differences of these exact analyses with a
+// step of 1e-6 of each variable's range (the responses are smooth in the
+// radii and lengths between changes of the stress maximum's location; a
+// forward difference is used where the central stencil would leave the
+// bounds).
+#pragma once
+
+#include <Eigen/Dense>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sting/model/problem.h"
+
+namespace sting {
+
+struct ConstraintValue {
+  std::string name;   // "stress[condition 7, section 1]", "divergence_margin", ...
+  double value = 0.0;  // g <= 0 feasible (h = 0 for an equality)
+  bool equality = false;
+  // The quantity and its limit, SI (for the report).
+  double quantity = 0.0, limit = 0.0;
+  std::string kind;  // "stress", "divergence", "frequency", "mass", ...
+};
+
+struct Evaluation {
+  double objective = 0.0;              // the minimised weighted sum
+  std::vector<double> terms;           // each term's value (SI; frequency as f)
+  std::vector<ConstraintValue> constraints;
+  double max_violation = 0.0;          // max(0, g) and |h|
+  bool ok = true;                      // false: an analysis failed (see error)
+  std::string error;
+  // Responses for the report.
+  double mass_kg = 0.0, frequency_Hz = 0.0, tip_deflection_m = 0.0, tip_rotation_rad = 0.0;
+  std::optional<double> q_divergence_Pa;
+};
+
+class DesignSpace {
+ public:
+  // `base` must hold an optimize block. `materials`: one index per
+  // MaterialChoice (into its candidates).
+  DesignSpace(const Problem& base, std::vector<int> materials);
+
+  int size() const { return static_cast<int>(lower_.size()); }
+  const Eigen::VectorXd& lower() const { return lower_; }
+  const Eigen::VectorXd& upper() const { return upper_; }
+  // The problem's own values, clamped into the bounds.
+  const Eigen::VectorXd& initial() const { return initial_; }
+  // The problem at x: variables set, links resolved, materials assigned,
+  // brittle safety factors applied, lumping boundaries scaled with the length.
+  Problem Apply(const Eigen::VectorXd& x) const;
+  const Problem& base() const { return base_; }
+  const std::vector<int>& materials() const { return materials_; }
+  std::vector<std::string> MaterialNames() const;  // per section
+
+ private:
+  const Problem& base_;
+  std::vector<int> materials_;
+  Eigen::VectorXd lower_, upper_, initial_;
+};
+
+// The problem's own material for each choice (else the choice's first).
+std::vector<int> OwnMaterials(const Problem& problem);
+
+// The scale of each objective term: the block's, else the term's magnitude
+// at the problem's own design (its values clamped into the bounds, its own
+// materials), else 1.
+std::vector<double> ObjectiveScales(const Problem& problem);
+
+class Evaluator {
+ public:
+  // `scales`: one per objective term (ObjectiveScales), the same for every
+  // material assignment so that their objectives compare.
+  Evaluator(const DesignSpace& space, std::vector<double> scales);
+
+  // The exact analyses at x (never throws for a failed analysis: ok = false).
+  Evaluation Evaluate(const Eigen::VectorXd& x);
+  // The same analyses of a whole problem as given (the re-check of a
+  // written design); the constraints are those of this space's block.
+  Evaluation AnalyseProblem(Problem p) const;
+  // Objective gradient and constraint Jacobian (rows in the order of
+  // Evaluation::constraints) by finite differences around x.
+  void Gradients(const Eigen::VectorXd& x, const Evaluation& at_x, Eigen::VectorXd* grad,
+                 Eigen::MatrixXd* jacobian);
+  long evaluations() const { return evaluations_; }
+  const DesignSpace& space() const { return space_; }
+  // The best feasible design seen (max violation <= tol), if any.
+  const std::optional<Eigen::VectorXd>& best_feasible() const { return best_x_; }
+  double best_feasible_objective() const { return best_f_; }
+  double feasibility_tolerance() const { return tol_; }
+  std::vector<double>& history() { return history_; }
+  const std::vector<double>& term_scales() const { return scales_; }
+
+ private:
+  Evaluation Analyse(const Eigen::VectorXd& x) const;
+  const DesignSpace& space_;
+  std::vector<double> scales_;
+  long evaluations_ = 0;
+  std::optional<Eigen::VectorXd> best_x_;
+  double best_f_ = 0.0;
+  double tol_ = 1e-6;
+  std::vector<double> history_;
+};
+
+}  // namespace sting

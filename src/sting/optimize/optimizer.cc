@@ -1,0 +1,557 @@
+#include "sting/optimize/optimizer.h"
+
+#include <IpIpoptApplication.hpp>
+#include <IpTNLP.hpp>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <nlopt.hpp>
+#include <random>
+#include <stdexcept>
+#include <thread>
+#include <functional>
+
+#include "sting/model/errors.h"
+
+namespace sting {
+namespace {
+
+constexpr double kActiveTolerance = 1e-4;
+
+// The solvers' view: u in [0, 1]^n; values and gradients cached per point
+// (NLopt and Ipopt ask for the objective and the constraints separately).
+class ScaledProblem {
+ public:
+  explicit ScaledProblem(Evaluator* ev) : ev_(ev), space_(ev->space()) {
+    range_ = space_.upper() - space_.lower();
+  }
+  int n() const { return space_.size(); }
+  Eigen::VectorXd ToX(const double* u) const {
+    Eigen::VectorXd x(n());
+    for (int i = 0; i < n(); ++i)
+      x(i) = std::clamp(space_.lower()(i) + u[i] * range_(i), space_.lower()(i), space_.upper()(i));
+    return x;
+  }
+  Eigen::VectorXd ToU(const Eigen::VectorXd& x) const {
+    return ((x - space_.lower()).array() / range_.array()).matrix();
+  }
+  const Evaluation& At(const double* u) {
+    const Eigen::VectorXd x = ToX(u);
+    if (!have_ || x != x_) {
+      x_ = x;
+      e_ = ev_->Evaluate(x);
+      have_ = true;
+      have_grad_ = false;
+      if (!e_.ok) throw NumericalError("an analysis failed: " + e_.error);
+      trace_.push_back(e_.objective);
+    }
+    return e_;
+  }
+  // Gradients with respect to u.
+  void Grad(const double* u, Eigen::VectorXd* g, Eigen::MatrixXd* J) {
+    At(u);
+    if (!have_grad_) {
+      ev_->Gradients(x_, e_, &g_, &J_);
+      g_ = (g_.array() * range_.array()).matrix();
+      for (Eigen::Index j = 0; j < J_.rows(); ++j)
+        J_.row(j) = (J_.row(j).array() * range_.transpose().array()).matrix();
+      have_grad_ = true;
+    }
+    *g = g_;
+    *J = J_;
+  }
+  std::vector<double>& trace() { return trace_; }
+
+ private:
+  Evaluator* ev_;
+  const DesignSpace& space_;
+  Eigen::VectorXd range_, x_, g_;
+  Eigen::MatrixXd J_;
+  Evaluation e_;
+  bool have_ = false, have_grad_ = false;
+  std::vector<double> trace_;
+};
+
+struct SolveOutcome {
+  Eigen::VectorXd x;
+  std::string status;
+  bool success = false;
+  std::vector<double> multipliers;
+  std::string error;
+};
+
+// ---- NLopt ----------------------------------------------------------------
+
+struct NloptData {
+  ScaledProblem* sp;
+  std::vector<int> rows;  // constraint rows of this (in)equality set
+};
+
+double NloptObjective(unsigned n, const double* u, double* grad, void* data) {
+  auto* d = static_cast<NloptData*>(data);
+  const double f = d->sp->At(u).objective;
+  if (grad) {
+    Eigen::VectorXd g;
+    Eigen::MatrixXd J;
+    d->sp->Grad(u, &g, &J);
+    for (unsigned i = 0; i < n; ++i) grad[i] = g(i);
+  }
+  return f;
+}
+
+void NloptConstraints(unsigned m, double* result, unsigned n, const double* u, double* grad,
+                      void* data) {
+  auto* d = static_cast<NloptData*>(data);
+  const Evaluation& e = d->sp->At(u);
+  for (unsigned j = 0; j < m; ++j) result[j] = e.constraints[static_cast<std::size_t>(d->rows[j])].value;
+  if (grad) {
+    Eigen::VectorXd g;
+    Eigen::MatrixXd J;
+    d->sp->Grad(u, &g, &J);
+    for (unsigned j = 0; j < m; ++j)
+      for (unsigned i = 0; i < n; ++i) grad[j * n + i] = J(d->rows[j], i);
+  }
+}
+
+nlopt::algorithm NloptAlgorithm(const std::string& name) {
+  if (name == "LD_SLSQP") return nlopt::LD_SLSQP;
+  if (name == "LD_MMA") return nlopt::LD_MMA;
+  if (name == "LD_CCSAQ") return nlopt::LD_CCSAQ;
+  if (name == "LN_COBYLA") return nlopt::LN_COBYLA;
+  if (name == "GN_ISRES") return nlopt::GN_ISRES;
+  throw std::invalid_argument("unknown NLopt algorithm " + name);
+}
+
+std::string NloptStatus(nlopt::result r) {
+  switch (r) {
+    case nlopt::SUCCESS: return "NLOPT_SUCCESS";
+    case nlopt::STOPVAL_REACHED: return "NLOPT_STOPVAL_REACHED";
+    case nlopt::FTOL_REACHED: return "NLOPT_FTOL_REACHED";
+    case nlopt::XTOL_REACHED: return "NLOPT_XTOL_REACHED";
+    case nlopt::MAXEVAL_REACHED: return "NLOPT_MAXEVAL_REACHED";
+    case nlopt::MAXTIME_REACHED: return "NLOPT_MAXTIME_REACHED";
+    case nlopt::FAILURE: return "NLOPT_FAILURE";
+    case nlopt::INVALID_ARGS: return "NLOPT_INVALID_ARGS";
+    case nlopt::OUT_OF_MEMORY: return "NLOPT_OUT_OF_MEMORY";
+    case nlopt::ROUNDOFF_LIMITED: return "NLOPT_ROUNDOFF_LIMITED";
+    case nlopt::FORCED_STOP: return "NLOPT_FORCED_STOP";
+    default: return fmt::format("NLOPT_RESULT_{}", static_cast<int>(r));
+  }
+}
+
+SolveOutcome RunNlopt(ScaledProblem& sp, const Evaluation& e0, const OptimizerSettings& s,
+                      const Eigen::VectorXd& u0) {
+  const auto n = static_cast<unsigned>(sp.n());
+  nlopt::opt opt(NloptAlgorithm(s.algorithm), n);
+  opt.set_lower_bounds(std::vector<double>(n, 0.0));
+  opt.set_upper_bounds(std::vector<double>(n, 1.0));
+  NloptData fd{&sp, {}}, ineq{&sp, {}}, eq{&sp, {}};
+  for (std::size_t j = 0; j < e0.constraints.size(); ++j)
+    (e0.constraints[j].equality ? eq : ineq).rows.push_back(static_cast<int>(j));
+  opt.set_min_objective(NloptObjective, &fd);
+  if (!ineq.rows.empty())
+    opt.add_inequality_mconstraint(NloptConstraints, &ineq,
+                                   std::vector<double>(ineq.rows.size(), 1e-9));
+  if (!eq.rows.empty())
+    opt.add_equality_mconstraint(NloptConstraints, &eq, std::vector<double>(eq.rows.size(), 1e-9));
+  opt.set_xtol_rel(s.tolerance);
+  opt.set_ftol_rel(s.tolerance);
+  opt.set_maxeval(s.max_evaluations);
+  std::vector<double> u(u0.data(), u0.data() + u0.size());
+  SolveOutcome out;
+  double f = 0.0;
+  try {
+    const nlopt::result r = opt.optimize(u, f);
+    out.status = NloptStatus(r);
+    out.success = r > 0 && r != nlopt::MAXEVAL_REACHED && r != nlopt::MAXTIME_REACHED;
+  } catch (const nlopt::roundoff_limited&) {
+    out.status = "NLOPT_ROUNDOFF_LIMITED";
+    out.success = true;  // NLopt: the result is still useful
+  } catch (const NumericalError& ex) {
+    out.status = "NLOPT_FORCED_STOP";
+    out.error = ex.what();
+  } catch (const std::exception& ex) {
+    out.status = "NLOPT_FAILURE";
+    out.error = ex.what();
+  }
+  out.x = sp.ToX(u.data());
+  return out;
+}
+
+// ---- Ipopt ----------------------------------------------------------------
+
+class StingTnlp : public Ipopt::TNLP {
+ public:
+  StingTnlp(ScaledProblem* sp, const Evaluation& e0, Eigen::VectorXd u0)
+      : sp_(sp), e0_(e0), u0_(std::move(u0)) {}
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
+                    Ipopt::Index& nnz_h_lag, IndexStyleEnum& index_style) override {
+    n = sp_->n();
+    m = static_cast<Ipopt::Index>(e0_.constraints.size());
+    nnz_jac_g = n * m;
+    nnz_h_lag = 0;
+    index_style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index m,
+                       Ipopt::Number* g_l, Ipopt::Number* g_u) override {
+    for (Ipopt::Index i = 0; i < n; ++i) x_l[i] = 0.0, x_u[i] = 1.0;
+    for (Ipopt::Index j = 0; j < m; ++j) {
+      g_l[j] = e0_.constraints[static_cast<std::size_t>(j)].equality ? 0.0 : -1e19;
+      g_u[j] = 0.0;
+    }
+    return true;
+  }
+  bool get_starting_point(Ipopt::Index n, bool, Ipopt::Number* x, bool, Ipopt::Number*,
+                          Ipopt::Number*, Ipopt::Index, bool, Ipopt::Number*) override {
+    for (Ipopt::Index i = 0; i < n; ++i) x[i] = u0_(i);
+    return true;
+  }
+  bool eval_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
+    return Guard([&] { f = sp_->At(x).objective; });
+  }
+  bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number* g) override {
+    return Guard([&] {
+      Eigen::VectorXd gr;
+      Eigen::MatrixXd J;
+      sp_->Grad(x, &gr, &J);
+      for (Ipopt::Index i = 0; i < n; ++i) g[i] = gr(i);
+    });
+  }
+  bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index m,
+              Ipopt::Number* g) override {
+    return Guard([&] {
+      const Evaluation& e = sp_->At(x);
+      for (Ipopt::Index j = 0; j < m; ++j) g[j] = e.constraints[static_cast<std::size_t>(j)].value;
+    });
+  }
+  bool eval_jac_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index m, Ipopt::Index,
+                  Ipopt::Index* row, Ipopt::Index* col, Ipopt::Number* values) override {
+    if (!values) {
+      for (Ipopt::Index j = 0; j < m; ++j)
+        for (Ipopt::Index i = 0; i < n; ++i) row[j * n + i] = j, col[j * n + i] = i;
+      return true;
+    }
+    return Guard([&] {
+      Eigen::VectorXd gr;
+      Eigen::MatrixXd J;
+      sp_->Grad(x, &gr, &J);
+      for (Ipopt::Index j = 0; j < m; ++j)
+        for (Ipopt::Index i = 0; i < n; ++i) values[j * n + i] = J(j, i);
+    });
+  }
+  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x,
+                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Index m,
+                         const Ipopt::Number*, const Ipopt::Number* lambda, Ipopt::Number,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    u_.assign(x, x + n);
+    lambda_.assign(lambda, lambda + m);
+  }
+  const std::vector<double>& u() const { return u_; }
+  const std::vector<double>& lambda() const { return lambda_; }
+  const std::string& error() const { return error_; }
+
+ private:
+  template <class F>
+  bool Guard(F&& f) {
+    try {
+      f();
+      return true;
+    } catch (const std::exception& ex) {
+      error_ = ex.what();
+      return false;
+    }
+  }
+  ScaledProblem* sp_;
+  const Evaluation& e0_;
+  Eigen::VectorXd u0_;
+  std::vector<double> u_, lambda_;
+  std::string error_;
+};
+
+std::string IpoptStatus(Ipopt::ApplicationReturnStatus s) {
+  using namespace Ipopt;
+  switch (s) {
+    case Solve_Succeeded: return "Solve_Succeeded";
+    case Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
+    case Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
+    case Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
+    case Diverging_Iterates: return "Diverging_Iterates";
+    case User_Requested_Stop: return "User_Requested_Stop";
+    case Feasible_Point_Found: return "Feasible_Point_Found";
+    case Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
+    case Restoration_Failed: return "Restoration_Failed";
+    case Error_In_Step_Computation: return "Error_In_Step_Computation";
+    case Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
+    case Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
+    case Invalid_Problem_Definition: return "Invalid_Problem_Definition";
+    case Invalid_Option: return "Invalid_Option";
+    case Invalid_Number_Detected: return "Invalid_Number_Detected";
+    default: return fmt::format("Ipopt_Status_{}", static_cast<int>(s));
+  }
+}
+
+// Ipopt with the sequential MUMPS is not reentrant: one solve at a time.
+std::mutex& IpoptMutex() {
+  static std::mutex m;
+  return m;
+}
+
+SolveOutcome RunIpopt(ScaledProblem& sp, const Evaluation& e0, const OptimizerSettings& s,
+                      const Eigen::VectorXd& u0) {
+  std::lock_guard<std::mutex> lock(IpoptMutex());
+  Ipopt::SmartPtr<StingTnlp> nlp = new StingTnlp(&sp, e0, u0);
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetIntegerValue("print_level", 0);
+  app->Options()->SetStringValue("sb", "yes");
+  app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+  app->Options()->SetNumericValue("tol", s.tolerance);
+  app->Options()->SetNumericValue("constr_viol_tol", 1e-9);
+  app->Options()->SetNumericValue("acceptable_constr_viol_tol", 1e-9);
+  app->Options()->SetNumericValue("acceptable_tol", std::max(s.tolerance, 1e-8));
+  app->Options()->SetIntegerValue("max_iter", std::max(1, s.max_evaluations));
+  SolveOutcome out;
+  Ipopt::ApplicationReturnStatus status = app->Initialize();
+  if (status == Ipopt::Solve_Succeeded) status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+  out.status = IpoptStatus(status);
+  out.success = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
+  out.error = nlp->error();
+  if (!nlp->u().empty()) {
+    out.x = sp.ToX(nlp->u().data());
+    out.multipliers = nlp->lambda();
+  } else {
+    out.x = sp.ToX(u0.data());
+  }
+  return out;
+}
+
+bool Better(const CandidateResult& a, const CandidateResult& b) {
+  if (a.evaluation.ok != b.evaluation.ok) return a.evaluation.ok;
+  if (a.feasible != b.feasible) return a.feasible;
+  if (a.feasible) return a.evaluation.objective < b.evaluation.objective;
+  return a.evaluation.max_violation < b.evaluation.max_violation;
+}
+
+void RunParallel(std::size_t count, int threads, const std::function<void(std::size_t)>& job) {
+  const auto workers = static_cast<std::size_t>(
+      std::max(1, threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency())));
+  std::atomic<std::size_t> next{0};
+  std::vector<std::thread> pool;
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  for (std::size_t w = 0; w < std::min(workers, count); ++w)
+    pool.emplace_back([&] {
+      for (std::size_t i; (i = next++) < count;) {
+        try {
+          job(i);
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(failure_mutex);
+          if (!failure) failure = std::current_exception();
+        }
+      }
+    });
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+GradientCheck CheckGradients(const Problem& problem, const std::vector<int>& materials,
+                             const std::vector<double>& scales) {
+  const DesignSpace space(problem, materials);
+  Evaluator ev(space, scales);
+  const Eigen::VectorXd x = space.initial();
+  const Evaluation e = ev.Evaluate(x);
+  if (!e.ok) throw NumericalError("the gradient check could not analyse the initial design: " + e.error);
+  Eigen::VectorXd g;
+  Eigen::MatrixXd J;
+  ev.Gradients(x, e, &g, &J);
+  GradientCheck out;
+  const OptimizeSettings& o = *problem.optimize;
+  for (int i = 0; i < space.size(); ++i) {
+    const double h = 1e-3 * (space.upper()(i) - space.lower()(i));
+    if (x(i) - 2 * h < space.lower()(i) || x(i) + 2 * h > space.upper()(i)) continue;
+    std::vector<Evaluation> at;
+    for (double k : {-2.0, -1.0, 1.0, 2.0}) {
+      Eigen::VectorXd xk = x;
+      xk(i) += k * h;
+      at.push_back(ev.Evaluate(xk));
+      if (!at.back().ok) throw NumericalError("the gradient check: " + at.back().error);
+    }
+    auto stencil = [&](auto value) {
+      return (value(at[0]) - 8 * value(at[1]) + 8 * value(at[2]) - value(at[3])) / (12 * h);
+    };
+    const auto& v = o.variables[static_cast<std::size_t>(i)];
+    const std::string var = fmt::format("{}[section {}]", ToString(v.field), v.section);
+    auto compare = [&](double a, double b, const std::string& what) {
+      const double d = std::fabs(a - b) / std::max({std::fabs(a), std::fabs(b), 1e-8});
+      if (d > out.max_relative_difference) {
+        out.max_relative_difference = d;
+        out.worst = what + " / " + var;
+      }
+    };
+    compare(g(i), stencil([](const Evaluation& ee) { return ee.objective; }), "objective");
+    for (std::size_t j = 0; j < e.constraints.size(); ++j)
+      compare(J(static_cast<Eigen::Index>(j), i),
+              stencil([j](const Evaluation& ee) { return ee.constraints[j].value; }),
+              e.constraints[j].name);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> ActiveConstraints(const Evaluation& e) {
+  std::vector<std::string> names;
+  for (const auto& c : e.constraints)
+    if (c.equality || std::fabs(c.value) <= kActiveTolerance) names.push_back(c.name);
+  return names;
+}
+
+CandidateResult SolveCandidate(const Problem& problem, const std::vector<int>& materials,
+                               const std::vector<double>& scales) {
+  const OptimizerSettings& s = problem.optimize->solver;
+  const DesignSpace space(problem, materials);
+  Evaluator ev(space, scales);
+  CandidateResult c;
+  c.materials = materials;
+  c.material_names = space.MaterialNames();
+  const Evaluation e0 = ev.Evaluate(space.initial());
+  if (!e0.ok) {
+    c.status = "not solved";
+    c.error = "the initial design could not be analysed: " + e0.error;
+    c.x = space.initial();
+    c.evaluation = e0;
+    c.evaluations = ev.evaluations();
+    return c;
+  }
+  ScaledProblem sp(&ev);
+  std::vector<Eigen::VectorXd> starts = {sp.ToU(space.initial())};
+  // Random starts: reproducible from the seed and the assignment.
+  std::vector<unsigned> seeds = {s.seed};
+  for (int m : materials) seeds.push_back(static_cast<unsigned>(m));
+  std::seed_seq seq(seeds.begin(), seeds.end());
+  std::mt19937 rng(seq);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  for (int k = 0; k < s.multistart; ++k) {
+    Eigen::VectorXd u(space.size());
+    for (int i = 0; i < space.size(); ++i) u(i) = uniform(rng);
+    starts.push_back(u);
+  }
+  bool first = true;
+  for (const Eigen::VectorXd& u0 : starts) {
+    const SolveOutcome out = s.library == OptimizerLibrary::kIpopt ? RunIpopt(sp, e0, s, u0)
+                                                                   : RunNlopt(sp, e0, s, u0);
+    CandidateResult trial = c;
+    trial.status = out.status;
+    trial.solver_success = out.success;
+    trial.error = out.error;
+    trial.x = out.x;
+    trial.multipliers = out.multipliers;
+    trial.evaluation = ev.Evaluate(out.x);
+    trial.feasible = trial.evaluation.ok && trial.evaluation.max_violation <= ev.feasibility_tolerance();
+    if (first || Better(trial, c)) {
+      const std::vector<double> keep = c.history;
+      c = trial;
+      c.history = keep;
+    }
+    first = false;
+  }
+  // The best feasible analysis seen replaces the solver's last point when
+  // that is infeasible, or when it is better by more than 1e-3 of the
+  // objective (a solver stopped by its evaluation limit): a point that only
+  // uses the 1e-6 feasibility tolerance would otherwise always win.
+  if (ev.best_feasible() &&
+      (!c.feasible ||
+       ev.best_feasible_objective() < c.evaluation.objective - 1e-3 * std::fabs(c.evaluation.objective))) {
+    c.status += c.feasible ? fmt::format(" (a better feasible point seen kept: {:.6g} against {:.6g})",
+                                         ev.best_feasible_objective(), c.evaluation.objective)
+                           : fmt::format(" (the last point violates by {:.3g}: the best feasible "
+                                         "point seen kept)",
+                                         c.evaluation.max_violation);
+    c.x = *ev.best_feasible();
+    c.evaluation = ev.Evaluate(c.x);
+    c.feasible = true;
+    c.multipliers.clear();
+  }
+  c.history = sp.trace();
+  c.starts = static_cast<int>(starts.size());
+  c.evaluations = ev.evaluations();
+  return c;
+}
+
+OptimizeResult Optimize(const Problem& problem) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const OptimizeSettings& o = *problem.optimize;
+  OptimizeResult result;
+  const std::vector<int> own = OwnMaterials(problem);
+  const std::vector<double> scales = ObjectiveScales(problem);
+  long total = 1;
+  for (const auto& c : o.materials)
+    total = std::min(total * static_cast<long>(c.candidates.size()), 1L << 40);
+  if (o.solver.gradient_check) result.gradient_check = CheckGradients(problem, own, scales);
+  auto decode = [&](long index) {
+    std::vector<int> m(o.materials.size());
+    for (std::size_t k = 0; k < o.materials.size(); ++k) {
+      const auto size = static_cast<long>(o.materials[k].candidates.size());
+      m[k] = static_cast<int>(index % size);
+      index /= size;
+    }
+    return m;
+  };
+  if (total <= o.solver.max_enumeration) {
+    result.method = "enumeration";
+    result.candidates.resize(static_cast<std::size_t>(total));
+    RunParallel(static_cast<std::size_t>(total), o.solver.threads, [&](std::size_t i) {
+      result.candidates[i] = SolveCandidate(problem, decode(static_cast<long>(i)), scales);
+    });
+  } else {
+    result.method = "coordinate descent";
+    result.candidates.push_back(SolveCandidate(problem, own, scales));
+    std::vector<int> current = own;
+    std::size_t best = 0;
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (std::size_t k = 0; k < o.materials.size(); ++k) {
+        std::vector<std::vector<int>> trials;
+        for (std::size_t j = 0; j < o.materials[k].candidates.size(); ++j) {
+          if (static_cast<int>(j) == current[k]) continue;
+          std::vector<int> t = current;
+          t[k] = static_cast<int>(j);
+          const bool seen = std::any_of(result.candidates.begin(), result.candidates.end(),
+                                        [&](const CandidateResult& c) { return c.materials == t; });
+          if (!seen) trials.push_back(t);
+        }
+        std::vector<CandidateResult> solved(trials.size());
+        RunParallel(trials.size(), o.solver.threads,
+                    [&](std::size_t i) { solved[i] = SolveCandidate(problem, trials[i], scales); });
+        for (auto& c : solved) {
+          result.candidates.push_back(std::move(c));
+          if (Better(result.candidates.back(), result.candidates[best])) {
+            best = result.candidates.size() - 1;
+            current = result.candidates[best].materials;
+            changed = true;
+          }
+        }
+      }
+    }
+  }
+  for (std::size_t i = 0; i < result.candidates.size(); ++i) {
+    result.evaluations += result.candidates[i].evaluations;
+    if (!result.candidates[i].evaluation.ok) continue;
+    if (result.winner < 0 ||
+        Better(result.candidates[i], result.candidates[static_cast<std::size_t>(result.winner)]))
+      result.winner = static_cast<int>(i);
+  }
+  if (result.winner < 0)
+    throw NumericalError(fmt::format("no design could be analysed: {}",
+                                     result.candidates.front().error));
+  result.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace sting

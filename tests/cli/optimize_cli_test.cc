@@ -1,0 +1,110 @@
+// `sting optimize`: the result keys of the issue on the shipped HIRT sizing
+// study, the written design run by `static` (its rotation and stresses
+// are the optimiser's), Ipopt against NLopt, exit 1 naming the binding
+// constraint on an impossible problem, bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "cli_support.h"
+
+namespace sting::test {
+namespace {
+
+using nlohmann::json;
+
+TEST(OptimizeCli, HirtSizingStudyKeysAndARunnableDesign) {
+  ScratchDir dir;
+  const std::string problem = SourcePath("problems/hirt_sizing.json");
+  const CliResult r = RunSting("optimize " + problem + " --json out.json --out-problem design.json",
+                               dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(ReadText(dir.path() / "out.json"));
+  EXPECT_TRUE(j["status"].is_string());
+  EXPECT_EQ(j["feasible"], true);
+  EXPECT_TRUE(j["objective"].is_number());
+  EXPECT_LE(j["max_violation"].get<double>(), 1e-6);
+  ASSERT_TRUE(j["active_constraints"].is_array());
+  EXPECT_FALSE(j["active_constraints"].empty());
+  EXPECT_GT(j["evaluations"].get<long>(), 0);
+  ASSERT_EQ(j["materials"].size(), 3u);
+  ASSERT_EQ(j["candidates"].size(), 8u);
+  for (const json& c : j["candidates"]) {
+    EXPECT_TRUE(c.contains("objective") && c.contains("feasible") && c.contains("materials"));
+    // Every feasible candidate is no better than the winner.
+    if (c["feasible"] == true) {
+      EXPECT_GE(c["objective"].get<double>(), j["objective"].get<double>());
+    }
+  }
+  ASSERT_TRUE(j["design"].is_object());
+  // The design file is the design key, and every command runs it; static's
+  // condition-7 rotation is the optimised objective and its stresses keep
+  // within the allowable.
+  EXPECT_EQ(json::parse(ReadText(dir.path() / "design.json")), j["design"]);
+  WriteText(dir.path() / "design_here.json", ReadText(dir.path() / "design.json"));
+  const CliResult s = RunSting("static design.json --json static.json", dir.path());
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  const json st = json::parse(ReadText(dir.path() / "static.json"));
+  const json& c7 = st["load_cases"][0];
+  EXPECT_NEAR(std::fabs(c7["tip"]["rotation_deg"].get<double>()),
+              j["objective_terms"][0]["value"].get<double>(), 1e-9);
+  EXPECT_GE(c7["min_margin"]["value"].get<double>(), -1e-6);
+  for (const char* cmd : {"check", "divergence", "modes"}) {
+    const CliResult o = RunSting(std::string(cmd) + " design.json", dir.path());
+    EXPECT_EQ(o.exit_code, 0) << cmd << ": " << o.err;
+  }
+  // The winner's materials are those of the design file.
+  for (std::size_t k = 0; k < 3; ++k)
+    EXPECT_EQ(j["design"]["sting"]["sections"][k]["material"], j["materials"][k]);
+}
+
+TEST(OptimizeCli, IpoptAndSlsqpAgree) {
+  ScratchDir dir;
+  const std::string problem = SourcePath("problems/hirt_sizing.json");
+  const CliResult a = RunSting("optimize " + problem + " --json a.json", dir.path());
+  const CliResult b = RunSting("optimize " + problem + " --library ipopt --json b.json", dir.path());
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const json ja = json::parse(ReadText(dir.path() / "a.json"));
+  const json jb = json::parse(ReadText(dir.path() / "b.json"));
+  EXPECT_EQ(ja["materials"], jb["materials"]);
+  EXPECT_NEAR(jb["objective"].get<double>() / ja["objective"].get<double>(), 1.0, 1e-4);
+  EXPECT_EQ(jb["solver"]["library"], "ipopt");
+  // Ipopt reports multipliers; NLopt none.
+  EXPECT_TRUE(jb["constraints"][0]["multiplier"].is_number());
+  EXPECT_TRUE(ja["constraints"][0]["multiplier"].is_null());
+}
+
+TEST(OptimizeCli, ImpossibleStressLimitExitsOneNamingIt) {
+  ScratchDir dir;
+  json p = json::parse(ReadText(SourcePath("problems/hirt_sizing.json")));
+  // Ten times condition 7: no radius inside the envelope carries it.
+  p["load_cases"][0]["forces"][0]["fz"] = 240000.0;
+  p["optimize"].erase("materials");
+  WriteText(dir.path() / "p.json", p.dump());
+  const CliResult r = RunSting("optimize p.json --json out.json", dir.path());
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("stress[condition 7, section"), std::string::npos) << r.err;
+  const json j = json::parse(ReadText(dir.path() / "out.json"));
+  EXPECT_EQ(j["feasible"], false);
+  EXPECT_GT(j["max_violation"].get<double>(), 1.0);
+}
+
+TEST(OptimizeCli, BadInput) {
+  ScratchDir dir;
+  const CliResult none = RunSting("optimize " + SourcePath("problems/hirt_steel.json"), dir.path());
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.err.find("/optimize"), std::string::npos) << none.err;
+  const CliResult alg = RunSting(
+      "optimize " + SourcePath("problems/hirt_sizing.json") + " --algorithm LD_FOO", dir.path());
+  EXPECT_EQ(alg.exit_code, 2);
+  EXPECT_NE(alg.err.find("--algorithm"), std::string::npos) << alg.err;
+  const CliResult lib = RunSting(
+      "optimize " + SourcePath("problems/hirt_sizing.json") + " --library scipy", dir.path());
+  EXPECT_EQ(lib.exit_code, 2);
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
+}
+
+}  // namespace
+}  // namespace sting::test

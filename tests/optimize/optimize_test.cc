@@ -1,0 +1,243 @@
+// The optimiser against closed forms and against itself:
+// - the minimum-compliance solid cantilever under a tip load at fixed
+//   volume, whose continuous optimum r ~ x^(1/3) (x from the tip) has the
+//   tip deflection delta* = 108 pi F L^5 / (125 E V^2) (derivation below);
+// - Ipopt, SLSQP and COBYLA on the same smooth problem;
+// - the finite-difference gradients against analytic derivatives of a
+//   hollow cylinder's tip deflection, mass and root stress;
+// - material enumeration against a brute-force loop; threads against one.
+//
+// Closed form. With M = m = x (unit tip load, x from the tip), I = pi r^4/4:
+//   delta = (4 F / (E pi)) int_0^L x^2 / r^4 dx,  V = pi int_0^L r^2 dx.
+// Stationarity of delta + lambda V in r(x): x^2 / r^5 ~ r, r = c x^(1/3);
+// V = (3/5) pi c^2 L^(5/3), and delta* = 108 pi F L^5 / (125 E V^2): 0.648
+// of the uniform cylinder's 4 pi F L^5 / (3 E V^2) of the same volume.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <string>
+
+#include "sting/beam/beam_model.h"
+#include "sting/beam/statics.h"
+#include "sting/io/problem_reader.h"
+#include "sting/optimize/evaluator.h"
+#include "sting/optimize/optimizer.h"
+
+namespace sting {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// A solid steel cantilever of `n` equal frustums, L = 1 m, a 1 kN tip load,
+// its n + 1 node radii free in [r_min, 0.08 m] and continuous, the volume of
+// a 30 mm cylinder as the mass budget; minimise the tip deflection.
+nlohmann::json CantileverProblem(int n, const std::string& library, const std::string& algorithm,
+                                 double r_min = 0.002) {
+  nlohmann::json sections = nlohmann::json::array();
+  for (int k = 0; k < n; ++k)
+    sections.push_back({{"length", 1.0 / n}, {"r_start", 0.03}, {"r_end", 0.03}, {"material", "steel"}});
+  nlohmann::json vars = nlohmann::json::array(), links = nlohmann::json::array();
+  for (int k = 0; k < n; ++k)
+    vars.push_back({{"section", k}, {"field", "r_start"}, {"min", r_min}, {"max", 0.08}});
+  vars.push_back({{"section", n - 1}, {"field", "r_end"}, {"min", r_min}, {"max", 0.08}});
+  for (int k = 0; k + 1 < n; ++k)
+    links.push_back({{"section", k}, {"field", "r_end"},
+                     {"equals", {{"section", k + 1}, {"field", "r_start"}}}});
+  const double rho = 0.281 * 4.4482216152605 / std::pow(0.0254, 3) / 9.80665;  // steel, kg/m^3
+  const double V = kPi * 0.03 * 0.03 * 1.0;
+  nlohmann::json solver = {{"library", library}, {"tolerance", 1e-10}, {"max_evaluations", 5000}};
+  if (library == "nlopt") solver["algorithm"] = algorithm;
+  return {{"units", "SI"},
+          {"sting", {{"sections", sections}}},
+          {"load_cases", {{{"name", "tip"}, {"forces", {{{"x", 0.0}, {"fz", 1000.0}}}}}}},
+          {"lumping", {{"segments", 4}}},
+          {"optimize",
+           {{"variables", vars},
+            {"links", links},
+            {"objective", {{"type", "tip_deflection"}, {"load_case", "tip"}}},
+            {"constraints", {{"max_mass", rho * V}}},
+            {"solver", solver}}}};
+}
+
+double ClosedFormOptimum(const Problem& p) {
+  const double E = p.sections[0].material.youngs_modulus_Pa;
+  const double V = kPi * 0.03 * 0.03;
+  return 108.0 * kPi * 1000.0 / (125.0 * E * V * V);
+}
+
+CandidateResult SolveOnly(const Problem& p) {
+  return SolveCandidate(p, OwnMaterials(p), ObjectiveScales(p));
+}
+
+TEST(Optimize, MinimumComplianceCantileverApproachesTheContinuousOptimum) {
+  const Problem p = ReadProblem(CantileverProblem(32, "nlopt", "LD_SLSQP"), "cantilever");
+  const CandidateResult r = SolveOnly(p);
+  ASSERT_TRUE(r.feasible) << r.status << " " << r.error;
+  const double delta = r.evaluation.tip_deflection_m;
+  const double star = ClosedFormOptimum(p);
+  // No design of the family beats the continuous optimum; 32 frustums come
+  // within 0.5 % of it.
+  EXPECT_GT(delta, star * (1 - 1e-9));
+  EXPECT_LT(delta / star - 1.0, 5e-3) << delta << " vs " << star;
+  RecordProperty("delta_over_closed_form", std::to_string(delta / star));
+  // The uniform start was 1/0.648 = 1.54 times worse.
+  const double E = p.sections[0].material.youngs_modulus_Pa, V = kPi * 0.03 * 0.03;
+  EXPECT_NEAR(star / (4 * kPi * 1000.0 / (3 * E * V * V)), 0.648, 1e-12);
+  // The profile follows c x^(1/3) away from the tip (within 2 % beyond 0.25 L).
+  const double c = std::sqrt(5.0 * V / (3.0 * kPi));
+  const DesignSpace space(p, r.materials);
+  const Problem design = space.Apply(r.x);
+  for (std::size_t k = 8; k < design.sections.size(); ++k) {
+    const double x = static_cast<double>(k) / 32.0;
+    EXPECT_NEAR(design.sections[k].r_start_m / (c * std::cbrt(x)), 1.0, 0.02) << "x = " << x;
+  }
+  // The volume budget is active.
+  EXPECT_NEAR(r.evaluation.constraints.back().value, 0.0, 1e-7);
+}
+
+TEST(Optimize, IpoptSlsqpAndCobylaReachTheSameOptimum) {
+  const Problem slsqp = ReadProblem(CantileverProblem(8, "nlopt", "LD_SLSQP"), "c8");
+  const Problem ipopt = ReadProblem(CantileverProblem(8, "ipopt", ""), "c8");
+  const Problem cobyla = ReadProblem(CantileverProblem(8, "nlopt", "LN_COBYLA"), "c8");
+  const CandidateResult a = SolveOnly(slsqp), b = SolveOnly(ipopt), c = SolveOnly(cobyla);
+  ASSERT_TRUE(a.feasible && b.feasible && c.feasible) << a.status << b.status << c.status;
+  EXPECT_NEAR(b.evaluation.objective / a.evaluation.objective, 1.0, 1e-4)
+      << a.status << " / " << b.status;
+  EXPECT_NEAR(c.evaluation.objective / a.evaluation.objective, 1.0, 1e-2) << c.status;
+  EXPECT_EQ(b.multipliers.size(), b.evaluation.constraints.size())
+      << b.status << " " << b.error << " " << b.evaluation.max_violation << " " << b.feasible;
+  EXPECT_TRUE(a.multipliers.empty());
+  // Ipopt's multiplier of the active volume budget is positive.
+  EXPECT_GT(b.multipliers.back(), 0.0);
+}
+
+// One hollow steel cylinder (L = 1.2 m, hole 5 mm, its radius free and
+// r_end linked to it) under a 2 kN tip load, with mass and stress budgets.
+Problem HollowCylinder(double r) {
+  nlohmann::json j = {
+      {"units", "SI"},
+      {"sting", {{"sections", {{{"length", 1.2}, {"r_start", r}, {"r_end", r}, {"r_hole", 0.005},
+                                {"material", "steel"}}}}}},
+      {"load_cases", {{{"name", "tip"}, {"forces", {{{"x", 0.0}, {"fz", 2000.0}}}}}}},
+      {"optimize",
+       {{"variables", {{{"section", 0}, {"field", "r_start"}, {"min", 0.01}, {"max", 0.05}}}},
+        {"links", {{{"section", 0}, {"field", "r_end"}, {"equals", {{"section", 0}, {"field", "r_start"}}}}}},
+        {"objective", {{"type", "tip_deflection"}, {"scale", 1.0}}},
+        {"constraints", {{"stress", true}, {"max_mass", 30.0}}}}}};
+  return ReadProblem(j, "hollow");
+}
+
+TEST(Optimize, FiniteDifferenceGradientsMatchAnalyticDerivatives) {
+  for (double r : {0.013, 0.021, 0.0337, 0.046}) {
+    const Problem p = HollowCylinder(r);
+    const DesignSpace space(p, {});
+    Evaluator ev(space, {1.0});
+    Eigen::VectorXd x(1);
+    x << r;
+    const Evaluation e = ev.Evaluate(x);
+    ASSERT_TRUE(e.ok) << e.error;
+    Eigen::VectorXd g;
+    Eigen::MatrixXd J;
+    ev.Gradients(x, e, &g, &J);
+    const Material& m = p.sections[0].material;
+    const double L = 1.2, F = 2000.0, rh = 0.005;
+    const double I = kPi / 4 * (std::pow(r, 4) - std::pow(rh, 4)), dI = kPi * r * r * r;
+    const double delta = F * L * L * L / (3 * m.youngs_modulus_Pa * I);
+    EXPECT_NEAR(e.tip_deflection_m / delta, 1.0, 1e-12);
+    EXPECT_NEAR(g(0) / (-delta * dI / I), 1.0, 1e-6) << "r = " << r;
+    // The constraints: wall, stress at the root, mass.
+    ASSERT_EQ(e.constraints.size(), 3u);
+    const double allow = m.yield_stress_Pa;
+    const double dsigma = F * L * (I - r * dI) / (I * I);
+    EXPECT_EQ(e.constraints[1].kind, "stress");
+    EXPECT_NEAR(e.constraints[1].quantity / (F * L * r / I), 1.0, 1e-12);
+    EXPECT_NEAR(J(1, 0) / (dsigma / allow), 1.0, 1e-6);
+    const double dm = m.density_kg_per_m3 * 2 * kPi * r * L;
+    EXPECT_EQ(e.constraints[2].kind, "mass");
+    EXPECT_NEAR(J(2, 0) / (dm / 30.0), 1.0, 1e-6);
+  }
+}
+
+Problem Sizing() {
+  return ReadProblemFile(std::string(STING_SOURCE_DIR) + "/problems/hirt_sizing.json");
+}
+
+TEST(Optimize, EnumerationReturnsTheBruteForceWinner) {
+  Problem p = Sizing();
+  p.optimize->solver.threads = 2;
+  const OptimizeResult r = Optimize(p);
+  ASSERT_EQ(r.candidates.size(), 8u);
+  EXPECT_EQ(r.method, "enumeration");
+  const std::vector<double> scales = ObjectiveScales(p);
+  int best = -1;
+  double best_f = 0.0;
+  std::vector<int> best_m;
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b)
+      for (int c = 0; c < 2; ++c) {
+        const CandidateResult s = SolveCandidate(p, {a, b, c}, scales);
+        if (s.feasible && (best < 0 || s.evaluation.objective < best_f)) {
+          best = 1;
+          best_f = s.evaluation.objective;
+          best_m = s.materials;
+        }
+      }
+  ASSERT_GE(best, 0);
+  const CandidateResult& w = r.candidates[static_cast<std::size_t>(r.winner)];
+  EXPECT_TRUE(w.feasible);
+  EXPECT_EQ(w.materials, best_m);
+  EXPECT_NEAR(w.evaluation.objective, best_f, 1e-12 * std::fabs(best_f));
+  // One thread gives the same candidates.
+  p.optimize->solver.threads = 1;
+  const OptimizeResult one = Optimize(p);
+  for (std::size_t i = 0; i < one.candidates.size(); ++i) {
+    EXPECT_EQ(one.candidates[i].materials, r.candidates[i].materials);
+    EXPECT_DOUBLE_EQ(one.candidates[i].evaluation.objective, r.candidates[i].evaluation.objective);
+  }
+}
+
+TEST(Optimize, CoordinateDescentBeyondTheEnumerationLimit) {
+  Problem p = Sizing();
+  p.optimize->solver.max_enumeration = 4;
+  const OptimizeResult r = Optimize(p);
+  EXPECT_EQ(r.method, "coordinate descent");
+  EXPECT_LT(r.candidates.size(), 8u);
+  // No assignment is solved twice, and the winner is the best of those tried.
+  for (std::size_t i = 0; i < r.candidates.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) EXPECT_NE(r.candidates[i].materials, r.candidates[j].materials);
+  const CandidateResult& w = r.candidates[static_cast<std::size_t>(r.winner)];
+  for (const auto& c : r.candidates)
+    if (c.feasible) {
+      EXPECT_LE(w.evaluation.objective, c.evaluation.objective);
+    }
+}
+
+TEST(Optimize, StressConstraintIsTheContinuousMaximum) {
+  // The stress constraint of each section equals the largest stress found
+  // on a fine grid of stations (never below it), at the optimum.
+  Problem p = Sizing();
+  const CandidateResult r = SolveCandidate(p, {1, 0, 0}, ObjectiveScales(p));
+  const DesignSpace space(p, r.materials);
+  const Problem design = space.Apply(r.x);
+  const BeamModel model(design);
+  StaticOptions so;
+  for (int i = 1; i < 4000; ++i) so.extra_stations_m.push_back(design.Length() * i / 4000.0);
+  const StaticResult s = SolveLoadCase(design, model, design.load_cases[0], so);
+  std::vector<double> grid(design.sections.size(), 0.0);
+  for (const auto& st : s.stations)
+    if (st.on_sting) grid[static_cast<std::size_t>(st.section)] = std::max(grid[static_cast<std::size_t>(st.section)], st.stress_Pa);
+  int checked = 0;
+  for (const auto& c : r.evaluation.constraints) {
+    if (c.kind != "stress") continue;
+    const auto k = static_cast<std::size_t>(c.name[c.name.size() - 2] - '0');
+    EXPECT_GE(c.quantity, grid[k] * (1 - 1e-12));
+    EXPECT_LT(c.quantity, grid[k] * (1 + 2e-3));
+    ++checked;
+  }
+  EXPECT_EQ(checked, 3);
+}
+
+}  // namespace
+}  // namespace sting
