@@ -59,6 +59,30 @@ TEST(OptimizeCli, HirtSizingStudyKeysAndARunnableDesign) {
     EXPECT_EQ(j["design"]["sting"]["sections"][k]["material"], j["materials"][k]);
 }
 
+TEST(OptimizeCli, RunTimeConstraintsHoldInTheDesignsOwnSimulation) {
+  ScratchDir dir;
+  const std::string problem = SourcePath("problems/hirt_sizing_runtime.json");
+  const CliResult r = RunSting("optimize " + problem + " --json out.json --out-problem design.json",
+                               dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(ReadText(dir.path() / "out.json"));
+  ASSERT_EQ(j["feasible"], true);
+  // `simulate` on the written design: theta_1 settles before the window
+  // opens and the transient's least margin is not negative.
+  const CliResult s = RunSting("simulate design.json --json sim.json", dir.path());
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  const json sim = json::parse(ReadText(dir.path() / "sim.json"));
+  const double window_start = sim["simulation"]["window"][0].get<double>();
+  EXPECT_DOUBLE_EQ(window_start, 0.65);
+  EXPECT_LE(sim["summary"]["theta_1"]["settling_time"].get<double>(), window_start);
+  EXPECT_GE(sim["summary"]["min_margin"]["value"].get<double>(), -1e-6);
+  for (const json& c : j["constraints"])
+    if (c["name"] == "settle_before_window") {
+      EXPECT_NEAR(c["quantity"].get<double>(), sim["summary"]["theta_1"]["settling_time"].get<double>(),
+                  1e-12);
+    }
+}
+
 TEST(OptimizeCli, IpoptAndSlsqpAgree) {
   ScratchDir dir;
   const std::string problem = SourcePath("problems/hirt_sizing.json");

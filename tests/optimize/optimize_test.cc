@@ -239,5 +239,124 @@ TEST(Optimize, StressConstraintIsTheContinuousMaximum) {
   EXPECT_EQ(checked, 3);
 }
 
+// Two solid steel cylinders (r1 = 20 mm at the tip, r2 = 35 mm at the
+// root) of total length L = 1.5 m under a tip load F; the split a (the tip
+// cylinder's length) trades deflection against mass:
+//   delta(a) = F/(3E) [a^3/I1 + (L^3 - a^3)/I2],
+//   m(a) = rho pi [r1^2 a + r2^2 (L - a)],
+// and J = w1 delta/s1 + w2 m/s2 is least where dJ/da = 0:
+//   a* = sqrt(w2 rho pi (r2^2 - r1^2) E s1 / (w1 s2 F (1/I1 - 1/I2))).
+nlohmann::json SplitProblem(const std::string& library, const std::string& algorithm) {
+  nlohmann::json solver = {{"library", library}, {"tolerance", 1e-12}};
+  if (!algorithm.empty()) solver["algorithm"] = algorithm;
+  return {{"units", "SI"},
+          {"sting", {{"sections", {{{"length", 0.5}, {"r_start", 0.02}, {"r_end", 0.02}, {"material", "steel"}},
+                                   {{"length", 1.0}, {"r_start", 0.035}, {"r_end", 0.035}, {"material", "steel"}}}}}},
+          {"load_cases", {{{"name", "tip"}, {"forces", {{{"x", 0.0}, {"fz", 500.0}}}}}}},
+          {"optimize",
+           {{"variables", {{{"section", 0}, {"field", "length"}, {"min", 0.05}, {"max", 1.45}},
+                           {{"section", 1}, {"field", "length"}, {"min", 0.05}, {"max", 1.45}}}},
+            {"objective", {{{"type", "tip_deflection"}, {"weight", 1.0}, {"scale", 0.01}},
+                           {{"type", "mass"}, {"weight", 2.0}, {"scale", 30.0}}}},
+            {"constraints", {{"total_length", 1.5}}},
+            {"solver", solver}}}};
+}
+
+TEST(Optimize, LengthSplitUnderTotalLengthMatchesTheClosedForm) {
+  for (const auto& [library, algorithm] :
+       std::vector<std::pair<std::string, std::string>>{{"nlopt", "LD_SLSQP"}, {"ipopt", ""},
+                                                        {"nlopt", "LN_COBYLA"}}) {
+    const Problem p = ReadProblem(SplitProblem(library, algorithm), "split");
+    const CandidateResult r = SolveOnly(p);
+    ASSERT_TRUE(r.feasible) << library << " " << algorithm << " " << r.status;
+    const Material& m = p.sections[0].material;
+    const double E = m.youngs_modulus_Pa, rho = m.density_kg_per_m3, F = 500.0;
+    const double I1 = kPi / 4 * std::pow(0.02, 4), I2 = kPi / 4 * std::pow(0.035, 4);
+    const double a_star = std::sqrt(2.0 * rho * kPi * (0.035 * 0.035 - 0.02 * 0.02) * E * 0.01 /
+                                    (30.0 * F * (1 / I1 - 1 / I2)));
+    ASSERT_GT(a_star, 0.1);
+    ASSERT_LT(a_star, 1.4);
+    const double tol = algorithm == "LN_COBYLA" ? 1e-3 : 1e-5;
+    EXPECT_NEAR(r.x(0) / a_star, 1.0, tol) << library << " " << algorithm;
+    EXPECT_NEAR(r.x(0) + r.x(1), 1.5, 1e-8);
+    const double delta = F / (3 * E) * (std::pow(a_star, 3) / I1 + (std::pow(1.5, 3) - std::pow(a_star, 3)) / I2);
+    const double mass = rho * kPi * (0.02 * 0.02 * a_star + 0.035 * 0.035 * (1.5 - a_star));
+    EXPECT_NEAR(r.evaluation.objective / (delta / 0.01 + 2.0 * mass / 30.0), 1.0, 10 * tol * tol + 1e-9);
+    ASSERT_EQ(r.evaluation.constraints.back().name, "total_length");
+  }
+}
+
+// A massless solid steel sting (L = 1 m) carrying a 50 kg model of pitch
+// inertia 0.4 kg m^2 at its tip: the first lumped frequency solves
+// det(K - w^2 diag(m, I)) = 0 with the tip stiffness EI/L^3 [12 6L; 6L 4L^2]
+// -- the frequency of the one lump. Maximised with the sting's own mass at
+// most 20 kg, the radius goes to the budget: r* = sqrt(20 / (rho pi L)).
+TEST(Optimize, MaximumFrequencyUnderAMassBudget) {
+  for (const std::string algorithm : {"LD_SLSQP", "LD_MMA", "LD_CCSAQ", "GN_ISRES"}) {
+    nlohmann::json j = {
+        {"units", "SI"},
+        {"sting", {{"sections", {{{"length", 1.0}, {"r_start", 0.02}, {"r_end", 0.02}, {"material", "steel"}}}}}},
+        {"masses", {{{"name", "model"}, {"x", 0.0}, {"mass", 50.0}, {"Iy_cg", 0.4}}}},
+        {"lumping", {{"segments", 0}}},
+        {"optimize",
+         {{"variables", {{{"section", 0}, {"field", "r_start"}, {"min", 0.01}, {"max", 0.06}}}},
+          {"links", {{{"section", 0}, {"field", "r_end"}, {"equals", {{"section", 0}, {"field", "r_start"}}}}}},
+          {"objective", "frequency"},
+          {"constraints", {{"max_mass", 20.0}}},
+          {"solver", {{"algorithm", algorithm}, {"tolerance", 1e-10},
+                      {"max_evaluations", algorithm == "GN_ISRES" ? 3000 : 500}}}}}};
+    const Problem p = ReadProblem(j, "frequency");
+    const CandidateResult r = SolveOnly(p);
+    ASSERT_TRUE(r.feasible) << algorithm << " " << r.status;
+    const Material& m = p.sections[0].material;
+    const double r_star = std::sqrt(20.0 / (m.density_kg_per_m3 * kPi));
+    const double tol = algorithm == "GN_ISRES" ? 1e-3 : 1e-7;
+    EXPECT_NEAR(r.x(0) / r_star, 1.0, tol) << algorithm;
+    const double EI = m.youngs_modulus_Pa * kPi / 4 * std::pow(r_star, 4);
+    const double k11 = 12 * EI, k12 = 6 * EI, k22 = 4 * EI, M = 50.0, I = 0.4;  // L = 1
+    // (k11 - l M)(k22 - l I) - k12^2 = 0: M I l^2 - (k11 I + k22 M) l + k11 k22 - k12^2 = 0.
+    const double b = k11 * I + k22 * M, c = k11 * k22 - k12 * k12;
+    const double lambda = (b - std::sqrt(b * b - 4 * M * I * c)) / (2 * M * I);
+    EXPECT_NEAR(r.evaluation.frequency_Hz / (std::sqrt(lambda) / (2 * kPi)), 1.0, 4 * tol) << algorithm;
+    // Maximised: the objective is minus the frequency over its initial value.
+    EXPECT_LT(r.evaluation.objective, -1.0);
+  }
+}
+
+TEST(Optimize, BrittleSafetyFactorSetsTheCarbideAllowable) {
+  nlohmann::json j = nlohmann::json::parse(
+      R"({"units": "US", "sting": {"sections": [
+            {"length": 40, "r_start": 1.5, "r_end": 1.5, "material": "carbide"},
+            {"length": 40, "r_start": 2.0, "r_end": 2.0, "material": "steel"}]},
+          "load_cases": [{"name": "c", "forces": [{"x": 0, "fz": 5000}]}],
+          "optimize": {"variables": [{"section": 0, "field": "r_start", "min": 1, "max": 2}],
+                       "constraints": {"stress": true, "brittle_safety_factor": 1.5}}})");
+  const Problem p = ReadProblem(j, "brittle");
+  const DesignSpace space(p, {});
+  Evaluator ev(space, ObjectiveScales(p));
+  const Evaluation e = ev.Evaluate(space.initial());
+  ASSERT_TRUE(e.ok) << e.error;
+  int found = 0;
+  for (const auto& c : e.constraints) {
+    if (c.kind != "stress") continue;
+    const bool carbide = c.name.find("section 0") != std::string::npos;
+    const double yield = (carbide ? 124e3 : 250e3) * 6894.757293168361;
+    EXPECT_NEAR(c.limit / (carbide ? yield / 1.5 : yield), 1.0, 1e-12) << c.name;
+    ++found;
+  }
+  EXPECT_EQ(found, 2);
+}
+
+TEST(Optimize, MultistartKeepsTheBestStart) {
+  Problem p = ReadProblem(CantileverProblem(6, "nlopt", "LD_SLSQP"), "c6");
+  const CandidateResult one = SolveOnly(p);
+  p.optimize->solver.multistart = 3;
+  const CandidateResult four = SolveOnly(p);
+  EXPECT_EQ(four.starts, 4);
+  ASSERT_TRUE(four.feasible);
+  EXPECT_LE(four.evaluation.objective, one.evaluation.objective * (1 + 1e-6));
+  EXPECT_NEAR(four.evaluation.objective / one.evaluation.objective, 1.0, 1e-4);
+}
+
 }  // namespace
 }  // namespace sting
