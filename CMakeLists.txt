@@ -82,6 +82,7 @@ add_library(sting_core
   src/sting/io/optimize_results.cc
   src/sting/optimize/evaluator.cc
   src/sting/optimize/optimizer.cc
+  src/sting/optimize/sensitivities.cc
 )
 add_library(sting::core ALIAS sting_core)
 target_include_directories(sting_core PUBLIC

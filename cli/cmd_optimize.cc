@@ -65,15 +65,19 @@ int RunOptimize(const OptimizeCommandOptions& options) {
   const CandidateResult& w = result.candidates[static_cast<std::size_t>(result.winner)];
   const DesignSpace space(problem, w.materials);
   const Problem design = space.Apply(w.x);
-  const nlohmann::json design_json = DesignJson(source, design);
+  // The design as written: relative paths from the folder it goes to.
+  const std::string target =
+      options.out_problem.empty() || options.out_problem == "-" ? problem.file : options.out_problem;
+  const nlohmann::json design_json = DesignJson(source, problem, design, problem.file, target);
   // The exact re-check: the written design, read back and analysed again.
   Recheck recheck;
   {
     Problem reread;
     try {
-      reread = ReadProblem(design_json, problem.file);
+      reread = ReadProblem(design_json, target);
     } catch (const InputError& e) {
-      throw NumericalError(fmt::format("the optimal design is not a valid problem: {}", e.what()));
+      throw NumericalError(fmt::format("the optimal design does not read back as a valid problem: {}",
+                                       e.what()));
     }
     const Evaluator ev(space, ObjectiveScales(problem));
     recheck.evaluation = ev.AnalyseProblem(reread);
@@ -96,6 +100,13 @@ int RunOptimize(const OptimizeCommandOptions& options) {
       if (!p.message.empty()) fmt::print(stderr, "note: {}\n", p.message);
   if (!recheck.feasible) {
     fmt::print(stderr, "check failed: {}\n", json["message"].get<std::string>());
+    return 1;
+  }
+  if (!w.solver_success) {
+    fmt::print(stderr,
+               "numerical failure: the solver did not converge on the winning assignment ({}); "
+               "the design written is feasible but not shown optimal\n",
+               w.status);
     return 1;
   }
   return 0;

@@ -63,7 +63,7 @@ void CheckDistinctOutputs(const std::vector<std::string>& paths) {
   };
   for (std::size_t i = 0; i < paths.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
-      if (!paths[i].empty() && canonical(paths[i]) == canonical(paths[j]))
+      if (!paths[i].empty() && !paths[j].empty() && canonical(paths[i]) == canonical(paths[j]))
         throw InputError("", "", fmt::format("two outputs are written to '{}'", paths[i]));
 }
 

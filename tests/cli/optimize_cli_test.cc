@@ -115,6 +115,72 @@ TEST(OptimizeCli, ImpossibleStressLimitExitsOneNamingIt) {
   EXPECT_GT(j["max_violation"].get<double>(), 1.0);
 }
 
+// Length variables move the stations with them: a mass, a joint and the
+// explicit lumping boundaries inside the root cylinder, whose length is free
+// (40 to 70 in). The written design reads back, keeps every station on the
+// sting at its fraction of its section and runs under check, static, modes.
+TEST(OptimizeCli, LengthVariablesCarryTheStations) {
+  ScratchDir dir;
+  json p = json::parse(ReadText(SourcePath("problems/hirt_sizing.json")));
+  p["masses"].push_back({{"name", "clamp"}, {"x", 120.0}, {"weight", 50.0}});
+  p["sting"]["joints"] = {{{"x", 97.5}, {"k_theta", 5e9}}};
+  p["lumping"] = {{"boundaries", {0, 20, 48.5, 67.5, 97.5, 127.5}}};
+  p["optimize"]["variables"].push_back({{"section", 2}, {"field", "length"}, {"min", 40}, {"max", 70}});
+  p["optimize"].erase("materials");
+  WriteText(dir.path() / "p.json", p.dump());
+  const CliResult r = RunSting("optimize p.json --out-problem design.json", dir.path());
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.err;
+  ASSERT_TRUE(std::filesystem::exists(dir.path() / "design.json")) << r.err;
+  const json d = json::parse(ReadText(dir.path() / "design.json"));
+  const double l2 = d["sting"]["sections"][2]["length"].get<double>();
+  const double L = 48.5 + 19.0 + l2;
+  EXPECT_NEAR(d["masses"].back()["x"].get<double>(), 67.5 + (120.0 - 67.5) / 60.0 * l2, 1e-9);
+  EXPECT_NEAR(d["sting"]["joints"][0]["x"].get<double>(), 67.5 + 30.0 / 60.0 * l2, 1e-9);
+  EXPECT_NEAR(d["lumping"]["boundaries"][5].get<double>(), L, 1e-9);
+  EXPECT_NEAR(d["lumping"]["boundaries"][4].get<double>(), 67.5 + 30.0 / 60.0 * l2, 1e-9);
+  EXPECT_NEAR(d["sting"]["pitch_center"].get<double>(), L, 1e-9);
+  for (const char* cmd : {"check", "static", "modes"}) {
+    const CliResult o = RunSting(std::string(cmd) + " design.json", dir.path());
+    EXPECT_EQ(o.exit_code, 0) << cmd << ": " << o.err;
+  }
+}
+
+TEST(OptimizeCli, OutProblemAloneAndAnUnconvergedSolver) {
+  ScratchDir dir;
+  const std::string problem = SourcePath("problems/hirt_sizing.json");
+  const CliResult a = RunSting("optimize " + problem + " --out-problem d.json", dir.path());
+  EXPECT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "d.json"));
+  // Two evaluations cannot converge: exit 1, and the JSON says so.
+  const CliResult b = RunSting("optimize " + problem + " --max-evaluations 2 --json out.json", dir.path());
+  EXPECT_EQ(b.exit_code, 1) << b.err;
+  const json j = json::parse(ReadText(dir.path() / "out.json"));
+  EXPECT_EQ(j["solver_success"], false);
+  EXPECT_NE(b.err.find(j["feasible"] == true ? "did not converge" : "no feasible design"),
+            std::string::npos)
+      << b.err;
+}
+
+// The transient objective: the peak theta_1 the optimiser reports is what
+// `simulate` sees on the written design.
+TEST(OptimizeCli, TransientPeakObjectiveMatchesSimulate) {
+  ScratchDir dir;
+  json p = json::parse(ReadText(SourcePath("problems/hirt_sizing_runtime.json")));
+  p["optimize"]["objective"] = "transient_peak";
+  p["optimize"]["materials"] = {{{"section", 0}, {"candidates", {"carbide"}}},
+                                {{"section", 1}, {"candidates", {"steel"}}}};
+  WriteText(dir.path() / "p.json", p.dump());
+  const CliResult r = RunSting("optimize p.json --json out.json --out-problem design.json", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(ReadText(dir.path() / "out.json"));
+  const CliResult s = RunSting("simulate design.json --json sim.json", dir.path());
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  const json sim = json::parse(ReadText(dir.path() / "sim.json"));
+  EXPECT_NEAR(j["objective_terms"][0]["value"].get<double>(),
+              std::fabs(sim["summary"]["theta_1"]["peak"].get<double>()), 1e-9);
+  EXPECT_EQ(j["objective_terms"][0]["unit"], "deg");
+}
+
 TEST(OptimizeCli, BadInput) {
   ScratchDir dir;
   const CliResult none = RunSting("optimize " + SourcePath("problems/hirt_steel.json"), dir.path());

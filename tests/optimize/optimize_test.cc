@@ -17,6 +17,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <random>
 #include <string>
 
 #include "sting/beam/beam_model.h"
@@ -179,7 +180,7 @@ TEST(Optimize, EnumerationReturnsTheBruteForceWinner) {
       for (int c = 0; c < 2; ++c) {
         const CandidateResult s = SolveCandidate(p, {a, b, c}, scales);
         if (s.feasible && (best < 0 || s.evaluation.objective < best_f)) {
-          best = 1;
+          best = 4 * a + 2 * b + c;
           best_f = s.evaluation.objective;
           best_m = s.materials;
         }
@@ -201,17 +202,53 @@ TEST(Optimize, EnumerationReturnsTheBruteForceWinner) {
 TEST(Optimize, CoordinateDescentBeyondTheEnumerationLimit) {
   Problem p = Sizing();
   p.optimize->solver.max_enumeration = 4;
+  // Start from the all-carbide sting (infeasible: its root cannot meet the
+  // weight budget): the descent must move.
+  for (Section& s : p.sections) s.material = p.optimize->materials[0].candidates[1];
+  ASSERT_EQ(p.sections[2].material.name, "carbide");
   const OptimizeResult r = Optimize(p);
   EXPECT_EQ(r.method, "coordinate descent");
-  EXPECT_LT(r.candidates.size(), 8u);
+  EXPECT_EQ(r.candidates.front().material_names, (std::vector<std::string>{"carbide", "carbide", "carbide"}));
+  EXPECT_FALSE(r.candidates.front().feasible);
+  EXPECT_GT(r.candidates.size(), 3u);
   // No assignment is solved twice, and the winner is the best of those tried.
   for (std::size_t i = 0; i < r.candidates.size(); ++i)
     for (std::size_t j = 0; j < i; ++j) EXPECT_NE(r.candidates[i].materials, r.candidates[j].materials);
   const CandidateResult& w = r.candidates[static_cast<std::size_t>(r.winner)];
+  ASSERT_TRUE(w.feasible);
+  EXPECT_EQ(w.material_names[2], "steel");
   for (const auto& c : r.candidates)
     if (c.feasible) {
       EXPECT_LE(w.evaluation.objective, c.evaluation.objective);
     }
+}
+
+// The converged finite-element reference frequency of a uniform solid
+// cylinder (no masses) against Euler-Bernoulli's (beta L)^2 = 3.5160 within
+// the rotary-inertia correction, (r/L)^2 small.
+TEST(Optimize, ReferenceFrequencyConstraint) {
+  nlohmann::json j = {
+      {"units", "SI"},
+      {"sting", {{"sections", {{{"length", 1.0}, {"r_start", 0.02}, {"r_end", 0.02}, {"material", "steel"}}}}}},
+      {"load_cases", {{{"name", "tip"}, {"forces", {{{"x", 0.0}, {"fz", 100.0}}}}}}},
+      {"optimize",
+       {{"variables", {{{"section", 0}, {"field", "r_start"}, {"min", 0.01}, {"max", 0.05}}}},
+        {"links", {{{"section", 0}, {"field", "r_end"}, {"equals", {{"section", 0}, {"field", "r_start"}}}}}},
+        {"constraints", {{"min_frequency", 10.0}, {"frequency_model", "reference"}}}}}};
+  const Problem p = ReadProblem(j, "reference");
+  const DesignSpace space(p, {});
+  Evaluator ev(space, ObjectiveScales(p));
+  const Evaluation e = ev.Evaluate(space.initial());
+  ASSERT_TRUE(e.ok) << e.error;
+  const Material& m = p.sections[0].material;
+  const double EI = m.youngs_modulus_Pa * kPi / 4 * std::pow(0.02, 4);
+  const double mu = m.density_kg_per_m3 * kPi * 0.02 * 0.02;
+  const double f_eb = 3.5160152561 / (2 * kPi) * std::sqrt(EI / mu);
+  const ConstraintValue& c = e.constraints.back();
+  ASSERT_EQ(c.name, "frequency");
+  EXPECT_NEAR(c.quantity / f_eb, 1.0, 1e-3);
+  EXPECT_LT(c.quantity, f_eb);  // rotary inertia lowers it
+  EXPECT_NEAR(c.value, 1.0 - c.quantity / 10.0, 1e-15);
 }
 
 TEST(Optimize, StressConstraintIsTheContinuousMaximum) {
@@ -356,6 +393,79 @@ TEST(Optimize, MultistartKeepsTheBestStart) {
   ASSERT_TRUE(four.feasible);
   EXPECT_LE(four.evaluation.objective, one.evaluation.objective * (1 + 1e-6));
   EXPECT_NEAR(four.evaluation.objective / one.evaluation.objective, 1.0, 1e-4);
+}
+
+// The analytic sensitivities (sensitivities.cc) against central finite
+// differences of the exact analyses, on random designs of the HIRT sizing
+// study (stress, lumped frequency, mass, envelope, wall; the divergence is
+// differenced in both) and of a hollow tapered sting with the hole free and
+// a frequency objective: 1e-6 relative to the row's scale.
+void CompareGradients(const Problem& p, const std::vector<int>& materials, unsigned seed,
+                      int designs, int* analytic_rows) {
+  const DesignSpace space(p, materials);
+  Evaluator ev(space, ObjectiveScales(p));
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.05, 0.95);
+  for (int trial = 0; trial < designs; ++trial) {
+    Eigen::VectorXd x(space.size());
+    for (int i = 0; i < space.size(); ++i)
+      x(i) = space.lower()(i) + u(rng) * (space.upper()(i) - space.lower()(i));
+    const Evaluation e = ev.Evaluate(x);
+    ASSERT_TRUE(e.ok) << e.error;
+    Eigen::VectorXd ga, gf, g0;
+    Eigen::MatrixXd Ja, Jf, J0;
+    ev.Gradients(x, e, &ga, &Ja);
+    ev.FiniteDifferenceGradients(x, e, &gf, &Jf);
+    std::vector<std::vector<char>> done(static_cast<std::size_t>(space.size()),
+                                        std::vector<char>(e.constraints.size() + 1, 0));
+    g0.setZero(space.size());
+    J0.setZero(static_cast<Eigen::Index>(e.constraints.size()), space.size());
+    ev.AnalyticGradients(x, e, &g0, &J0, &done);
+    const double gs = std::max(gf.cwiseAbs().maxCoeff(), 1e-12);
+    for (int i = 0; i < space.size(); ++i) {
+      if (done[static_cast<std::size_t>(i)][0]) ++*analytic_rows;
+      EXPECT_NEAR(ga(i), gf(i), 1e-6 * gs) << "objective, variable " << i;
+      for (std::size_t j = 0; j < e.constraints.size(); ++j) {
+        const auto jj = static_cast<Eigen::Index>(j);
+        if (done[static_cast<std::size_t>(i)][j + 1]) ++*analytic_rows;
+        const double rs = std::max(Jf.row(jj).cwiseAbs().maxCoeff(), 1e-12);
+        EXPECT_NEAR(Ja(jj, i), Jf(jj, i), 1e-6 * rs) << e.constraints[j].name << ", variable " << i;
+      }
+    }
+  }
+}
+
+TEST(Optimize, AnalyticGradientsAgreeWithCentralDifferences) {
+  const Problem sizing = Sizing();
+  int rows = 0;
+  for (int a = 0; a < 2; ++a) CompareGradients(sizing, {a, 1 - a, 0}, 11u + static_cast<unsigned>(a), 4, &rows);
+  // Everything but the divergence row is analytic: 3 variables x (objective
+  // + 3 walls + 4 envelope nodes + 3 stresses + frequency + mass) per design.
+  EXPECT_EQ(rows, 2 * 4 * 3 * 13);
+  nlohmann::json j = nlohmann::json::parse(R"({
+    "units": "SI",
+    "sting": {"sections": [
+      {"length": 0.6, "r_start": 0.02, "r_end": 0.03, "r_hole": 0.006, "material": "steel"},
+      {"length": 0.9, "r_start": 0.03, "r_end": 0.045, "r_hole": 0.006, "material": "carbide"}]},
+    "masses": [{"name": "model", "x": 0, "mass": 30, "Iy_cg": 0.5, "cg": [-0.1, 0.01]}],
+    "load_cases": [{"name": "c", "forces": [{"x": 0, "fz": 3000}, {"x": 0.4, "fz": -500}],
+                    "moments": [{"x": 0.2, "my": 150}]}],
+    "lumping": {"segments": 6},
+    "optimize": {
+      "variables": [{"section": 0, "field": "r_start", "min": 0.015, "max": 0.03},
+                    {"section": 0, "field": "r_end", "min": 0.02, "max": 0.04},
+                    {"section": 0, "field": "r_hole", "min": 0.002, "max": 0.01},
+                    {"section": 1, "field": "r_end", "min": 0.035, "max": 0.06}],
+      "links": [{"section": 1, "field": "r_start", "equals": {"section": 0, "field": "r_end"}},
+                {"section": 1, "field": "r_hole", "equals": {"section": 0, "field": "r_hole"}}],
+      "objective": [{"type": "frequency"}, {"type": "tip_rotation", "weight": 0.5}, {"type": "mass", "weight": 0.1}],
+      "constraints": {"stress": true, "min_frequency": 5, "max_mass": 40, "min_wall": 0.004,
+                      "envelope": [{"x": 0, "r_max": 0.035}, {"x": 1.0, "r_max": 0.05}, {"x": 1.5, "r_max": 0.07}]}}})");
+  rows = 0;
+  CompareGradients(ReadProblem(j, "tapered"), {}, 5u, 6, &rows);
+  // All analytic: 4 variables x (objective + 2 walls + 3 envelope nodes and
+  // 1 envelope point + 2 stresses + frequency + mass) per design.
+  EXPECT_EQ(rows, 6 * 4 * 11);
 }
 
 }  // namespace

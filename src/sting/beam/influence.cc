@@ -42,6 +42,12 @@ void CheckInfluenceStations(const BeamModel& model,
 
 Eigen::MatrixXd FlexibilityMatrix(const BeamModel& model,
                                   const std::vector<double>& a) {
+  return WeightedFlexibility(model, a, nullptr);
+}
+
+Eigen::MatrixXd WeightedFlexibility(
+    const BeamModel& model, const std::vector<double>& a,
+    const std::function<double(int section, double x, double inv_EI)>& weight) {
   const int n = static_cast<int>(a.size());
   const Discretization d = Discretize(model, a);
   const std::size_t np = d.pieces.size();
@@ -51,7 +57,8 @@ Eigen::MatrixXd FlexibilityMatrix(const BeamModel& model,
     double s0 = 0.0, s1 = 0.0, s2 = 0.0;
     for (std::size_t q = 0; q < piece.x.size(); ++q) {
       const double u = piece.x[q] - piece.a;
-      const double w = piece.weight[q] * piece.inv_EI[q];
+      const double w = piece.weight[q] * (weight ? weight(piece.section, piece.x[q], piece.inv_EI[q])
+                                                 : piece.inv_EI[q]);
       s0 += w;
       s1 += w * u;
       s2 += w * u * u;
@@ -76,7 +83,7 @@ Eigen::MatrixXd FlexibilityMatrix(const BeamModel& model,
         cam += mu0[p];
       }
       for (const auto& joint : model.joints()) {
-        if (joint.x_m < m - tol) continue;
+        if (weight || joint.x_m < m - tol) continue;
         const double di = joint.x_m - a[i], dj = joint.x_m - a[j];
         const double ct = 1.0 / joint.k_theta_Nm_per_rad;
         ctf += di * dj * ct + 1.0 / joint.k_z_N_per_m;

@@ -20,6 +20,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <functional>
 #include <vector>
 
 #include "sting/beam/beam_model.h"
@@ -50,6 +51,14 @@ void CheckInfluenceStations(const BeamModel& model,
 // The flexibility matrix alone (no inversion).
 Eigen::MatrixXd FlexibilityMatrix(const BeamModel& model,
                                   const std::vector<double>& stations_m);
+
+// The same integrals of the unit-load moments, m_i m_j w(x) dx, with w(x)
+// = weight(section, x, 1/EI(x)) in place of 1/EI and without the joints'
+// springs. C is linear in 1/EI, so with w = d(1/EI)/dp this is dC/dp for
+// any parameter p of the sections' shapes (the optimiser's sensitivities).
+Eigen::MatrixXd WeightedFlexibility(
+    const BeamModel& model, const std::vector<double>& stations_m,
+    const std::function<double(int section, double x, double inv_EI)>& weight);
 
 // Rotations at arbitrary points per unit load at the stations: row p,
 // column j is theta(points[p]) per unit force at station j, column n + j per

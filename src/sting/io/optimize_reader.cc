@@ -399,7 +399,10 @@ class Reader {
     if (auto s = node.Find("stress")) ReadStress(*s);
     if (auto b = node.Find("brittle_safety_factor")) {
       const double sf = b->Number();
-      if (!(sf > 0.0)) b->Fail(fmt::format("the safety factor must be positive, found {}", sf));
+      if (!(sf >= 1.0))
+        b->Fail(fmt::format("a safety factor below 1 would allow more than the yield stress, "
+                            "found {}",
+                            sf));
       c.brittle_safety_factor = sf;
     }
     if (auto d = node.Find("divergence_margin")) {
@@ -481,7 +484,7 @@ class Reader {
 
   void ReadSolver(const JsonNode& node) {
     node.ExpectObject({"library", "algorithm", "tolerance", "max_evaluations", "multistart",
-                       "gradient_check", "threads", "max_enumeration", "seed"});
+                       "gradient_check", "gradients", "threads", "max_enumeration", "seed"});
     OptimizerSettings& s = out_.solver;
     if (auto l = node.Find("library")) {
       const std::string v = l->String();
@@ -515,6 +518,15 @@ class Reader {
       s.max_evaluations = static_cast<int>(m->Integer(1, 10'000'000));
     if (auto m = node.Find("multistart")) s.multistart = static_cast<int>(m->Integer(0, 1000));
     if (auto g = node.Find("gradient_check")) s.gradient_check = g->Bool();
+    if (auto g = node.Find("gradients")) {
+      const std::string v = g->String();
+      if (v == "analytic")
+        s.analytic_gradients = true;
+      else if (v == "finite_difference")
+        s.analytic_gradients = false;
+      else
+        g->Fail(fmt::format("unknown gradients '{}' (valid: \"analytic\", \"finite_difference\")", v));
+    }
     if (auto t = node.Find("threads")) s.threads = static_cast<int>(t->Integer(0, 256));
     if (auto m = node.Find("max_enumeration")) s.max_enumeration = m->Integer(1, 10'000'000);
     if (auto r = node.Find("seed")) s.seed = static_cast<unsigned>(r->Integer(0, 4'294'967'295L));

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <cmath>
 #include <numbers>
 
@@ -58,7 +59,41 @@ std::vector<std::string> MaterialNames(const Problem& p) {
 
 }  // namespace
 
-nlohmann::json DesignJson(const nlohmann::json& source, const Problem& design) {
+namespace {
+
+// A path of the source file, relative to the source's folder, re-expressed
+// relative to the target's folder (absolute when there is no relative way).
+std::string Rebase(const std::string& path, const std::filesystem::path& from,
+                   const std::filesystem::path& to) {
+  const std::filesystem::path p(path);
+  if (p.is_absolute() || from == to) return path;
+  std::error_code ec;
+  const auto absolute = std::filesystem::weakly_canonical(std::filesystem::absolute(from / p), ec);
+  if (ec) return (from / p).string();
+  const auto relative = std::filesystem::relative(absolute, std::filesystem::absolute(to), ec);
+  return ec || relative.empty() ? absolute.string() : relative.string();
+}
+
+// Every "file" (a trace) under the aerodynamics block.
+void RebaseFiles(nlohmann::json& j, const std::filesystem::path& from,
+                 const std::filesystem::path& to) {
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      if (it.key() == "file" && it->is_string())
+        *it = Rebase(it->get<std::string>(), from, to);
+      else
+        RebaseFiles(*it, from, to);
+    }
+  } else if (j.is_array()) {
+    for (auto& e : j) RebaseFiles(e, from, to);
+  }
+}
+
+}  // namespace
+
+nlohmann::json DesignJson(const nlohmann::json& source, const Problem& original,
+                          const Problem& design, const std::string& source_file,
+                          const std::string& target_file) {
   nlohmann::json out = source;
   const UnitConverter u{design.units};
   auto& sections = out["sting"]["sections"];
@@ -71,6 +106,57 @@ nlohmann::json DesignJson(const nlohmann::json& source, const Problem& design) {
     if (s.r_hole_m > 0.0 || j.contains("r_hole")) j["r_hole"] = u(s.r_hole_m, QK::kLength);
     j["material"] = s.material.name;
   }
+  // Stations that moved with changed lengths.
+  auto put = [&](nlohmann::json& node, const char* key, double before, double after) {
+    if (after != before) node[key] = u(after, QK::kLength);
+  };
+  for (std::size_t i = 0; i < design.masses.size(); ++i)
+    put(out["masses"][i], "x", original.masses[i].x_m, design.masses[i].x_m);
+  for (std::size_t c = 0; c < design.load_cases.size(); ++c) {
+    for (std::size_t i = 0; i < design.load_cases[c].forces.size(); ++i)
+      put(out["load_cases"][c]["forces"][i], "x", original.load_cases[c].forces[i].x_m,
+          design.load_cases[c].forces[i].x_m);
+    for (std::size_t i = 0; i < design.load_cases[c].moments.size(); ++i)
+      put(out["load_cases"][c]["moments"][i], "x", original.load_cases[c].moments[i].x_m,
+          design.load_cases[c].moments[i].x_m);
+  }
+  if (!design.joints.empty()) {
+    nlohmann::json& joints = source["sting"].contains("joints") ? out["sting"]["joints"] : out["joints"];
+    for (std::size_t i = 0; i < design.joints.size(); ++i)
+      put(joints[i], "x", original.joints[i].x_m, design.joints[i].x_m);
+  }
+  if (source.contains("lumping") && source["lumping"].contains("boundaries"))
+    for (std::size_t i = 0; i < design.lump_boundaries_m.size(); ++i)
+      out["lumping"]["boundaries"][i] = u(design.lump_boundaries_m[i], QK::kLength);
+  if (design.pitch_center_m && original.pitch_center_m)
+    put(out["sting"], "pitch_center", *original.pitch_center_m, *design.pitch_center_m);
+  if (design.simulation && design.simulation->nose_x_m && original.simulation->nose_x_m)
+    put(out["simulation"], "nose_x", *original.simulation->nose_x_m, *design.simulation->nose_x_m);
+  // The brittle materials' safety factor of the optimisation, so that every
+  // command checks the design against the allowable it was sized for.
+  for (const Section& s : design.sections) {
+    if (!s.material.brittle || !s.material.safety_factor) continue;
+    const Material* before = nullptr;
+    for (const Section& o : original.sections)
+      if (o.material.name == s.material.name) before = &o.material;
+    if (before && before->safety_factor == s.material.safety_factor) continue;
+    nlohmann::json& define = out["materials"]["define"];
+    if (!define.is_array()) define = nlohmann::json::array();
+    bool found = false;
+    for (auto& e : define)
+      if (e.value("name", "") == s.material.name) {
+        e["safety_factor"] = *s.material.safety_factor;
+        found = true;
+      }
+    if (!found) define.push_back({{"name", s.material.name}, {"safety_factor", *s.material.safety_factor}});
+  }
+  // Relative paths, from the target's folder.
+  const auto from = std::filesystem::path(source_file).parent_path();
+  const auto to = std::filesystem::path(target_file).parent_path();
+  if (out.contains("materials") && out["materials"].contains("library") &&
+      out["materials"]["library"].is_string())
+    out["materials"]["library"] = Rebase(out["materials"]["library"].get<std::string>(), from, to);
+  if (out.contains("aerodynamics")) RebaseFiles(out["aerodynamics"], from, to);
   return out;
 }
 
@@ -167,15 +253,22 @@ nlohmann::json OptimizeJson(const Problem& problem, const OptimizeResult& result
   if (result.gradient_check)
     j["gradient_check"] = {{"max_relative_difference", result.gradient_check->max_relative_difference},
                            {"worst", result.gradient_check->worst}};
-  j["responses"] = {{"mass", u(recheck.evaluation.mass_kg, QK::kMass)},
-                    {"tip_deflection", u(recheck.evaluation.tip_deflection_m, QK::kLength)},
-                    {"tip_rotation", u(recheck.evaluation.tip_rotation_rad, QK::kAngle)}};
+  j["responses"] = {{"mass", u(recheck.evaluation.mass_kg, QK::kMass)}};
+  for (const ObjectiveTerm& t : o.objective) {
+    if (t.kind == ObjectiveKind::kTipDeflection)
+      j["responses"]["tip_deflection"] = u(recheck.evaluation.tip_deflection_m, QK::kLength);
+    if (t.kind == ObjectiveKind::kTipRotation)
+      j["responses"]["tip_rotation"] = u(recheck.evaluation.tip_rotation_rad, QK::kAngle);
+  }
   if (recheck.evaluation.frequency_Hz > 0)
     j["responses"]["frequency"] = recheck.evaluation.frequency_Hz;
   if (recheck.evaluation.q_divergence_Pa)
     j["responses"]["q_divergence"] = u(*recheck.evaluation.q_divergence_Pa, QK::kStress);
   std::string message;
-  if (recheck.feasible) {
+  if (recheck.feasible && !w.solver_success) {
+    message = "the design satisfies every constraint, but the solver did not converge (" +
+              w.status + "): it is not shown optimal";
+  } else if (recheck.feasible) {
     message = "the design satisfies every constraint";
   } else {
     std::vector<std::string> violated;
@@ -231,9 +324,11 @@ std::string OptimizeTable(const Problem& problem, const OptimizeResult& result,
   }
   out += "\ncandidates:\n";
   for (const CandidateResult& c : result.candidates)
-    out += fmt::format("  {:<40} objective {:>12.6g}  {}  {}\n",
+    out += fmt::format("  {:<40} objective {:>12}  {}  {}{}\n",
                        fmt::format("{}", fmt::join(c.material_names, "/")),
-                       c.evaluation.objective, c.feasible ? "feasible  " : "infeasible", c.status);
+                       c.evaluation.ok ? fmt::format("{:.6g}", c.evaluation.objective) : "-",
+                       c.feasible ? "feasible  " : "infeasible", c.status,
+                       c.error.empty() ? "" : ": " + c.error);
   return out;
 }
 

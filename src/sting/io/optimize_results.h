@@ -13,12 +13,17 @@
 
 namespace sting {
 
-// The source problem file's JSON with the candidate's sections (lengths,
-// radii, hole in the file's units) and materials put in; everything else,
-// the optimize block included, as it was. Relative paths in the source stay
-// relative to the source's folder: the design is written beside it unless
-// asked otherwise (README.md).
-nlohmann::json DesignJson(const nlohmann::json& source, const Problem& design);
+// The source problem file's JSON with the design put in: the sections'
+// lengths, radii, hole (in the file's units) and materials; the stations
+// that changed lengths moved (masses, loads, joints, explicit lumping
+// boundaries, pitch centre, nose); a brittle material's raised safety factor
+// as an override in materials.define; relative paths (material library,
+// traces) re-expressed from the target file's folder. Everything else, the
+// optimize block included, as it was. `original` is the problem read from
+// `source`.
+nlohmann::json DesignJson(const nlohmann::json& source, const Problem& original,
+                          const Problem& design, const std::string& source_file,
+                          const std::string& target_file);
 
 // The exact re-check of the written design: read back from its JSON and
 // analysed again.

@@ -97,6 +97,8 @@ struct OptimizerSettings {
   int max_evaluations = 3000;          // analyses per continuous solve
   int multistart = 0;                  // extra random starts (0: the initial design only)
   bool gradient_check = false;
+  // Analytic sensitivities where they exist (else central differences).
+  bool analytic_gradients = true;
   int threads = 0;                     // candidate solves in parallel (0: hardware)
   long max_enumeration = 729;          // above: the coordinate-descent heuristic
   unsigned seed = 1;

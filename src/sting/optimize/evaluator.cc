@@ -84,6 +84,26 @@ DesignSpace::DesignSpace(const Problem& base, std::vector<int> materials)
   }
   if (materials_.size() != o.materials.size())
     throw std::invalid_argument("DesignSpace: one material index per choice");
+  driven_.resize(o.variables.size());
+  for (std::size_t i = 0; i < o.variables.size(); ++i) {
+    auto& d = driven_[i];
+    d.emplace_back(o.variables[i].section, o.variables[i].field);
+    for (const DesignLink& l : o.links)
+      for (std::size_t k = 0; k < d.size(); ++k)
+        if (d[k].first == l.source_section && d[k].second == l.source_field) {
+          d.emplace_back(l.section, l.field);
+          break;
+        }
+  }
+}
+
+void ApplyBrittleFactor(Problem* p) {
+  const auto& bsf = p->optimize->constraints.brittle_safety_factor;
+  if (!bsf) return;
+  for (Section& s : p->sections)
+    if (s.material.brittle)
+      s.material.safety_factor =
+          std::max(*bsf, s.material.safety_factor.value_or(p->safety_factor));
 }
 
 Problem DesignSpace::Apply(const Eigen::VectorXd& x) const {
@@ -103,13 +123,51 @@ Problem DesignSpace::Apply(const Eigen::VectorXd& x) const {
     p.sections[static_cast<std::size_t>(c.section)].material =
         c.candidates[static_cast<std::size_t>(materials_[k])];
   }
-  if (o.constraints.brittle_safety_factor)
-    for (Section& s : p.sections)
-      if (s.material.brittle) s.material.safety_factor = *o.constraints.brittle_safety_factor;
-  const double length_after = p.Length();
-  if (length_after != length_before && !p.lump_boundaries_m.empty()) {
-    for (double& b : p.lump_boundaries_m) b *= length_after / length_before;
-    p.lump_boundaries_m.back() = length_after;
+  ApplyBrittleFactor(&p);
+  // Changed lengths carry every station with them: a station keeps its
+  // fraction of its section (one at a section end stays at that end), one
+  // on the rigid extension (x <= 0) stays, one at or beyond the old root
+  // keeps its distance from the root.
+  bool lengths_changed = false;
+  for (std::size_t k = 0; k < p.sections.size(); ++k)
+    lengths_changed = lengths_changed || p.sections[k].length_m != base_.sections[k].length_m;
+  if (lengths_changed) {
+    const double length_after = p.Length();
+    auto map = [&](double s) {
+      if (s <= 0.0) return s;
+      if (s >= length_before * (1 - 1e-12)) return length_after + (s - length_before);
+      double a_old = 0.0, a_new = 0.0;
+      for (std::size_t k = 0; k < p.sections.size(); ++k) {
+        const double l_old = base_.sections[k].length_m, l_new = p.sections[k].length_m;
+        if (s < a_old + l_old) return a_new + (s - a_old) / l_old * l_new;
+        a_old += l_old;
+        a_new += l_new;
+      }
+      return length_after;
+    };
+    for (Mass& m : p.masses) m.x_m = map(m.x_m);
+    for (LoadCase& c : p.load_cases) {
+      for (PointForce& f : c.forces) f.x_m = map(f.x_m);
+      for (PointMoment& m : c.moments) m.x_m = map(m.x_m);
+    }
+    for (Joint& j : p.joints) j.x_m = map(j.x_m);
+    // An equal partition (`segments`) stays equal, as the reader makes it.
+    const std::size_t nb = p.lump_boundaries_m.size();
+    bool equal = nb >= 2;
+    for (std::size_t i = 0; i < nb && equal; ++i)
+      equal = std::fabs(p.lump_boundaries_m[i] - length_before * static_cast<double>(i) /
+                                                     static_cast<double>(nb - 1)) <=
+              1e-9 * length_before;
+    for (std::size_t i = 0; i < nb; ++i)
+      p.lump_boundaries_m[i] =
+          equal ? length_after * static_cast<double>(i) / static_cast<double>(nb - 1)
+                : map(p.lump_boundaries_m[i]);
+    if (nb >= 2) {
+      p.lump_boundaries_m.front() = 0.0;
+      p.lump_boundaries_m.back() = length_after;
+    }
+    if (p.pitch_center_m) p.pitch_center_m = map(*p.pitch_center_m);
+    if (p.simulation && p.simulation->nose_x_m) p.simulation->nose_x_m = map(*p.simulation->nose_x_m);
   }
   return p;
 }
@@ -162,9 +220,7 @@ Evaluation Evaluator::AnalyseProblem(Problem p) const {
   const OptimizeSettings& o = *space_.base().optimize;
   const OptimizeConstraints& oc = o.constraints;
   Evaluation e;
-  if (oc.brittle_safety_factor)
-    for (Section& s : p.sections)
-      if (s.material.brittle) s.material.safety_factor = *oc.brittle_safety_factor;
+  ApplyBrittleFactor(&p);
   // Geometric constraints first: they need no analysis.
   std::vector<bool> touched(p.sections.size(), false);
   for (const auto& v : o.variables) touched[static_cast<std::size_t>(v.section)] = true;
@@ -177,36 +233,67 @@ Evaluation Evaluator::AnalyseProblem(Problem p) const {
     ConstraintValue c;
     c.name = fmt::format("wall[section {}]", k);
     c.kind = "wall";
+    // At least the wall the analyses need (1e-3 of the radius), so that a
+    // feasible design is analysed as it is.
+    const double t = std::max(t_min, kMinWallFraction * r_min);
     c.quantity = r_min - s.r_hole_m;
-    c.limit = t_min;
-    c.value = (s.r_hole_m + t_min) / r_min - 1.0;
+    c.limit = t;
+    c.value = (s.r_hole_m + t) / r_min - 1.0;
+    c.section = static_cast<int>(k);
+    c.start_is_min = s.r_start_m <= s.r_end_m;
     e.constraints.push_back(c);
   }
   if (!oc.envelope.empty()) {
-    double x0 = 0.0;
-    for (std::size_t k = 0; k < p.sections.size(); ++k) {
+    // r and r_max are both piecewise linear in x, so r <= r_max holds
+    // everywhere when it holds at the breakpoints of either: one row per
+    // section end ("node": at a joint the larger of the radii either side)
+    // and one per envelope point inside the sting (in the section that holds
+    // it). An envelope point on a node of the problem's own design is that
+    // node's row already, and is left out when no length can move the nodes.
+    const double L = p.Length();
+    std::vector<double> starts = {0.0};
+    for (const Section& s : p.sections) starts.push_back(starts.back() + s.length_m);
+    auto radius = [&](std::size_t k, double xx) {
       const Section& s = p.sections[k];
-      const double x1 = x0 + s.length_m;
-      auto radius = [&](double xx) {
-        return s.r_start_m + (s.r_end_m - s.r_start_m) * (xx - x0) / s.length_m;
-      };
-      std::vector<double> points = {x0, x1};
-      for (const auto& pt : oc.envelope)
-        if (pt.x_m > x0 && pt.x_m < x1) points.push_back(pt.x_m);
+      const double xi = std::clamp((xx - starts[k]) / s.length_m, 0.0, 1.0);
+      return s.r_start_m + (s.r_end_m - s.r_start_m) * xi;
+    };
+    auto add = [&](const std::string& name, double xx, std::size_t k_left, std::size_t k_right) {
       ConstraintValue c;
-      c.name = fmt::format("envelope[section {}]", k);
+      c.name = name;
       c.kind = "envelope";
-      c.value = -std::numeric_limits<double>::infinity();
-      for (double xx : points) {
-        const double r = radius(xx), r_max = EnvelopeAt(oc.envelope, xx);
-        if (r / r_max - 1.0 > c.value) {
-          c.value = r / r_max - 1.0;
-          c.quantity = r;
-          c.limit = r_max;
-        }
-      }
+      const double r_max = EnvelopeAt(oc.envelope, xx);
+      const double rl = radius(k_left, xx), rr = radius(k_right, xx);
+      c.section = static_cast<int>(rr >= rl ? k_right : k_left);
+      c.quantity = std::max(rl, rr);
+      c.limit = r_max;
+      c.at_x_m = xx;
+      c.value = c.quantity / r_max - 1.0;
       e.constraints.push_back(c);
-      x0 = x1;
+    };
+    const std::size_t n = p.sections.size();
+    for (std::size_t j = 0; j <= n; ++j)
+      add(fmt::format("envelope[node {}]", j), starts[j], j == 0 ? 0 : j - 1, j == n ? n - 1 : j);
+    bool lengths_vary = false;
+    for (const auto& v : o.variables) lengths_vary = lengths_vary || v.field == DesignField::kLength;
+    for (const auto& l : o.links) lengths_vary = lengths_vary || l.field == DesignField::kLength;
+    const Problem& own = space_.base();
+    for (std::size_t i = 0; i < oc.envelope.size(); ++i) {
+      const double xe = oc.envelope[i].x_m;
+      if (!(xe > 0.0 && xe < own.Length())) continue;
+      if (!lengths_vary) {
+        double x_node = 0.0;
+        bool on_node = false;
+        for (const Section& s : own.sections) {
+          x_node += s.length_m;
+          on_node = on_node || std::fabs(x_node - xe) <= 1e-9 * own.Length();
+        }
+        if (on_node) continue;
+      }
+      std::size_t k = 0;
+      while (k + 1 < n && xe >= starts[k + 1]) ++k;
+      if (xe >= L) k = n - 1;
+      add(fmt::format("envelope[point {}]", i), std::min(xe, L), k, k);
     }
   }
   if (oc.total_length_m) {
@@ -254,6 +341,9 @@ Evaluation Evaluator::AnalyseProblem(Problem p) const {
           c.quantity = s.stress_Pa;
           c.limit = s.allowable_Pa;
           c.value = s.stress_Pa / s.allowable_Pa - 1.0;
+          c.at_x_m = s.x_m;
+          c.section = s.section;
+          c.load_case = name;
           e.constraints.push_back(c);
         }
       }
@@ -413,35 +503,69 @@ void Evaluator::Gradients(const Eigen::VectorXd& x, const Evaluation& at_x,
   const auto m = static_cast<Eigen::Index>(at_x.constraints.size());
   grad->setZero(n);
   jacobian->setZero(m, n);
+  std::vector<std::vector<char>> done(static_cast<std::size_t>(n),
+                                      std::vector<char>(static_cast<std::size_t>(m + 1), 0));
+  if (space_.base().optimize->solver.analytic_gradients)
+    AnalyticGradients(x, at_x, grad, jacobian, &done);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto& d = done[static_cast<std::size_t>(i)];
+    if (std::all_of(d.begin(), d.end(), [](char c) { return c != 0; })) continue;
+    Eigen::VectorXd g;
+    Eigen::MatrixXd J;
+    Difference(x, at_x, i, &g, &J);
+    if (!d[0]) (*grad)(i) = g(0);
+    for (Eigen::Index j = 0; j < m; ++j)
+      if (!d[static_cast<std::size_t>(j + 1)]) (*jacobian)(j, i) = J(j, 0);
+  }
+}
+
+void Evaluator::FiniteDifferenceGradients(const Eigen::VectorXd& x, const Evaluation& at_x,
+                                          Eigen::VectorXd* grad, Eigen::MatrixXd* jacobian) {
+  const auto n = x.size();
+  const auto m = static_cast<Eigen::Index>(at_x.constraints.size());
+  grad->setZero(n);
+  jacobian->setZero(m, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    Eigen::VectorXd g;
+    Eigen::MatrixXd J;
+    Difference(x, at_x, i, &g, &J);
+    (*grad)(i) = g(0);
+    jacobian->col(i) = J.col(0);
+  }
+}
+
+void Evaluator::Difference(const Eigen::VectorXd& x, const Evaluation& at_x, Eigen::Index i,
+                           Eigen::VectorXd* grad, Eigen::MatrixXd* jacobian) {
+  const auto m = static_cast<Eigen::Index>(at_x.constraints.size());
   const Eigen::VectorXd& lo = space_.lower();
   const Eigen::VectorXd& hi = space_.upper();
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double h = 1e-6 * (hi(i) - lo(i));
-    Eigen::VectorXd xp = x, xm = x;
-    double step = 2.0 * h;
-    const bool central = x(i) - h >= lo(i) && x(i) + h <= hi(i);
-    if (central) {
-      xp(i) += h;
-      xm(i) -= h;
-    } else if (x(i) + h <= hi(i)) {
-      xp(i) += h;
-      step = h;
-    } else {
-      xm(i) -= h;
-      step = h;
-    }
-    const Evaluation ep = central || xp(i) != x(i) ? Analyse(xp) : at_x;
-    const Evaluation em = central || xm(i) != x(i) ? Analyse(xm) : at_x;
-    evaluations_ += (central ? 2 : 1);
-    if (!ep.ok || !em.ok)
-      throw NumericalError(fmt::format("an analysis failed beside the design point: {}",
-                                       !ep.ok ? ep.error : em.error));
-    (*grad)(i) = (ep.objective - em.objective) / step;
-    for (Eigen::Index j = 0; j < m; ++j)
-      (*jacobian)(j, i) = (ep.constraints[static_cast<std::size_t>(j)].value -
-                           em.constraints[static_cast<std::size_t>(j)].value) /
-                          step;
+  const double h = 1e-6 * (hi(i) - lo(i));
+  Eigen::VectorXd xp = x, xm = x;
+  double step = 2.0 * h;
+  const bool central = x(i) - h >= lo(i) && x(i) + h <= hi(i);
+  if (central) {
+    xp(i) += h;
+    xm(i) -= h;
+  } else if (x(i) + h <= hi(i)) {
+    xp(i) += h;
+    step = h;
+  } else {
+    xm(i) -= h;
+    step = h;
   }
+  const Evaluation ep = central || xp(i) != x(i) ? Analyse(xp) : at_x;
+  const Evaluation em = central || xm(i) != x(i) ? Analyse(xm) : at_x;
+  evaluations_ += (central ? 2 : 1);
+  if (!ep.ok || !em.ok)
+    throw NumericalError(fmt::format("an analysis failed beside the design point: {}",
+                                     !ep.ok ? ep.error : em.error));
+  grad->resize(1);
+  jacobian->resize(m, 1);
+  (*grad)(0) = (ep.objective - em.objective) / step;
+  for (Eigen::Index j = 0; j < m; ++j)
+    (*jacobian)(j, 0) = (ep.constraints[static_cast<std::size_t>(j)].value -
+                         em.constraints[static_cast<std::size_t>(j)].value) /
+                        step;
 }
 
 }  // namespace sting

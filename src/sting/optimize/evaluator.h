@@ -41,6 +41,13 @@ struct ConstraintValue {
   // The quantity and its limit, SI (for the report).
   double quantity = 0.0, limit = 0.0;
   std::string kind;  // "stress", "divergence", "frequency", "mass", ...
+  // Where it binds (stress: the maximum; envelope: the worst point), and the
+  // section (stress, envelope, wall; -1 for the others).
+  double at_x_m = 0.0;
+  int section = -1;
+  // wall: whether r_start (else r_end) is the smaller radius.
+  bool start_is_min = true;
+  std::string load_case;  // stress
 };
 
 struct Evaluation {
@@ -72,12 +79,22 @@ class DesignSpace {
   const Problem& base() const { return base_; }
   const std::vector<int>& materials() const { return materials_; }
   std::vector<std::string> MaterialNames() const;  // per section
+  // The (section, field) pairs that variable i sets: its own and, through
+  // the links, those that follow it.
+  const std::vector<std::pair<int, DesignField>>& driven(int i) const {
+    return driven_[static_cast<std::size_t>(i)];
+  }
 
  private:
   const Problem& base_;
   std::vector<int> materials_;
   Eigen::VectorXd lower_, upper_, initial_;
+  std::vector<std::vector<std::pair<int, DesignField>>> driven_;
 };
+
+// The optimize block's brittle_safety_factor on the brittle materials: the
+// larger of it and the factor they have (their own, else the problem's).
+void ApplyBrittleFactor(Problem* p);
 
 // The problem's own material for each choice (else the choice's first).
 std::vector<int> OwnMaterials(const Problem& problem);
@@ -99,9 +116,18 @@ class Evaluator {
   // written design); the constraints are those of this space's block.
   Evaluation AnalyseProblem(Problem p) const;
   // Objective gradient and constraint Jacobian (rows in the order of
-  // Evaluation::constraints) by finite differences around x.
+  // Evaluation::constraints): the analytic sensitivities where they exist
+  // (and the solver settings ask for them), central differences for the rest.
   void Gradients(const Eigen::VectorXd& x, const Evaluation& at_x, Eigen::VectorXd* grad,
                  Eigen::MatrixXd* jacobian);
+  // Central differences only (the reference of the gradient check).
+  void FiniteDifferenceGradients(const Eigen::VectorXd& x, const Evaluation& at_x,
+                                 Eigen::VectorXd* grad, Eigen::MatrixXd* jacobian);
+  // The analytic sensitivities (sensitivities.cc): fills the entries it can
+  // derive and marks them in done[i][0] (objective) and done[i][1 + j]
+  // (constraint j) for variable i.
+  void AnalyticGradients(const Eigen::VectorXd& x, const Evaluation& at_x, Eigen::VectorXd* grad,
+                         Eigen::MatrixXd* jacobian, std::vector<std::vector<char>>* done) const;
   long evaluations() const { return evaluations_; }
   const DesignSpace& space() const { return space_; }
   // The best feasible design seen (max violation <= tol), if any.
@@ -113,6 +139,9 @@ class Evaluator {
 
  private:
   Evaluation Analyse(const Eigen::VectorXd& x) const;
+  // Column i of the gradients by a central difference (one-sided at a bound).
+  void Difference(const Eigen::VectorXd& x, const Evaluation& at_x, Eigen::Index i,
+                  Eigen::VectorXd* grad, Eigen::MatrixXd* jacobian);
   const DesignSpace& space_;
   std::vector<double> scales_;
   long evaluations_ = 0;

@@ -12,6 +12,7 @@
 #include <mutex>
 #include <nlopt.hpp>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 #include <functional>
@@ -47,16 +48,20 @@ class ScaledProblem {
       e_ = ev_->Evaluate(x);
       have_ = true;
       have_grad_ = false;
-      if (!e_.ok) throw NumericalError("an analysis failed: " + e_.error);
-      trace_.push_back(e_.objective);
+      if (e_.ok) trace_.push_back(e_.objective);
     }
+    if (!e_.ok) Fail("an analysis failed: " + e_.error);
     return e_;
   }
   // Gradients with respect to u.
   void Grad(const double* u, Eigen::VectorXd* g, Eigen::MatrixXd* J) {
     At(u);
     if (!have_grad_) {
-      ev_->Gradients(x_, e_, &g_, &J_);
+      try {
+        ev_->Gradients(x_, e_, &g_, &J_);
+      } catch (const std::exception& ex) {
+        Fail(ex.what());
+      }
       g_ = (g_.array() * range_.array()).matrix();
       for (Eigen::Index j = 0; j < J_.rows(); ++j)
         J_.row(j) = (J_.row(j).array() * range_.transpose().array()).matrix();
@@ -66,6 +71,13 @@ class ScaledProblem {
     *J = J_;
   }
   std::vector<double>& trace() { return trace_; }
+  // The reason of the last failure inside a callback (NLopt's C++ wrapper
+  // turns any exception into a bare "nlopt failure").
+  const std::string& last_error() const { return last_error_; }
+  [[noreturn]] void Fail(const std::string& why) {
+    last_error_ = why;
+    throw NumericalError(why);
+  }
 
  private:
   Evaluator* ev_;
@@ -75,6 +87,7 @@ class ScaledProblem {
   Evaluation e_;
   bool have_ = false, have_grad_ = false;
   std::vector<double> trace_;
+  std::string last_error_;
 };
 
 struct SolveOutcome {
@@ -145,7 +158,7 @@ std::string NloptStatus(nlopt::result r) {
 }
 
 SolveOutcome RunNlopt(ScaledProblem& sp, const Evaluation& e0, const OptimizerSettings& s,
-                      const Eigen::VectorXd& u0) {
+                      const Eigen::VectorXd& u0, unsigned long seed) {
   const auto n = static_cast<unsigned>(sp.n());
   nlopt::opt opt(NloptAlgorithm(s.algorithm), n);
   opt.set_lower_bounds(std::vector<double>(n, 0.0));
@@ -162,6 +175,7 @@ SolveOutcome RunNlopt(ScaledProblem& sp, const Evaluation& e0, const OptimizerSe
   opt.set_xtol_rel(s.tolerance);
   opt.set_ftol_rel(s.tolerance);
   opt.set_maxeval(s.max_evaluations);
+  if (s.algorithm == "GN_ISRES") nlopt::srand(seed);
   std::vector<double> u(u0.data(), u0.data() + u0.size());
   SolveOutcome out;
   double f = 0.0;
@@ -172,12 +186,9 @@ SolveOutcome RunNlopt(ScaledProblem& sp, const Evaluation& e0, const OptimizerSe
   } catch (const nlopt::roundoff_limited&) {
     out.status = "NLOPT_ROUNDOFF_LIMITED";
     out.success = true;  // NLopt: the result is still useful
-  } catch (const NumericalError& ex) {
-    out.status = "NLOPT_FORCED_STOP";
-    out.error = ex.what();
   } catch (const std::exception& ex) {
     out.status = "NLOPT_FAILURE";
-    out.error = ex.what();
+    out.error = sp.last_error().empty() ? ex.what() : sp.last_error();
   }
   out.x = sp.ToX(u.data());
   return out;
@@ -307,6 +318,12 @@ SolveOutcome RunIpopt(ScaledProblem& sp, const Evaluation& e0, const OptimizerSe
   std::lock_guard<std::mutex> lock(IpoptMutex());
   Ipopt::SmartPtr<StingTnlp> nlp = new StingTnlp(&sp, e0, u0);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  SolveOutcome out;
+  // No options file: the block's settings alone (an ipopt.opt in the
+  // working folder would otherwise be read). The options are set after
+  // the initialisation, which resets them.
+  std::istringstream no_options;
+  Ipopt::ApplicationReturnStatus status = app->Initialize(no_options);
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetStringValue("sb", "yes");
   app->Options()->SetStringValue("hessian_approximation", "limited-memory");
@@ -315,8 +332,6 @@ SolveOutcome RunIpopt(ScaledProblem& sp, const Evaluation& e0, const OptimizerSe
   app->Options()->SetNumericValue("acceptable_constr_viol_tol", 1e-9);
   app->Options()->SetNumericValue("acceptable_tol", std::max(s.tolerance, 1e-8));
   app->Options()->SetIntegerValue("max_iter", std::max(1, s.max_evaluations));
-  SolveOutcome out;
-  Ipopt::ApplicationReturnStatus status = app->Initialize();
   if (status == Ipopt::Solve_Succeeded) status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
   out.status = IpoptStatus(status);
   out.success = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
@@ -369,10 +384,17 @@ GradientCheck CheckGradients(const Problem& problem, const std::vector<int>& mat
   Eigen::VectorXd g;
   Eigen::MatrixXd J;
   ev.Gradients(x, e, &g, &J);
-  GradientCheck out;
-  const OptimizeSettings& o = *problem.optimize;
-  for (int i = 0; i < space.size(); ++i) {
-    const double h = 1e-3 * (space.upper()(i) - space.lower()(i));
+  // Rows in the scaled variables (d/du = range d/dx): the objective, then
+  // each constraint; the reference by the fourth-order stencil.
+  const auto m = static_cast<Eigen::Index>(e.constraints.size());
+  const int n = space.size();
+  Eigen::MatrixXd used(m + 1, n), reference(m + 1, n);
+  used.setZero();
+  reference.setZero();
+  std::vector<bool> checked(static_cast<std::size_t>(n), false);
+  for (int i = 0; i < n; ++i) {
+    const double range = space.upper()(i) - space.lower()(i);
+    const double h = 1e-3 * range;
     if (x(i) - 2 * h < space.lower()(i) || x(i) + 2 * h > space.upper()(i)) continue;
     std::vector<Evaluation> at;
     for (double k : {-2.0, -1.0, 1.0, 2.0}) {
@@ -384,20 +406,32 @@ GradientCheck CheckGradients(const Problem& problem, const std::vector<int>& mat
     auto stencil = [&](auto value) {
       return (value(at[0]) - 8 * value(at[1]) + 8 * value(at[2]) - value(at[3])) / (12 * h);
     };
-    const auto& v = o.variables[static_cast<std::size_t>(i)];
-    const std::string var = fmt::format("{}[section {}]", ToString(v.field), v.section);
-    auto compare = [&](double a, double b, const std::string& what) {
-      const double d = std::fabs(a - b) / std::max({std::fabs(a), std::fabs(b), 1e-8});
+    checked[static_cast<std::size_t>(i)] = true;
+    used(0, i) = g(i) * range;
+    reference(0, i) = stencil([](const Evaluation& ee) { return ee.objective; }) * range;
+    for (Eigen::Index j = 0; j < m; ++j) {
+      used(j + 1, i) = J(j, i) * range;
+      reference(j + 1, i) =
+          stencil([j](const Evaluation& ee) { return ee.constraints[static_cast<std::size_t>(j)].value; }) *
+          range;
+    }
+  }
+  // Each entry's difference relative to its row's largest entry.
+  GradientCheck out;
+  const OptimizeSettings& o = *problem.optimize;
+  for (Eigen::Index j = 0; j <= m; ++j) {
+    const double row = std::max(reference.row(j).cwiseAbs().maxCoeff(), 1e-12);
+    for (int i = 0; i < n; ++i) {
+      if (!checked[static_cast<std::size_t>(i)]) continue;
+      const double d = std::fabs(used(j, i) - reference(j, i)) / row;
       if (d > out.max_relative_difference) {
+        const auto& v = o.variables[static_cast<std::size_t>(i)];
         out.max_relative_difference = d;
-        out.worst = what + " / " + var;
+        out.worst = fmt::format("{} / {}[section {}]",
+                                j == 0 ? "objective" : e.constraints[static_cast<std::size_t>(j - 1)].name,
+                                ToString(v.field), v.section);
       }
-    };
-    compare(g(i), stencil([](const Evaluation& ee) { return ee.objective; }), "objective");
-    for (std::size_t j = 0; j < e.constraints.size(); ++j)
-      compare(J(static_cast<Eigen::Index>(j), i),
-              stencil([j](const Evaluation& ee) { return ee.constraints[j].value; }),
-              e.constraints[j].name);
+    }
   }
   return out;
 }
@@ -443,8 +477,20 @@ CandidateResult SolveCandidate(const Problem& problem, const std::vector<int>& m
   }
   bool first = true;
   for (const Eigen::VectorXd& u0 : starts) {
-    const SolveOutcome out = s.library == OptimizerLibrary::kIpopt ? RunIpopt(sp, e0, s, u0)
-                                                                   : RunNlopt(sp, e0, s, u0);
+    SolveOutcome out = s.library == OptimizerLibrary::kIpopt ? RunIpopt(sp, e0, s, u0)
+                                                             : RunNlopt(sp, e0, s, u0, rng());
+    if (s.algorithm == "GN_ISRES" && s.library == OptimizerLibrary::kNlopt && out.error.empty()) {
+      // A stochastic global search ends near, not at, a constrained optimum
+      // (an equality it never meets exactly): SLSQP polishes its result.
+      OptimizerSettings polish = s;
+      polish.algorithm = "LD_SLSQP";
+      const SolveOutcome local = RunNlopt(sp, e0, polish, sp.ToU(out.x), 0);
+      if (local.error.empty()) {
+        out.x = local.x;
+        out.status = "GN_ISRES, then LD_SLSQP: " + local.status;
+        out.success = local.success;
+      }
+    }
     CandidateResult trial = c;
     trial.status = out.status;
     trial.solver_success = out.success;

@@ -45,10 +45,11 @@ struct CandidateResult {
 };
 
 struct GradientCheck {
-  // Central differences (step 1e-6 of the range) against Richardson's
-  // fourth-order stencil at 1e-3 of the range, at the initial design of the
-  // first candidate: the largest discrepancy relative to the larger of the
-  // two and 1e-8 (objective and every constraint).
+  // The gradients the solvers get (analytic where they exist, else central
+  // differences at 1e-6 of the range) against Richardson's fourth-order
+  // stencil at 1e-3 of the range, at the initial design of the problem's own
+  // materials, in the scaled variables: each entry's difference relative to
+  // the largest entry of its row (objective, each constraint).
   double max_relative_difference = 0.0;
   std::string worst;  // "objective / r_end[section 0]" ...
 };

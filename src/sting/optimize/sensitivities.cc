@@ -1,0 +1,315 @@
+// Analytic sensitivities of the optimiser's responses to the radius
+// variables (r_start, r_end, r_hole of a section, and the fields that links
+// make follow them). A length variable moves every station and is left to
+// central differences, as are the divergence, the converged-reference
+// frequency, the transient and any load case with self-weight (whose loads
+// change with the design).
+//
+// Section k, x0 its start, xi = (x - x0)/length, r(x) = r_s + (r_e - r_s) xi:
+//   I = pi/4 (r^4 - r_h^4):  dI/dr_s = pi r^3 (1 - xi),  dI/dr_e = pi r^3 xi,
+//                            dI/dr_h = -pi r_h^3;
+//   d(1/EI)/dp = -(1/EI)^2 E dI/dp.
+// Flexibility: C_ij = int m_i m_j / EI dx (+ joint springs, fixed), linear in
+// 1/EI, so dC/dp = int m_i m_j d(1/EI)/dp dx (WeightedFlexibility).
+// Tip deflection and rotation under fixed loads: the tip row of C (stations
+// 0 and the load points) times the loads, so dz = dC(0, .) loads.
+// Stress at the section's maximum x* (envelope theorem: x* moves, but the
+// maximum's derivative is the partial one there): sigma = |M| r / I with M
+// fixed, d sigma / dp = sigma (dr/dp / r - dI/dp / I).
+// Mass of a frustum: rho pi L [(r_s^2 + r_s r_e + r_e^2)/3 - r_h^2]:
+//   dm/dr_s = rho pi L (2 r_s + r_e)/3, dm/dr_e = rho pi L (r_s + 2 r_e)/3,
+//   dm/dr_h = -2 rho pi L r_h.
+// Lumped first frequency: K phi = lambda M phi, lambda = omega^2,
+//   d lambda = phi^T (dK - lambda dM) phi / phi^T M phi,  dK = -K dC K,
+// and K phi = lambda M phi gives phi^T dK phi = -lambda^2 (M phi)^T dC (M phi)
+// without forming K. dM (the lumps' masses, inertias and cg offsets are
+// integrals over the lumping segments) and the part of dC from the lumps'
+// stations moving (each sting lump stands at its segment's mass centre) are
+// taken by central differences of the lumping alone (and of C at the moved
+// stations on the same beam), which cost no structural re-analysis.
+// Wall (r_h + t)/r_min - 1 and envelope r(x^)/r_max(x^) - 1 differentiate
+// directly at the radius and point that bind.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "sting/beam/beam_model.h"
+#include "sting/beam/influence.h"
+#include "sting/beam/lumping.h"
+#include "sting/beam/modes.h"
+#include "sting/beam/statics.h"
+#include "sting/optimize/evaluator.h"
+
+namespace sting {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+struct FieldDerivative {
+  double dr = 0.0;  // d r(x) / dp
+  double dI = 0.0;  // d I(x) / dp
+};
+
+FieldDerivative AtX(const BeamModel& model, int k, DesignField f, double x) {
+  const Section& s = model.section(k);
+  const double xi = std::clamp((x - model.section_start(k)) / s.length_m, 0.0, 1.0);
+  const double r = s.r_start_m + (s.r_end_m - s.r_start_m) * xi;
+  FieldDerivative d;
+  switch (f) {
+    case DesignField::kRStart: d.dr = 1.0 - xi; d.dI = kPi * r * r * r * (1.0 - xi); break;
+    case DesignField::kREnd: d.dr = xi; d.dI = kPi * r * r * r * xi; break;
+    case DesignField::kRHole: d.dI = -kPi * s.r_hole_m * s.r_hole_m * s.r_hole_m; break;
+    case DesignField::kLength: break;
+  }
+  return d;
+}
+
+double MassDerivative(const Section& s, DesignField f) {
+  const double c = s.material.density_kg_per_m3 * kPi * s.length_m;
+  switch (f) {
+    case DesignField::kRStart: return c * (2.0 * s.r_start_m + s.r_end_m) / 3.0;
+    case DesignField::kREnd: return c * (s.r_start_m + 2.0 * s.r_end_m) / 3.0;
+    case DesignField::kRHole: return -2.0 * c * s.r_hole_m;
+    case DesignField::kLength: return 0.0;
+  }
+  return 0.0;
+}
+
+const LoadCase* FindLoadCase(const Problem& p, const std::string& name) {
+  for (const LoadCase& c : p.load_cases)
+    if (c.name == name) return &c;
+  return nullptr;
+}
+
+// The stations and the load vector of a load case whose loads the design
+// does not change (no self-weight, every load on the sting), with the tip
+// at station 0; false otherwise.
+bool TipLoads(const Problem& p, const LoadCase& lc, std::vector<double>* stations,
+              Eigen::VectorXd* loads) {
+  if (lc.self_weight) return false;
+  const double L = p.Length(), tol = 1e-12 * L;
+  stations->assign(1, 0.0);
+  auto index = [&](double x) {
+    for (std::size_t i = 0; i < stations->size(); ++i)
+      if (std::fabs((*stations)[i] - x) <= tol) return static_cast<int>(i);
+    stations->push_back(x);
+    return static_cast<int>(stations->size() - 1);
+  };
+  std::vector<std::pair<int, double>> forces, moments;
+  for (const auto& f : lc.forces) {
+    if (f.x_m < -tol) return false;
+    if (f.x_m < L - tol) forces.emplace_back(index(f.x_m), f.fz_N);
+  }
+  for (const auto& m : lc.moments) {
+    if (m.x_m < -tol) return false;
+    if (m.x_m < L - tol) moments.emplace_back(index(m.x_m), m.my_Nm);
+  }
+  const auto n = static_cast<Eigen::Index>(stations->size());
+  loads->setZero(2 * n);
+  for (const auto& [i, v] : forces) (*loads)(i) += v;
+  for (const auto& [i, v] : moments) (*loads)(n + i) += v;
+  return true;
+}
+
+}  // namespace
+
+void Evaluator::AnalyticGradients(const Eigen::VectorXd& x, const Evaluation& e,
+                                  Eigen::VectorXd* grad, Eigen::MatrixXd* J,
+                                  std::vector<std::vector<char>>* done) const {
+  const OptimizeSettings& o = *space_.base().optimize;
+  const OptimizeConstraints& oc = o.constraints;
+  Problem p = space_.Apply(x);
+  // The analyses kept a wall where a hole reached its radius: there the
+  // responses no longer follow the design smoothly; differences decide.
+  for (const Section& s : p.sections)
+    if (s.r_hole_m >= (1.0 - 1e-3) * std::min(s.r_start_m, s.r_end_m)) return;
+  const BeamModel model(p);
+  const int n = space_.size();
+  const std::size_t m = e.constraints.size();
+
+  // The tip responses' flexibility rows, per load case used.
+  struct Tip {
+    std::string name;
+    std::vector<double> stations;
+    Eigen::VectorXd loads;
+    double z = 0.0, theta = 0.0;
+    bool ok = false;
+  };
+  std::vector<Tip> tips;
+  for (const auto& t : o.objective) {
+    if (t.kind != ObjectiveKind::kTipDeflection && t.kind != ObjectiveKind::kTipRotation) continue;
+    Tip tip;
+    tip.name = t.load_case;
+    const LoadCase* lc = FindLoadCase(p, t.load_case);
+    if (lc && TipLoads(p, *lc, &tip.stations, &tip.loads)) {
+      const Eigen::MatrixXd C = FlexibilityMatrix(model, tip.stations);
+      const auto ns = static_cast<Eigen::Index>(tip.stations.size());
+      tip.z = C.row(0).dot(tip.loads);
+      tip.theta = C.row(ns).dot(tip.loads);
+      // The same numbers as the statics, or no analytic row.
+      const double scale = std::max(std::fabs(e.tip_deflection_m), std::fabs(e.tip_rotation_rad));
+      const bool z_ok = t.kind != ObjectiveKind::kTipDeflection ||
+                        std::fabs(std::fabs(tip.z) - e.tip_deflection_m) <= 1e-8 * std::max(scale, 1e-30);
+      const bool th_ok = t.kind != ObjectiveKind::kTipRotation ||
+                         std::fabs(std::fabs(tip.theta) - e.tip_rotation_rad) <= 1e-8 * std::max(scale, 1e-30);
+      tip.ok = z_ok && th_ok;
+    }
+    tips.push_back(tip);
+  }
+  // The lumped first mode, when a frequency is asked of the lumped model.
+  const bool lumped_frequency =
+      (oc.min_frequency_Hz && oc.frequency_model == FrequencyModel::kLumped) ||
+      std::any_of(o.objective.begin(), o.objective.end(), [](const ObjectiveTerm& t) {
+        return t.kind == ObjectiveKind::kFrequency && t.frequency_model == FrequencyModel::kLumped;
+      });
+  std::vector<double> lump_stations;
+  Eigen::VectorXd phi, Mphi;
+  double lambda = 0.0, modal_mass = 0.0;
+  bool frequency_ok = false;
+  if (lumped_frequency) {
+    const std::vector<Lump> lumps = BuildLumps(p, model);
+    for (const auto& l : lumps) lump_stations.push_back(l.x_m);
+    const Eigen::MatrixXd M = LumpedMassMatrix(lumps);
+    const ModalResult modes = SolveLumpedModes(FlexibilityMatrix(model, lump_stations), M,
+                                               lump_stations, 1);
+    if (!modes.frequencies_Hz.empty()) {
+      phi = modes.shapes.col(0);
+      Mphi = M * phi;
+      modal_mass = phi.dot(Mphi);
+      const double w = 2.0 * kPi * modes.frequencies_Hz[0];
+      lambda = w * w;
+      frequency_ok = modal_mass > 0.0 &&
+                     std::fabs(modes.frequencies_Hz[0] - e.frequency_Hz) <= 1e-9 * e.frequency_Hz;
+    }
+  }
+
+  for (int i = 0; i < n; ++i) {
+    const auto& fields = space_.driven(i);
+    if (std::any_of(fields.begin(), fields.end(),
+                    [](const auto& f) { return f.second == DesignField::kLength; }))
+      continue;
+    auto& d = (*done)[static_cast<std::size_t>(i)];
+    // d(1/EI)/dp along the sting.
+    auto weight = [&](int section, double xx, double inv_EI) {
+      double dI = 0.0;
+      for (const auto& [k, f] : fields)
+        if (k == section) dI += AtX(model, k, f, xx).dI;
+      return -inv_EI * inv_EI * model.section(section).material.youngs_modulus_Pa * dI;
+    };
+    double dmass = 0.0;
+    for (const auto& [k, f] : fields) dmass += MassDerivative(p.sections[static_cast<std::size_t>(k)], f);
+    // The frequency's derivative.
+    double dfreq = 0.0;
+    bool dfreq_ok = false;
+    if (frequency_ok) {
+      Eigen::MatrixXd dC = WeightedFlexibility(model, lump_stations, weight);
+      // dM, and the lumps' stations (each segment's mass centre) moving with
+      // the radii, by central differences of the lumping alone.
+      const double h = 1e-6 * (space_.upper()(i) - space_.lower()(i));
+      Eigen::VectorXd xp = x, xm = x;
+      xp(i) += h;
+      xm(i) -= h;
+      const Problem pp = space_.Apply(xp), pm = space_.Apply(xm);
+      const std::vector<Lump> lp = BuildLumps(pp, BeamModel(pp)), lm = BuildLumps(pm, BeamModel(pm));
+      const Eigen::MatrixXd Mp = LumpedMassMatrix(lp), Mm = LumpedMassMatrix(lm);
+      if (Mp.rows() == phi.size() && Mm.rows() == phi.size()) {
+        const Eigen::MatrixXd dM = (Mp - Mm) / (2.0 * h);
+        std::vector<double> sp, sm;
+        for (const auto& l : lp) sp.push_back(l.x_m);
+        for (const auto& l : lm) sm.push_back(l.x_m);
+        if (sp != lump_stations || sm != lump_stations)
+          dC += (FlexibilityMatrix(model, sp) - FlexibilityMatrix(model, sm)) / (2.0 * h);
+        const double dlambda =
+            (-lambda * lambda * Mphi.dot(dC * Mphi) - lambda * phi.dot(dM * phi)) / modal_mass;
+        dfreq = dlambda / (4.0 * kPi * std::sqrt(lambda));
+        dfreq_ok = true;
+      }
+    }
+    // Objective.
+    {
+      double dJ = 0.0;
+      bool ok = true;
+      std::size_t tip_index = 0;
+      for (std::size_t k = 0; k < o.objective.size() && ok; ++k) {
+        const ObjectiveTerm& t = o.objective[k];
+        const double c = t.weight / scales_[k];
+        switch (t.kind) {
+          case ObjectiveKind::kTipDeflection:
+          case ObjectiveKind::kTipRotation: {
+            const Tip& tip = tips[tip_index++];
+            if (!tip.ok) {
+              ok = false;
+              break;
+            }
+            const Eigen::MatrixXd dC = WeightedFlexibility(model, tip.stations, weight);
+            const auto ns = static_cast<Eigen::Index>(tip.stations.size());
+            const bool is_z = t.kind == ObjectiveKind::kTipDeflection;
+            const double v = is_z ? tip.z : tip.theta;
+            const double dv = dC.row(is_z ? 0 : ns).dot(tip.loads);
+            dJ += c * (v < 0 ? -dv : dv);
+            break;
+          }
+          case ObjectiveKind::kMass: dJ += c * dmass; break;
+          case ObjectiveKind::kFrequency:
+            if (t.frequency_model != FrequencyModel::kLumped || !dfreq_ok) ok = false;
+            dJ -= c * dfreq;
+            break;
+          default: ok = false;
+        }
+      }
+      if (ok) {
+        (*grad)(i) = dJ;
+        d[0] = 1;
+      }
+    }
+    // Constraints.
+    for (std::size_t j = 0; j < m; ++j) {
+      const ConstraintValue& c = e.constraints[j];
+      double v = 0.0;
+      bool ok = true;
+      if (c.kind == "wall") {
+        const Section& s = p.sections[static_cast<std::size_t>(c.section)];
+        const double r_min = std::min(s.r_start_m, s.r_end_m);
+        const double t_min = oc.min_wall_m.value_or(0.0);
+        // (r_h + t) / r_min - 1 with t = max(t_min, 1e-3 r_min).
+        const double num = s.r_hole_m + (t_min > 1e-3 * r_min ? t_min : 0.0);
+        for (const auto& [k, f] : fields) {
+          if (k != c.section) continue;
+          if (f == DesignField::kRHole) v += 1.0 / r_min;
+          if (f == (c.start_is_min ? DesignField::kRStart : DesignField::kREnd))
+            v -= num / (r_min * r_min);
+        }
+      } else if (c.kind == "envelope") {
+        for (const auto& [k, f] : fields)
+          if (k == c.section) v += AtX(model, k, f, c.at_x_m).dr / c.limit;
+      } else if (c.kind == "length") {
+        v = 0.0;
+      } else if (c.kind == "stress") {
+        const LoadCase* lc = FindLoadCase(p, c.load_case);
+        ok = lc && !lc->self_weight;
+        if (ok && c.quantity > 0.0) {
+          const SectionProperties sp = model.PropertiesAt(c.section, c.at_x_m);
+          for (const auto& [k, f] : fields) {
+            if (k != c.section) continue;
+            const FieldDerivative fd = AtX(model, k, f, c.at_x_m);
+            v += (c.quantity / c.limit) *
+                 (fd.dr / sp.outer_radius_m - fd.dI / sp.second_moment_m4);
+          }
+        }
+      } else if (c.kind == "mass") {
+        v = dmass / c.limit;
+      } else if (c.kind == "frequency" && oc.frequency_model == FrequencyModel::kLumped) {
+        ok = dfreq_ok;
+        v = -dfreq / c.limit;
+      } else {
+        ok = false;
+      }
+      if (ok) {
+        (*J)(static_cast<Eigen::Index>(j), i) = v;
+        d[j + 1] = 1;
+      }
+    }
+  }
+}
+
+}  // namespace sting
