@@ -152,6 +152,11 @@ class Reader {
       } else if (!(v.lower > 0.0)) {
         lo.Fail(fmt::format("the lower bound of {} must be positive, found {}",
                             ToString(slot.field), lo.Describe(v.lower, QK::kLength)));
+      } else if (v.lower < 1e-6) {
+        // The reader's smallest section dimension: a design at the bound
+        // must read back.
+        lo.Fail(fmt::format("the lower bound of {} is implausibly small (at least {})",
+                            ToString(slot.field), lo.Describe(1e-6, QK::kLength)));
       }
       if (!(v.upper > v.lower))
         hi.Fail(fmt::format("max {} is not above min {}", hi.Describe(v.upper, QK::kLength),

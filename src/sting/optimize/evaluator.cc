@@ -553,9 +553,15 @@ void Evaluator::Difference(const Eigen::VectorXd& x, const Evaluation& at_x, Eig
     xm(i) -= h;
     step = h;
   }
-  const Evaluation ep = central || xp(i) != x(i) ? Analyse(xp) : at_x;
-  const Evaluation em = central || xm(i) != x(i) ? Analyse(xm) : at_x;
+  Evaluation ep = central || xp(i) != x(i) ? Analyse(xp) : at_x;
+  Evaluation em = central || xm(i) != x(i) ? Analyse(xm) : at_x;
   evaluations_ += (central ? 2 : 1);
+  // A failed side (a trial design beside the edge of what can be
+  // analysed): the one-sided difference from the other.
+  if (central && ep.ok != em.ok) {
+    (ep.ok ? em : ep) = at_x;
+    step = h;
+  }
   if (!ep.ok || !em.ok)
     throw NumericalError(fmt::format("an analysis failed beside the design point: {}",
                                      !ep.ok ? ep.error : em.error));
