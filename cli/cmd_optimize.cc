@@ -5,6 +5,8 @@
 // ones; the results are still written).
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <csignal>
 #include <cstdio>
 #include <memory>
 
@@ -18,6 +20,11 @@
 
 namespace sting::cli {
 namespace {
+
+extern "C" void OnInterrupt(int) {
+  RequestInterrupt();
+  std::signal(SIGINT, SIG_DFL);
+}
 
 struct OptimizeCommandOptions {
   std::string problem, json, out_problem, plot, library, algorithm;
@@ -61,7 +68,18 @@ int RunOptimize(const OptimizeCommandOptions& options) {
   if (options.max_evaluations > 0) s.max_evaluations = options.max_evaluations;
   if (options.gradient_check) s.gradient_check = true;
 
-  const OptimizeResult result = Optimize(problem);
+  // Ctrl-C stops the solves and keeps what they found; a second one ends
+  // the program at once.
+  ClearInterrupt();
+  const auto previous = std::signal(SIGINT, OnInterrupt);
+  OptimizeResult result;
+  try {
+    result = Optimize(problem);
+  } catch (const InterruptedError&) {
+    std::signal(SIGINT, previous);
+    throw NumericalError("interrupted before any design was analysed: nothing written");
+  }
+  std::signal(SIGINT, previous);
   const CandidateResult& w = result.candidates[static_cast<std::size_t>(result.winner)];
   const DesignSpace space(problem, w.materials);
   const Problem design = space.Apply(w.x);
@@ -98,6 +116,15 @@ int RunOptimize(const OptimizeCommandOptions& options) {
   if (!options.plot.empty())
     for (const PlotOutcome& p : PlotOptimum(options.plot, design, result))
       if (!p.message.empty()) fmt::print(stderr, "note: {}\n", p.message);
+  if (result.interrupted) {
+    fmt::print(stderr,
+               "interrupted: the results so far are written ({} of {} material assignments "
+               "finished; the best design {})\n",
+               std::count_if(result.candidates.begin(), result.candidates.end(),
+                             [](const CandidateResult& c) { return !c.interrupted; }),
+               result.candidates.size(), recheck.feasible ? "is feasible" : "is not feasible");
+    return 1;
+  }
   if (!recheck.feasible) {
     fmt::print(stderr, "check failed: {}\n", json["message"].get<std::string>());
     return 1;

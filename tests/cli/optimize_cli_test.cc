@@ -4,6 +4,7 @@
 // constraint on an impossible problem, bad input.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -179,6 +180,34 @@ TEST(OptimizeCli, TransientPeakObjectiveMatchesSimulate) {
   EXPECT_NEAR(j["objective_terms"][0]["value"].get<double>(),
               std::fabs(sim["summary"]["theta_1"]["peak"].get<double>()), 1e-9);
   EXPECT_EQ(j["objective_terms"][0]["unit"], "deg");
+}
+
+// Ctrl-C: the run stops, keeps the finished assignments and the best point
+// of the interrupted ones, writes the results and says so.
+TEST(OptimizeCli, InterruptKeepsTheResultsSoFar) {
+  ScratchDir dir;
+  json p = json::parse(ReadText(SourcePath("problems/hirt_sizing_runtime.json")));
+  p["optimize"]["solver"]["multistart"] = 40;  // a long run (tens of seconds)
+  p["optimize"]["solver"]["threads"] = 1;
+  WriteText(dir.path() / "p.json", p.dump());
+  const auto start = std::chrono::steady_clock::now();
+  CliResult r = RunSting(
+      "optimize p.json --json out.json 2> int_err.txt & pid=$!; sleep 2; kill -INT $pid; wait $pid",
+      dir.path());
+  r.err = ReadText(dir.path() / "int_err.txt");
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("interrupted: the results so far are written"), std::string::npos) << r.err;
+  EXPECT_LT(seconds, 15.0);
+  const json j = json::parse(ReadText(dir.path() / "out.json"));
+  EXPECT_EQ(j["interrupted"], true);
+  EXPECT_TRUE(j["design"].is_object());
+  ASSERT_EQ(j["candidates"].size(), 8u);
+  int not_run = 0;
+  for (const json& c : j["candidates"])
+    if (c["status"] == "not run (interrupted)") ++not_run;
+  EXPECT_GT(not_run, 0);
 }
 
 TEST(OptimizeCli, BadInput) {

@@ -1,7 +1,8 @@
 // libFuzzer target: arbitrary bytes as a problem file. Bad input must end in
 // InputError; a valid problem is analysed (static, Rayleigh, lumping,
 // influence, lumped modes and, with aerodynamics, divergence and trim), where
-// only NumericalError may be thrown and every reported number must be finite.
+// only NumericalError may be thrown and every reported number must be finite;
+// with an optimize block, the initial design's evaluation and gradients.
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -15,6 +16,7 @@
 #include "sting/io/json_reader.h"
 #include "sting/io/problem_reader.h"
 #include "sting/model/errors.h"
+#include "sting/optimize/evaluator.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace sting;
@@ -58,6 +60,25 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
   } catch (const NumericalError&) {
   } catch (const std::invalid_argument&) {
+  }
+  // An optimize block: its initial design analysed once, with the gradients
+  // (never a throw from the evaluation; failures are flagged, and a success
+  // has finite numbers).
+  if (problem.optimize && problem.sections.size() <= 16 && problem.lump_boundaries_m.size() <= 65 &&
+      !problem.simulation) {
+    try {
+      const DesignSpace space(problem, OwnMaterials(problem));
+      Evaluator ev(space, ObjectiveScales(problem));
+      const Evaluation e = ev.Evaluate(space.initial());
+      if (e.ok) {
+        if (!std::isfinite(e.objective) || !std::isfinite(e.max_violation)) __builtin_trap();
+        Eigen::VectorXd g;
+        Eigen::MatrixXd J;
+        ev.Gradients(space.initial(), e, &g, &J);
+        if (!g.allFinite() || !J.allFinite()) __builtin_trap();
+      }
+    } catch (const NumericalError&) {
+    }
   }
   return 0;
 }

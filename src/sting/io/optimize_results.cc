@@ -180,6 +180,7 @@ nlohmann::json OptimizeJson(const Problem& problem, const OptimizeResult& result
     return p;
   }());
   j["method"] = result.method;
+  j["interrupted"] = result.interrupted;
   j["solver"] = {{"library", o.solver.library == OptimizerLibrary::kIpopt ? "ipopt" : "nlopt"},
                  {"algorithm", o.solver.library == OptimizerLibrary::kIpopt ? "ipopt" : o.solver.algorithm},
                  {"tolerance", o.solver.tolerance},
@@ -241,7 +242,8 @@ nlohmann::json OptimizeJson(const Problem& problem, const OptimizeResult& result
                                                            : nlohmann::json()},
                          {"status", c.status},
                          {"evaluations", c.evaluations},
-                         {"active_constraints", ActiveConstraints(c.evaluation)}};
+                         {"active_constraints", ActiveConstraints(c.evaluation)},
+                         {"interrupted", c.interrupted}};
     if (!c.error.empty()) cj["error"] = c.error;
     cands.push_back(cj);
   }
@@ -265,7 +267,10 @@ nlohmann::json OptimizeJson(const Problem& problem, const OptimizeResult& result
   if (recheck.evaluation.q_divergence_Pa)
     j["responses"]["q_divergence"] = u(*recheck.evaluation.q_divergence_Pa, QK::kStress);
   std::string message;
-  if (recheck.feasible && !w.solver_success) {
+  if (result.interrupted) {
+    message = std::string("interrupted: the best design so far, ") +
+              (recheck.feasible ? "feasible" : "not feasible");
+  } else if (recheck.feasible && !w.solver_success) {
     message = "the design satisfies every constraint, but the solver did not converge (" +
               w.status + "): it is not shown optimal";
   } else if (recheck.feasible) {

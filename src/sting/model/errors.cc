@@ -1,5 +1,7 @@
 #include "sting/model/errors.h"
 
+#include <atomic>
+
 namespace sting {
 namespace {
 std::string Compose(const std::string& file, const std::string& pointer,
@@ -17,5 +19,14 @@ InputError::InputError(std::string file, std::string pointer,
       file_(std::move(file)),
       pointer_(std::move(pointer)),
       message_(std::move(message)) {}
+
+namespace {
+std::atomic<bool> interrupt_flag{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+}  // namespace
+
+bool InterruptRequested() { return interrupt_flag.load(std::memory_order_relaxed); }
+void RequestInterrupt() { interrupt_flag.store(true, std::memory_order_relaxed); }
+void ClearInterrupt() { interrupt_flag.store(false, std::memory_order_relaxed); }
 
 }  // namespace sting

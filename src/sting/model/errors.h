@@ -38,4 +38,18 @@ class NumericalError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The user interrupted a long run (Ctrl-C): thrown from inside an analysis
+// loop once InterruptRequested() is set, caught where the results so far
+// can still be kept.
+class InterruptedError : public std::runtime_error {
+ public:
+  InterruptedError() : std::runtime_error("interrupted") {}
+};
+
+// Set by the command line's SIGINT handler (async-signal-safe: a lock-free
+// atomic flag), read by the long loops.
+bool InterruptRequested();
+void RequestInterrupt();
+void ClearInterrupt();
+
 }  // namespace sting

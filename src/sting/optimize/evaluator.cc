@@ -487,12 +487,14 @@ Evaluation Evaluator::AnalyseProblem(Problem p) const {
 }
 
 Evaluation Evaluator::Evaluate(const Eigen::VectorXd& x) {
+  if (InterruptRequested()) throw InterruptedError();
   Evaluation e = Analyse(x);
   ++evaluations_;
   history_.push_back(e.ok ? e.objective : std::numeric_limits<double>::quiet_NaN());
   if (e.ok && e.max_violation <= tol_ && (!best_x_ || e.objective < best_f_)) {
     best_x_ = x;
     best_f_ = e.objective;
+    best_e_ = e;
   }
   return e;
 }
@@ -536,6 +538,7 @@ void Evaluator::FiniteDifferenceGradients(const Eigen::VectorXd& x, const Evalua
 
 void Evaluator::Difference(const Eigen::VectorXd& x, const Evaluation& at_x, Eigen::Index i,
                            Eigen::VectorXd* grad, Eigen::MatrixXd* jacobian) {
+  if (InterruptRequested()) throw InterruptedError();
   const auto m = static_cast<Eigen::Index>(at_x.constraints.size());
   const Eigen::VectorXd& lo = space_.lower();
   const Eigen::VectorXd& hi = space_.upper();

@@ -110,7 +110,8 @@ class Evaluator {
   // material assignment so that their objectives compare.
   Evaluator(const DesignSpace& space, std::vector<double> scales);
 
-  // The exact analyses at x (never throws for a failed analysis: ok = false).
+  // The exact analyses at x (never throws for a failed analysis: ok = false;
+  // throws InterruptedError once an interrupt is requested).
   Evaluation Evaluate(const Eigen::VectorXd& x);
   // The same analyses of a whole problem as given (the re-check of a
   // written design); the constraints are those of this space's block.
@@ -133,6 +134,7 @@ class Evaluator {
   // The best feasible design seen (max violation <= tol), if any.
   const std::optional<Eigen::VectorXd>& best_feasible() const { return best_x_; }
   double best_feasible_objective() const { return best_f_; }
+  const Evaluation& best_feasible_evaluation() const { return best_e_; }
   double feasibility_tolerance() const { return tol_; }
   std::vector<double>& history() { return history_; }
   const std::vector<double>& term_scales() const { return scales_; }
@@ -147,6 +149,7 @@ class Evaluator {
   long evaluations_ = 0;
   std::optional<Eigen::VectorXd> best_x_;
   double best_f_ = 0.0;
+  Evaluation best_e_;
   double tol_ = 1e-6;
   std::vector<double> history_;
 };

@@ -187,7 +187,7 @@ SolveOutcome RunNlopt(ScaledProblem& sp, const Evaluation& e0, const OptimizerSe
     out.status = "NLOPT_ROUNDOFF_LIMITED";
     out.success = true;  // NLopt: the result is still useful
   } catch (const std::exception& ex) {
-    out.status = "NLOPT_FAILURE";
+    out.status = InterruptRequested() ? "NLOPT_FORCED_STOP (interrupted)" : "NLOPT_FAILURE";
     out.error = sp.last_error().empty() ? ex.what() : sp.last_error();
   }
   out.x = sp.ToX(u.data());
@@ -364,6 +364,8 @@ void RunParallel(std::size_t count, int threads, const std::function<void(std::s
       for (std::size_t i; (i = next++) < count;) {
         try {
           job(i);
+        } catch (const InterruptedError&) {
+          // The job keeps its default (not run); the caller sees the flag.
         } catch (...) {
           std::lock_guard<std::mutex> lock(failure_mutex);
           if (!failure) failure = std::current_exception();
@@ -453,6 +455,13 @@ CandidateResult SolveCandidate(const Problem& problem, const std::vector<int>& m
   CandidateResult c;
   c.materials = materials;
   c.material_names = space.MaterialNames();
+  if (InterruptRequested()) {
+    c.status = "not run (interrupted)";
+    c.interrupted = true;
+    c.evaluation.ok = false;
+    c.x = space.initial();
+    return c;
+  }
   const Evaluation e0 = ev.Evaluate(space.initial());
   if (!e0.ok) {
     c.status = "not solved";
@@ -479,6 +488,30 @@ CandidateResult SolveCandidate(const Problem& problem, const std::vector<int>& m
   for (const Eigen::VectorXd& u0 : starts) {
     SolveOutcome out = s.library == OptimizerLibrary::kIpopt ? RunIpopt(sp, e0, s, u0)
                                                              : RunNlopt(sp, e0, s, u0, rng());
+    if (InterruptRequested()) {
+      // Keep what was found: the best feasible point analysed, else the
+      // start; no further analysis.
+      c.interrupted = true;
+      c.solver_success = false;
+      if (ev.best_feasible() &&
+          (first || !c.feasible || ev.best_feasible_objective() < c.evaluation.objective)) {
+        c.x = *ev.best_feasible();
+        c.evaluation = ev.best_feasible_evaluation();
+        c.feasible = true;
+        c.status = "interrupted (the best feasible point seen kept)";
+      } else if (first) {
+        c.x = space.initial();
+        c.evaluation = e0;
+        c.feasible = e0.max_violation <= ev.feasibility_tolerance();
+        c.status = "interrupted before a feasible point (the initial design kept)";
+      } else {
+        c.status += " (interrupted in a later start)";
+      }
+      c.history = sp.trace();
+      c.starts = static_cast<int>(starts.size());
+      c.evaluations = ev.evaluations();
+      return c;
+    }
     if (s.algorithm == "GN_ISRES" && s.library == OptimizerLibrary::kNlopt && out.error.empty()) {
       // A stochastic global search ends near, not at, a constrained optimum
       // (an equality it never meets exactly): SLSQP polishes its result.
@@ -519,7 +552,7 @@ CandidateResult SolveCandidate(const Problem& problem, const std::vector<int>& m
                                          "point seen kept)",
                                          c.evaluation.max_violation);
     c.x = *ev.best_feasible();
-    c.evaluation = ev.Evaluate(c.x);
+    c.evaluation = ev.best_feasible_evaluation();
     c.feasible = true;
     c.multipliers.clear();
   }
@@ -559,7 +592,7 @@ OptimizeResult Optimize(const Problem& problem) {
     result.candidates.push_back(SolveCandidate(problem, own, scales));
     std::vector<int> current = own;
     std::size_t best = 0;
-    for (bool changed = true; changed;) {
+    for (bool changed = true; changed && !InterruptRequested();) {
       changed = false;
       for (std::size_t k = 0; k < o.materials.size(); ++k) {
         std::vector<std::vector<int>> trials;
@@ -575,6 +608,7 @@ OptimizeResult Optimize(const Problem& problem) {
         RunParallel(trials.size(), o.solver.threads,
                     [&](std::size_t i) { solved[i] = SolveCandidate(problem, trials[i], scales); });
         for (auto& c : solved) {
+          if (c.material_names.empty()) continue;  // not run (interrupted)
           result.candidates.push_back(std::move(c));
           if (Better(result.candidates.back(), result.candidates[best])) {
             best = result.candidates.size() - 1;
@@ -585,16 +619,29 @@ OptimizeResult Optimize(const Problem& problem) {
       }
     }
   }
+  result.interrupted = InterruptRequested();
   for (std::size_t i = 0; i < result.candidates.size(); ++i) {
+    if (result.candidates[i].material_names.empty()) {
+      // Never started (interrupted first).
+      result.candidates[i].status = "not run (interrupted)";
+      result.candidates[i].interrupted = true;
+      result.candidates[i].evaluation.ok = false;
+      const DesignSpace space(problem, decode(static_cast<long>(i)));
+      result.candidates[i].materials = space.materials();
+      result.candidates[i].material_names = space.MaterialNames();
+      result.candidates[i].x = space.initial();
+    }
     result.evaluations += result.candidates[i].evaluations;
     if (!result.candidates[i].evaluation.ok) continue;
     if (result.winner < 0 ||
         Better(result.candidates[i], result.candidates[static_cast<std::size_t>(result.winner)]))
       result.winner = static_cast<int>(i);
   }
-  if (result.winner < 0)
+  if (result.winner < 0) {
+    if (result.interrupted) throw InterruptedError();
     throw NumericalError(fmt::format("no design could be analysed: {}",
                                      result.candidates.front().error));
+  }
   result.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;

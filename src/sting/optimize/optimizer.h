@@ -42,6 +42,7 @@ struct CandidateResult {
   int starts = 1;
   std::vector<double> history;  // objective of each solver iterate
   std::string error;            // an analysis or solver failure
+  bool interrupted = false;     // Ctrl-C: stopped early (or never run)
 };
 
 struct GradientCheck {
@@ -61,10 +62,15 @@ struct OptimizeResult {
   std::optional<GradientCheck> gradient_check;
   long evaluations = 0;
   double seconds = 0.0;
+  bool interrupted = false;  // Ctrl-C: the finished candidates and the best so far
 };
 
 // `problem` must hold an optimize block (the solver settings are read from
-// it). Throws NumericalError when no candidate could be analysed at all.
+// it). Throws NumericalError when no candidate could be analysed at all, and
+// InterruptedError when an interrupt came before any was. After an
+// interrupt (InterruptRequested()) it returns what it has: the finished
+// candidates, the best point of the interrupted ones, the rest marked not
+// run.
 OptimizeResult Optimize(const Problem& problem);
 
 // One continuous solve for one material assignment (for tests and the
