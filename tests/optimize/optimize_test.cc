@@ -397,8 +397,8 @@ TEST(Optimize, MultistartKeepsTheBestStart) {
 
 // The analytic sensitivities (sensitivities.cc) against central finite
 // differences of the exact analyses, on random designs of the HIRT sizing
-// study (stress, lumped frequency, mass, envelope, wall; the divergence is
-// differenced in both) and of a hollow tapered sting with the hole free and
+// study (stress, lumped frequency, mass, envelope, wall, divergence) and of
+// a hollow tapered sting with the hole free and
 // a frequency objective: 1e-6 relative to the row's scale.
 void CompareGradients(const Problem& p, const std::vector<int>& materials, unsigned seed,
                       int designs, int* analytic_rows) {
@@ -439,9 +439,9 @@ TEST(Optimize, AnalyticGradientsAgreeWithCentralDifferences) {
   const Problem sizing = Sizing();
   int rows = 0;
   for (int a = 0; a < 2; ++a) CompareGradients(sizing, {a, 1 - a, 0}, 11u + static_cast<unsigned>(a), 4, &rows);
-  // Everything but the divergence row is analytic: 3 variables x (objective
-  // + 3 walls + 4 envelope nodes + 3 stresses + frequency + mass) per design.
-  EXPECT_EQ(rows, 2 * 4 * 3 * 13);
+  // Every row is analytic: 3 variables x (objective + 3 walls + 4 envelope
+  // nodes + 3 stresses + frequency + mass + divergence) per design.
+  EXPECT_EQ(rows, 2 * 4 * 3 * 14);
   nlohmann::json j = nlohmann::json::parse(R"({
     "units": "SI",
     "sting": {"sections": [

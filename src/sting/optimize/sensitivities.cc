@@ -1,9 +1,9 @@
 // Analytic sensitivities of the optimiser's responses to the radius
 // variables (r_start, r_end, r_hole of a section, and the fields that links
 // make follow them). A length variable moves every station and is left to
-// central differences, as are the divergence, the converged-reference
-// frequency, the transient and any load case with self-weight (whose loads
-// change with the design).
+// central differences, as are the converged-reference frequency, the
+// transient and any load case with self-weight (whose loads change with the
+// design).
 //
 // Section k, x0 its start, xi = (x - x0)/length, r(x) = r_s + (r_e - r_s) xi:
 //   I = pi/4 (r^4 - r_h^4):  dI/dr_s = pi r^3 (1 - xi),  dI/dr_e = pi r^3 xi,
@@ -29,10 +29,19 @@
 // stations on the same beam), which cost no structural re-analysis.
 // Wall (r_h + t)/r_min - 1 and envelope r(x^)/r_max(x^) - 1 differentiate
 // directly at the radius and point that bind.
+// Divergence: mu = 1/q_D is the largest real eigenvalue of C A; with phi
+// and psi its right and left eigenvectors, d mu = psi^T d(C A) phi / psi^T phi,
+// d(C A) = dC A + C dA, dC as above (the lumps' station motion included) and
+// dA (the quasi-steady loads per unit q move with the lumps' stations, and
+// with K through the axial force) by differences of the aerodynamic matrix
+// alone. No divergence: the row is -1 whatever the design, derivative 0.
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <numbers>
 
+#include "sting/aero/aero_system.h"
+#include "sting/aero/static_aeroelastic.h"
 #include "sting/beam/beam_model.h"
 #include "sting/beam/influence.h"
 #include "sting/beam/lumping.h"
@@ -183,6 +192,46 @@ void Evaluator::AnalyticGradients(const Eigen::VectorXd& x, const Evaluation& e,
     }
   }
 
+  // The divergence eigenvalue mu = 1/q_D of C A (right eigenvector phi_D,
+  // left psi_D): d mu = psi^T (dC A + C dA) phi / psi^T phi.
+  struct Divergence {
+    bool ok = false, diverges = false;
+    std::vector<double> stations;
+    Eigen::MatrixXd C, A;
+    Eigen::VectorXd phi, psi;
+    double denominator = 0.0, alpha_p = 0.0;
+  } dvg;
+  if (oc.min_divergence_margin && p.aerodynamics) {
+    const std::vector<Lump> lumps = BuildLumps(p, model);
+    for (const auto& l : lumps) dvg.stations.push_back(l.x_m);
+    const InfluenceResult inf = ComputeInfluence(model, dvg.stations);
+    const AeroSystem sys = BuildAeroSystem(p, model, lumps, inf.K);
+    dvg.alpha_p = p.aerodynamics->flow.alpha_p.Value(0.0);
+    const DivergenceResult d = SolveDivergence(sys, inf.C, inf.K, dvg.alpha_p, p.aerodynamics->q_max_Pa);
+    dvg.diverges = d.diverges;
+    dvg.ok = !d.diverges;  // no divergence: g = -1 whatever the design
+    if (d.diverges) {
+      dvg.C = inf.C;
+      dvg.A = d.A;
+      dvg.phi = d.shape;
+      const double mu = 1.0 / d.q_divergence_Pa;
+      const Eigen::MatrixXd CA = inf.C * d.A;
+      const Eigen::EigenSolver<Eigen::MatrixXd> es(CA.transpose(), true);
+      if (es.info() == Eigen::Success) {
+        Eigen::Index best = 0;
+        for (Eigen::Index k = 1; k < es.eigenvalues().size(); ++k)
+          if (std::abs(es.eigenvalues()(k) - mu) < std::abs(es.eigenvalues()(best) - mu)) best = k;
+        const std::complex<double> lam = es.eigenvalues()(best);
+        const Eigen::VectorXcd v = es.eigenvectors().col(best);
+        if (std::abs(lam - mu) <= 1e-8 * std::abs(mu) && v.imag().norm() <= 1e-10 * v.norm()) {
+          dvg.psi = v.real();
+          dvg.denominator = dvg.psi.dot(dvg.phi);
+          dvg.ok = std::fabs(dvg.denominator) > 1e-8 * dvg.psi.norm() * dvg.phi.norm();
+        }
+      }
+    }
+  }
+
   for (int i = 0; i < n; ++i) {
     const auto& fields = space_.driven(i);
     if (std::any_of(fields.begin(), fields.end(),
@@ -223,6 +272,36 @@ void Evaluator::AnalyticGradients(const Eigen::VectorXd& x, const Evaluation& e,
             (-lambda * lambda * Mphi.dot(dC * Mphi) - lambda * phi.dot(dM * phi)) / modal_mass;
         dfreq = dlambda / (4.0 * kPi * std::sqrt(lambda));
         dfreq_ok = true;
+      }
+    }
+    // The divergence eigenvalue's derivative: dC analytic (with the lumps'
+    // station motion), dA by differences of the aerodynamic matrix alone.
+    double dmu = 0.0;
+    bool dmu_ok = dvg.ok;
+    if (dvg.ok && dvg.diverges) {
+      const double h = 1e-6 * (space_.upper()(i) - space_.lower()(i));
+      Eigen::VectorXd xp = x, xm = x;
+      xp(i) += h;
+      xm(i) -= h;
+      const Problem pp = space_.Apply(xp), pm = space_.Apply(xm);
+      const BeamModel bp(pp), bm(pm);
+      const std::vector<Lump> lp = BuildLumps(pp, bp), lm = BuildLumps(pm, bm);
+      std::vector<double> sp, sm;
+      for (const auto& l : lp) sp.push_back(l.x_m);
+      for (const auto& l : lm) sm.push_back(l.x_m);
+      if (sp.size() == dvg.stations.size() && sm.size() == dvg.stations.size()) {
+        Eigen::MatrixXd dC = WeightedFlexibility(model, dvg.stations, weight);
+        if (sp != dvg.stations || sm != dvg.stations)
+          dC += (FlexibilityMatrix(model, sp) - FlexibilityMatrix(model, sm)) / (2.0 * h);
+        const InfluenceResult ip = ComputeInfluence(bp, sp), im = ComputeInfluence(bm, sm);
+        const AeroSystem ap = BuildAeroSystem(pp, bp, lp, ip.K), am = BuildAeroSystem(pm, bm, lm, im.K);
+        const Eigen::VectorXd zero = Eigen::VectorXd::Zero(dvg.A.rows());
+        const Eigen::MatrixXd dA = (EvaluateStaticAero(ap, 1.0, dvg.alpha_p, zero).dQdq -
+                                    EvaluateStaticAero(am, 1.0, dvg.alpha_p, zero).dQdq) /
+                                   (2.0 * h);
+        dmu = dvg.psi.dot((dC * dvg.A + dvg.C * dA) * dvg.phi) / dvg.denominator;
+      } else {
+        dmu_ok = false;
       }
     }
     // Objective.
@@ -298,6 +377,9 @@ void Evaluator::AnalyticGradients(const Eigen::VectorXd& x, const Evaluation& e,
         }
       } else if (c.kind == "mass") {
         v = dmass / c.limit;
+      } else if (c.kind == "divergence") {
+        ok = dmu_ok;
+        v = (1.0 + *oc.min_divergence_margin) * p.aerodynamics->q_max_Pa * dmu;
       } else if (c.kind == "frequency" && oc.frequency_model == FrequencyModel::kLumped) {
         ok = dfreq_ok;
         v = -dfreq / c.limit;
