@@ -6,6 +6,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <map>
+#include <sstream>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "cli_support.h"
@@ -208,6 +211,35 @@ TEST(OptimizeCli, InterruptKeepsTheResultsSoFar) {
   for (const json& c : j["candidates"])
     if (c["status"] == "not run (interrupted)") ++not_run;
   EXPECT_GT(not_run, 0);
+}
+
+// --plot: the radius profile and the stress against the allowable; along
+// the optimal sting the plotted stress never passes the plotted allowable.
+TEST(OptimizeCli, PlotsStayWithinTheAllowable) {
+  ScratchDir dir;
+  const CliResult r =
+      RunSting("optimize " + SourcePath("problems/hirt_sizing.json") + " --plot plots", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_TRUE(std::filesystem::exists(dir.path() / "plots" / "optimum_radius.csv"));
+  const std::string csv = ReadText(dir.path() / "plots" / "optimum_stress.csv");
+  std::istringstream rows(csv);
+  std::string line;
+  std::map<std::string, std::vector<std::pair<double, double>>> series;
+  std::getline(rows, line);  // header
+  while (std::getline(rows, line)) {
+    const auto a = line.find(','), b = line.rfind(',');
+    std::string name = line.substr(0, a);
+    if (name.size() >= 2 && name.front() == '"') name = name.substr(1, name.size() - 2);
+    series[name].emplace_back(std::stod(line.substr(a + 1, b - a - 1)),
+                                           std::stod(line.substr(b + 1)));
+  }
+  ASSERT_EQ(series.size(), 2u);
+  const auto& stress = series["condition 7"];
+  const auto& allowable = series["allowable"];
+  ASSERT_EQ(stress.size(), allowable.size());
+  ASSERT_GT(stress.size(), 300u);
+  for (std::size_t i = 0; i < stress.size(); ++i)
+    EXPECT_LE(stress[i].second, allowable[i].second * (1 + 1e-9)) << "x = " << stress[i].first;
 }
 
 TEST(OptimizeCli, BadInput) {
