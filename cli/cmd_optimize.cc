@@ -145,7 +145,8 @@ void SetupOptimize(CLI::App& app, Runner* runner) {
   auto options = std::make_shared<OptimizeCommandOptions>();
   CLI::App* sub = app.add_subcommand(
       "optimize", "Size the sting (radii, lengths, materials) under the problem's optimize "
-                  "block. Exit 1 if no design satisfies every constraint.");
+                  "block. Exit 1 if no design satisfies every constraint, the solver did not "
+                  "converge, or the run was interrupted (Ctrl-C: the results so far are written).");
   sub->add_option("problem", options->problem, "Problem JSON file with an optimize block")
       ->required();
   sub->add_option("--json", options->json, "Write the results as JSON to FILE ('-': stdout)");
@@ -161,7 +162,7 @@ void SetupOptimize(CLI::App& app, Runner* runner) {
   sub->add_option("--threads", options->threads, "Candidate solves in parallel (0: all cores)")
       ->check(CLI::Range(0, 256));
   sub->add_option("--max-evaluations", options->max_evaluations,
-                  "Solver evaluations per continuous solve")
+                  "NLopt evaluations (Ipopt iterations) per start")
       ->check(CLI::Range(1, 10000000));
   sub->add_flag("--gradient-check", options->gradient_check,
                 "Compare the finite-difference gradients with a fourth-order stencil first");
