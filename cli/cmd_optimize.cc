@@ -4,6 +4,7 @@
 // candidate satisfies every constraint (the message names the violated
 // ones; the results are still written).
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <csignal>
@@ -12,6 +13,7 @@
 
 #include "common.h"
 #include "sting/io/json_reader.h"
+#include "sting/io/optimize_reader.h"
 #include "sting/io/optimize_results.h"
 #include "sting/io/results.h"
 #include "sting/io/problem_reader.h"
@@ -49,13 +51,11 @@ int RunOptimize(const OptimizeCommandOptions& options) {
       throw InputError("", "--library", fmt::format("unknown library '{}' (nlopt, ipopt)", options.library));
   }
   if (!options.algorithm.empty()) {
-    static const char* known[] = {"LD_SLSQP", "LD_MMA", "LD_CCSAQ", "LN_COBYLA", "GN_ISRES"};
-    if (std::none_of(std::begin(known), std::end(known),
+    if (std::none_of(std::begin(kNloptAlgorithms), std::end(kNloptAlgorithms),
                      [&](const char* k) { return options.algorithm == k; }))
       throw InputError("", "--algorithm",
-                       fmt::format("unknown NLopt algorithm '{}' (LD_SLSQP, LD_MMA, LD_CCSAQ, "
-                                   "LN_COBYLA, GN_ISRES)",
-                                   options.algorithm));
+                       fmt::format("unknown NLopt algorithm '{}' ({})", options.algorithm,
+                                   fmt::join(kNloptAlgorithms, ", ")));
     if ((options.algorithm == "LD_MMA" || options.algorithm == "LD_CCSAQ") &&
         problem.optimize->constraints.total_length_m)
       throw InputError("", "--algorithm",
@@ -114,7 +114,7 @@ int RunOptimize(const OptimizeCommandOptions& options) {
     outputs.emplace_back("-", OptimizeTable(problem, result, recheck));
   WriteOutputs(outputs);
   if (!options.plot.empty())
-    for (const PlotOutcome& p : PlotOptimum(options.plot, design, result))
+    for (const PlotOutcome& p : PlotOptimum(options.plot, design))
       if (!p.message.empty()) fmt::print(stderr, "note: {}\n", p.message);
   if (result.interrupted) {
     fmt::print(stderr,

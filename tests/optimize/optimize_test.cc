@@ -268,7 +268,7 @@ TEST(Optimize, StressConstraintIsTheContinuousMaximum) {
   int checked = 0;
   for (const auto& c : r.evaluation.constraints) {
     if (c.kind != "stress") continue;
-    const auto k = static_cast<std::size_t>(c.name[c.name.size() - 2] - '0');
+    const auto k = static_cast<std::size_t>(c.section);
     EXPECT_GE(c.quantity, grid[k] * (1 - 1e-12));
     EXPECT_LT(c.quantity, grid[k] * (1 + 2e-3));
     ++checked;

@@ -38,7 +38,7 @@ constexpr ObjectiveInfo kObjectives[] = {
     {"settling_time", ObjectiveKind::kSettlingTime, QK::kTime},
 };
 
-constexpr const char* kAlgorithms[] = {"LD_SLSQP", "LD_MMA", "LD_CCSAQ", "LN_COBYLA", "GN_ISRES"};
+constexpr const auto& kAlgorithms = kNloptAlgorithms;
 
 template <typename Range>
 std::string QuotedList(const Range& names) {

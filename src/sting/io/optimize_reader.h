@@ -87,6 +87,11 @@
 
 namespace sting {
 
+// The NLopt algorithms the optimiser offers (the reader's and the command
+// line's one list).
+inline constexpr const char* kNloptAlgorithms[] = {"LD_SLSQP", "LD_MMA", "LD_CCSAQ", "LN_COBYLA",
+                                                   "GN_ISRES"};
+
 // `node` is /optimize of a problem whose other blocks are read; `materials`
 // the problem's material map (library and definitions); section_names[i] the
 // "name" of /sting/sections/i ("" when it has none).

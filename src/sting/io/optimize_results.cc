@@ -337,9 +337,7 @@ std::string OptimizeTable(const Problem& problem, const OptimizeResult& result,
   return out;
 }
 
-std::vector<PlotOutcome> PlotOptimum(const std::string& directory, const Problem& design,
-                                     const OptimizeResult& result) {
-  (void)result;
+std::vector<PlotOutcome> PlotOptimum(const std::string& directory, const Problem& design) {
   const UnitConverter u{design.units};
   const OptimizeConstraints& oc = design.optimize->constraints;
   std::vector<PlotOutcome> out;

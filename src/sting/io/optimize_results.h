@@ -39,7 +39,6 @@ std::string OptimizeTable(const Problem& problem, const OptimizeResult& result,
                           const Recheck& recheck);
 // The radius profile (outer, hole, envelope) and the stress of each stress
 // load case against the allowable along the winning design.
-std::vector<PlotOutcome> PlotOptimum(const std::string& directory, const Problem& design,
-                                     const OptimizeResult& result);
+std::vector<PlotOutcome> PlotOptimum(const std::string& directory, const Problem& design);
 
 }  // namespace sting

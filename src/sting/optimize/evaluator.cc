@@ -490,7 +490,6 @@ Evaluation Evaluator::Evaluate(const Eigen::VectorXd& x) {
   if (InterruptRequested()) throw InterruptedError();
   Evaluation e = Analyse(x);
   ++evaluations_;
-  history_.push_back(e.ok ? e.objective : std::numeric_limits<double>::quiet_NaN());
   if (e.ok && e.max_violation <= tol_ && (!best_x_ || e.objective < best_f_)) {
     best_x_ = x;
     best_f_ = e.objective;

@@ -136,8 +136,6 @@ class Evaluator {
   double best_feasible_objective() const { return best_f_; }
   const Evaluation& best_feasible_evaluation() const { return best_e_; }
   double feasibility_tolerance() const { return tol_; }
-  std::vector<double>& history() { return history_; }
-  const std::vector<double>& term_scales() const { return scales_; }
 
  private:
   Evaluation Analyse(const Eigen::VectorXd& x) const;
@@ -151,7 +149,6 @@ class Evaluator {
   double best_f_ = 0.0;
   Evaluation best_e_;
   double tol_ = 1e-6;
-  std::vector<double> history_;
 };
 
 }  // namespace sting
