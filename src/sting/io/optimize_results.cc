@@ -63,9 +63,10 @@ namespace {
 
 // A path of the source file, relative to the source's folder, re-expressed
 // relative to the target's folder (absolute when there is no relative way).
-std::string Rebase(const std::string& path, const std::filesystem::path& from,
-                   const std::filesystem::path& to) {
+std::string Rebase(const std::string& path, std::filesystem::path from, std::filesystem::path to) {
   const std::filesystem::path p(path);
+  if (from.empty()) from = ".";  // a bare file name: the working folder
+  if (to.empty()) to = ".";
   if (p.is_absolute() || from == to) return path;
   std::error_code ec;
   const auto absolute = std::filesystem::weakly_canonical(std::filesystem::absolute(from / p), ec);
@@ -74,7 +75,7 @@ std::string Rebase(const std::string& path, const std::filesystem::path& from,
   return ec || relative.empty() ? absolute.string() : relative.string();
 }
 
-// Every "file" (a trace) under the aerodynamics block.
+// Every "file" (a trace) under a block.
 void RebaseFiles(nlohmann::json& j, const std::filesystem::path& from,
                  const std::filesystem::path& to) {
   if (j.is_object()) {
@@ -150,14 +151,20 @@ nlohmann::json DesignJson(const nlohmann::json& source, const Problem& original,
       }
     if (!found) define.push_back({{"name", s.material.name}, {"safety_factor", *s.material.safety_factor}});
   }
-  // Relative paths, from the target's folder.
+  RebasePaths(&out, source_file, target_file);
+  return out;
+}
+
+void RebasePaths(nlohmann::json* problem, const std::string& source_file,
+                 const std::string& target_file) {
+  nlohmann::json& out = *problem;
   const auto from = std::filesystem::path(source_file).parent_path();
   const auto to = std::filesystem::path(target_file).parent_path();
   if (out.contains("materials") && out["materials"].contains("library") &&
       out["materials"]["library"].is_string())
     out["materials"]["library"] = Rebase(out["materials"]["library"].get<std::string>(), from, to);
-  if (out.contains("aerodynamics")) RebaseFiles(out["aerodynamics"], from, to);
-  return out;
+  for (const char* block : {"aerodynamics", "identify"})
+    if (out.contains(block)) RebaseFiles(out[block], from, to);
 }
 
 nlohmann::json OptimizeJson(const Problem& problem, const OptimizeResult& result,

@@ -25,6 +25,12 @@ nlohmann::json DesignJson(const nlohmann::json& source, const Problem& original,
                           const Problem& design, const std::string& source_file,
                           const std::string& target_file);
 
+// The relative paths of a problem's JSON read from `source_file` (material
+// library, traces of the aerodynamics and identify blocks) re-expressed from
+// the folder of `target_file`.
+void RebasePaths(nlohmann::json* problem, const std::string& source_file,
+                 const std::string& target_file);
+
 // The exact re-check of the written design: read back from its JSON and
 // analysed again.
 struct Recheck {
