@@ -19,7 +19,9 @@ using QK = QuantityKind;
 
 // The factor to SI of the plain numbers of a history: the file's unit of the
 // kind, or the history's own "unit" (dimension-checked).
-double ValueFactor(const JsonNode& node, QK kind, const char* key = "unit") {
+}  // namespace
+
+double ValueFactor(const JsonNode& node, QK kind, const char* key) {
   if (auto u = node.Find(key)) {
     const std::string text = u->String();
     ParsedUnit unit;
@@ -35,6 +37,8 @@ double ValueFactor(const JsonNode& node, QK kind, const char* key = "unit") {
   }
   return SystemUnit(node.units(), kind).to_si;
 }
+
+namespace {
 
 std::vector<double> Numbers(const JsonNode& node, double factor, bool non_empty = true) {
   const auto elements = node.Elements(non_empty);
@@ -68,6 +72,8 @@ void CheckIncreasing(const JsonNode& array, const std::vector<double>& t) {
       array.Elements()[i].Fail(fmt::format(
           "values must increase strictly: {} follows {}", t[i], t[i - 1]));
 }
+
+}  // namespace
 
 CsvTable ReadTrace(const JsonNode& file_node, const std::string& base_dir) {
   std::filesystem::path path(file_node.String());
@@ -110,8 +116,6 @@ void CheckTraceTimes(const JsonNode& node, const CsvTable& table,
                                    "(the trace named at {} in {})",
                                    t[i], t[i - 1], node.pointer(), node.file()));
 }
-
-}  // namespace
 
 TimeHistory ReadHistory(const JsonNode& node, QK kind, const std::string& base_dir) {
   if (node.value().is_number() || node.value().is_string())

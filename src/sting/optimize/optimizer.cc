@@ -140,23 +140,6 @@ nlopt::algorithm NloptAlgorithm(const std::string& name) {
   throw std::invalid_argument("unknown NLopt algorithm " + name);
 }
 
-std::string NloptStatus(nlopt::result r) {
-  switch (r) {
-    case nlopt::SUCCESS: return "NLOPT_SUCCESS";
-    case nlopt::STOPVAL_REACHED: return "NLOPT_STOPVAL_REACHED";
-    case nlopt::FTOL_REACHED: return "NLOPT_FTOL_REACHED";
-    case nlopt::XTOL_REACHED: return "NLOPT_XTOL_REACHED";
-    case nlopt::MAXEVAL_REACHED: return "NLOPT_MAXEVAL_REACHED";
-    case nlopt::MAXTIME_REACHED: return "NLOPT_MAXTIME_REACHED";
-    case nlopt::FAILURE: return "NLOPT_FAILURE";
-    case nlopt::INVALID_ARGS: return "NLOPT_INVALID_ARGS";
-    case nlopt::OUT_OF_MEMORY: return "NLOPT_OUT_OF_MEMORY";
-    case nlopt::ROUNDOFF_LIMITED: return "NLOPT_ROUNDOFF_LIMITED";
-    case nlopt::FORCED_STOP: return "NLOPT_FORCED_STOP";
-    default: return fmt::format("NLOPT_RESULT_{}", static_cast<int>(r));
-  }
-}
-
 SolveOutcome RunNlopt(ScaledProblem& sp, const Evaluation& e0, const OptimizerSettings& s,
                       const Eigen::VectorXd& u0, unsigned long seed) {
   const auto n = static_cast<unsigned>(sp.n());
@@ -352,30 +335,6 @@ bool Better(const CandidateResult& a, const CandidateResult& b) {
   return a.evaluation.max_violation < b.evaluation.max_violation;
 }
 
-void RunParallel(std::size_t count, int threads, const std::function<void(std::size_t)>& job) {
-  const auto workers = static_cast<std::size_t>(
-      std::max(1, threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency())));
-  std::atomic<std::size_t> next{0};
-  std::vector<std::thread> pool;
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  for (std::size_t w = 0; w < std::min(workers, count); ++w)
-    pool.emplace_back([&] {
-      for (std::size_t i; (i = next++) < count;) {
-        try {
-          job(i);
-        } catch (const InterruptedError&) {
-          // The job keeps its default (not run); the caller sees the flag.
-        } catch (...) {
-          std::lock_guard<std::mutex> lock(failure_mutex);
-          if (!failure) failure = std::current_exception();
-        }
-      }
-    });
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
-}
-
 GradientCheck CheckGradients(const Problem& problem, const std::vector<int>& materials,
                              const std::vector<double>& scales) {
   const DesignSpace space(problem, materials);
@@ -439,6 +398,49 @@ GradientCheck CheckGradients(const Problem& problem, const std::vector<int>& mat
 }
 
 }  // namespace
+
+std::string NloptStatus(int result) {
+  const auto r = static_cast<nlopt::result>(result);
+  switch (r) {
+    case nlopt::SUCCESS: return "NLOPT_SUCCESS";
+    case nlopt::STOPVAL_REACHED: return "NLOPT_STOPVAL_REACHED";
+    case nlopt::FTOL_REACHED: return "NLOPT_FTOL_REACHED";
+    case nlopt::XTOL_REACHED: return "NLOPT_XTOL_REACHED";
+    case nlopt::MAXEVAL_REACHED: return "NLOPT_MAXEVAL_REACHED";
+    case nlopt::MAXTIME_REACHED: return "NLOPT_MAXTIME_REACHED";
+    case nlopt::FAILURE: return "NLOPT_FAILURE";
+    case nlopt::INVALID_ARGS: return "NLOPT_INVALID_ARGS";
+    case nlopt::OUT_OF_MEMORY: return "NLOPT_OUT_OF_MEMORY";
+    case nlopt::ROUNDOFF_LIMITED: return "NLOPT_ROUNDOFF_LIMITED";
+    case nlopt::FORCED_STOP: return "NLOPT_FORCED_STOP";
+    default: return fmt::format("NLOPT_RESULT_{}", static_cast<int>(r));
+  }
+}
+
+void RunParallel(std::size_t count, int threads, const std::function<void(std::size_t)>& job) {
+  const auto workers = static_cast<std::size_t>(
+      std::max(1, threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency())));
+  std::atomic<std::size_t> next{0};
+  std::vector<std::thread> pool;
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  for (std::size_t w = 0; w < std::min(workers, count); ++w)
+    pool.emplace_back([&] {
+      for (std::size_t i; (i = next++) < count;) {
+        try {
+          job(i);
+        } catch (const InterruptedError&) {
+          // The job keeps its default (not run); the caller sees the flag.
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(failure_mutex);
+          if (!failure) failure = std::current_exception();
+        }
+      }
+    });
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
 
 std::vector<std::string> ActiveConstraints(const Evaluation& e) {
   std::vector<std::string> names;

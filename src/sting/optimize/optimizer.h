@@ -19,6 +19,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -72,6 +73,14 @@ struct OptimizeResult {
 // candidates, the best point of the interrupted ones, the rest marked not
 // run.
 OptimizeResult Optimize(const Problem& problem);
+
+// Runs job(0) .. job(count - 1) on `threads` threads (0: every core). An
+// InterruptedError ends a job quietly; any other exception is rethrown
+// after all threads have joined.
+void RunParallel(std::size_t count, int threads, const std::function<void(std::size_t)>& job);
+
+// "NLOPT_XTOL_REACHED" for an nlopt::result.
+std::string NloptStatus(int result);
 
 // One continuous solve for one material assignment (for tests and the
 // enumeration).
