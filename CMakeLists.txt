@@ -73,6 +73,9 @@ add_library(sting_core
   src/sting/io/aero_reader.cc
   src/sting/io/simulation_reader.cc
   src/sting/io/optimize_reader.cc
+  src/sting/io/identify_reader.cc
+  src/sting/io/identify_results.cc
+  src/sting/identify/identify.cc
   src/sting/io/atomic_file.cc
   src/sting/io/results.cc
   src/sting/io/plot.cc
@@ -103,6 +106,7 @@ add_executable(sting_cli
   cli/cmd_trim.cc
   cli/cmd_simulate.cc
   cli/cmd_optimize.cc
+  cli/cmd_identify.cc
 )
 set_target_properties(sting_cli PROPERTIES OUTPUT_NAME sting
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

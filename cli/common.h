@@ -29,6 +29,7 @@ void SetupDivergence(CLI::App& app, Runner* runner);
 void SetupTrim(CLI::App& app, Runner* runner);
 void SetupSimulate(CLI::App& app, Runner* runner);
 void SetupOptimize(CLI::App& app, Runner* runner);
+void SetupIdentify(CLI::App& app, Runner* runner);
 
 // A problem with its lumped aeroelastic system (the system points into the
 // problem, so the context stays where it was made).

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   sting::cli::SetupTrim(app, &runner);
   sting::cli::SetupSimulate(app, &runner);
   sting::cli::SetupOptimize(app, &runner);
+  sting::cli::SetupIdentify(app, &runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

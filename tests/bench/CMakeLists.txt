@@ -8,3 +8,6 @@ target_compile_definitions(bench_transient PRIVATE STING_SOURCE_DIR="${PROJECT_S
 add_executable(bench_optimize bench_optimize.cc)
 target_link_libraries(bench_optimize PRIVATE sting::core benchmark::benchmark sting_warnings)
 target_compile_definitions(bench_optimize PRIVATE STING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(bench_identify bench_identify.cc)
+target_link_libraries(bench_identify PRIVATE sting::core benchmark::benchmark sting_warnings)
+target_compile_definitions(bench_identify PRIVATE STING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -10,6 +10,7 @@
 
 #include "sting/io/aero_reader.h"
 #include "sting/io/json_reader.h"
+#include "sting/io/identify_reader.h"
 #include "sting/io/optimize_reader.h"
 #include "sting/io/simulation_reader.h"
 #include "sting/model/errors.h"
@@ -417,7 +418,7 @@ Problem ReadProblem(const nlohmann::json& json, const std::string& file) {
   JsonNode root(json, file, "", UnitSystem::kSI);
   root.ExpectObject({"name", "description", "units", "materials", "sting",
                      "joints", "masses", "load_cases", "lumping",
-                     "safety_factor", "aerodynamics", "simulation", "optimize"});
+                     "safety_factor", "aerodynamics", "simulation", "optimize", "identify"});
   Problem p;
   p.file = file;
   p.units = ReadUnits(root);
@@ -459,6 +460,7 @@ Problem ReadProblem(const nlohmann::json& json, const std::string& file) {
                            p.safety_factor));
   }
   if (auto o = root.Find("optimize")) p.optimize = ReadOptimize(*o, p, materials, section_names);
+  if (auto i = root.Find("identify")) p.identify = ReadIdentify(*i, p);
   return p;
 }
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sting/model/aerodynamics.h"
+#include "sting/model/identify.h"
 #include "sting/model/material.h"
 #include "sting/model/optimize.h"
 #include "sting/model/simulation.h"
@@ -91,6 +92,7 @@ struct Problem {
   std::optional<Aerodynamics> aerodynamics;
   std::optional<SimulationSettings> simulation;
   std::optional<OptimizeSettings> optimize;
+  std::optional<IdentifySettings> identify;
 
   double Length() const {
     double total = 0.0;

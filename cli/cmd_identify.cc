@@ -1,0 +1,125 @@
+// sting identify PROBLEM: fit the damping and stiffness constants of the
+// problem's `identify` block to its measured traces, calibration points and
+// frequencies; report them with their uncertainty, the identifiability
+// warnings and the damping laws compared; write the problem with the fitted
+// constants. Exit 1 when the fit did not converge or was interrupted (the
+// results so far are still written).
+#include <fmt/format.h>
+
+#include <csignal>
+#include <filesystem>
+#include <memory>
+
+#include "common.h"
+#include "sting/identify/identify.h"
+#include "sting/io/identify_results.h"
+#include "sting/io/json_reader.h"
+#include "sting/io/problem_reader.h"
+#include "sting/io/results.h"
+#include "sting/model/errors.h"
+
+namespace sting::cli {
+namespace {
+
+extern "C" void OnIdentifyInterrupt(int) {
+  RequestInterrupt();
+  std::signal(SIGINT, SIG_DFL);
+}
+
+struct IdentifyCommandOptions {
+  std::string problem, json, out_problem, plot;
+  std::vector<std::string> traces;
+  int starts = -1, threads = -1;
+};
+
+int RunIdentify(const IdentifyCommandOptions& options) {
+  CheckDistinctOutputs({options.json, options.out_problem});
+  nlohmann::json source = ReadJsonFile(options.problem);
+  if (!options.traces.empty()) {
+    // Each --trace replaces the file of the next run (paths from here).
+    const nlohmann::json* runs = nullptr;
+    if (source.is_object() && source.contains("identify") && source["identify"].is_object() &&
+        source["identify"].contains("runs") && source["identify"]["runs"].is_array())
+      runs = &source["identify"]["runs"];
+    const std::size_t have = runs ? runs->size() : 0;
+    if (options.traces.size() > have)
+      throw InputError("", "--trace",
+                       fmt::format("{} traces given for {} runs in {}", options.traces.size(), have,
+                                   options.problem));
+    for (std::size_t i = 0; i < options.traces.size(); ++i)
+      source["identify"]["runs"][i]["file"] = std::filesystem::absolute(options.traces[i]).string();
+  }
+  Problem problem = ReadProblem(source, options.problem);
+  if (!problem.identify)
+    throw InputError(problem.file, "/identify",
+                     "`sting identify` needs an identify block (see README.md, \"sting identify\")");
+  if (options.starts > 0) problem.identify->starts = options.starts;
+  if (options.threads >= 0) problem.identify->threads = options.threads;
+
+  ClearInterrupt();
+  const auto previous = std::signal(SIGINT, OnIdentifyInterrupt);
+  IdentifyResult result;
+  try {
+    result = Identify(problem);
+  } catch (const InterruptedError&) {
+    std::signal(SIGINT, previous);
+    throw NumericalError("interrupted before any start of the fit finished: nothing written");
+  }
+  std::signal(SIGINT, previous);
+
+  const std::string target =
+      options.out_problem.empty() || options.out_problem == "-" ? problem.file : options.out_problem;
+  const nlohmann::json fitted = FittedProblemJson(source, problem, result, problem.file, target);
+  try {
+    (void)ReadProblem(fitted, target);
+  } catch (const InputError& e) {
+    throw NumericalError(fmt::format("the fitted problem does not read back as a valid problem: {}", e.what()));
+  }
+  const nlohmann::json json = IdentifyJson(problem, result);
+  std::vector<std::pair<std::string, std::string>> outputs;
+  if (!options.json.empty()) outputs.emplace_back(options.json, json.dump(2) + "\n");
+  if (!options.out_problem.empty()) outputs.emplace_back(options.out_problem, fitted.dump(2) + "\n");
+  if (options.json != "-" && options.out_problem != "-")
+    outputs.emplace_back("-", IdentifyTable(problem, result));
+  WriteOutputs(outputs);
+  if (!options.plot.empty())
+    for (const PlotOutcome& p : PlotIdentify(options.plot, problem, result))
+      if (!p.message.empty()) fmt::print(stderr, "note: {}\n", p.message);
+  for (const std::string& w : result.warnings) fmt::print(stderr, "warning: {}\n", w);
+  if (result.interrupted) {
+    fmt::print(stderr, "interrupted: the best fit so far is written\n");
+    return 1;
+  }
+  if (!result.converged) {
+    fmt::print(stderr, "numerical failure: the fit did not converge ({}); the best point is written\n",
+               result.status);
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+void SetupIdentify(CLI::App& app, Runner* runner) {
+  auto options = std::make_shared<IdentifyCommandOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "identify", "Fit damping (FCOF, FCOM, Coulomb, viscous) and stiffness constants to measured "
+                  "traces, calibration points and frequencies (the problem's identify block). "
+                  "Exit 1 if the fit did not converge or was interrupted (Ctrl-C: the best fit so "
+                  "far is written).");
+  sub->add_option("problem", options->problem, "Problem JSON file with an identify block")->required();
+  sub->add_option("--trace", options->traces,
+                  "CSV trace replacing the file of run 1, 2, ... in order (repeat the option)");
+  sub->add_option("--json", options->json, "Write the results as JSON to FILE ('-': stdout)");
+  sub->add_option("--out-problem", options->out_problem,
+                  "Write the problem with the fitted constants to FILE ('-': stdout)");
+  sub->add_option("--plot", options->plot,
+                  "Write measured against fitted traces and the residuals (CSV, PNG, SVG) into DIR");
+  sub->add_option("--starts", options->starts, "Starting points of the fit (overrides fit.starts)")
+      ->check(CLI::Range(1, 1000));
+  sub->add_option("--threads", options->threads, "Starts in parallel (0: all cores)")
+      ->check(CLI::Range(0, 256));
+  sub->callback([options, runner] { *runner = [options] { return RunIdentify(*options); }; });
+}
+
+}  // namespace sting::cli

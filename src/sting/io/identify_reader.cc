@@ -1,0 +1,481 @@
+#include "sting/io/identify_reader.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <set>
+
+#include "sting/beam/beam_model.h"
+#include "sting/beam/lumping.h"
+#include "sting/io/aero_reader.h"
+#include "sting/io/csv_reader.h"
+#include "sting/model/errors.h"
+
+namespace sting {
+namespace {
+
+using QK = QuantityKind;
+
+struct KindInfo {
+  IdentifyKind kind;
+  const char* name;
+  QK quantity;
+};
+
+constexpr KindInfo kKinds[] = {
+    {IdentifyKind::kFcof, "fcof", QK::kDimensionless},
+    {IdentifyKind::kFcom, "fcom", QK::kDimensionless},
+    {IdentifyKind::kCoulombForce, "coulomb_force", QK::kForce},
+    {IdentifyKind::kCoulombMoment, "coulomb_moment", QK::kMoment},
+    {IdentifyKind::kViscousRatio, "viscous_ratio", QK::kDimensionless},
+    {IdentifyKind::kRayleighMass, "rayleigh_mass", QK::kFrequency},
+    {IdentifyKind::kRayleighStiffness, "rayleigh_stiffness", QK::kTime},
+    {IdentifyKind::kStiffnessScale, "stiffness_scale", QK::kDimensionless},
+    {IdentifyKind::kJointKTheta, "joint_k_theta", QK::kRotationalStiffness},
+    {IdentifyKind::kJointKz, "joint_k_z", QK::kTranslationalStiffness},
+    {IdentifyKind::kTimeShift, "time_shift", QK::kTime},
+    {IdentifyKind::kOffset, "offset", QK::kDimensionless},  // the signal's kind
+};
+
+QK SignalKind(TraceQuantity q) { return q == TraceQuantity::kTheta1 ? QK::kAngle : QK::kLength; }
+
+TraceQuantity ReadQuantity(const JsonNode& node) {
+  const std::string s = node.String();
+  if (s == "theta_1") return TraceQuantity::kTheta1;
+  if (s == "z_1") return TraceQuantity::kZ1;
+  if (s == "z_nose") return TraceQuantity::kZNose;
+  node.Fail(fmt::format("unknown quantity '{}' (valid: \"theta_1\", \"z_1\", \"z_nose\")", s));
+}
+
+double Weight(const JsonNode& node) {
+  if (auto w = node.Find("weight")) {
+    const double v = w->Number();
+    if (!(v > 0.0 && v <= 1e6)) w->Fail(fmt::format("a weight must lie in (0, 1e6], found {}", v));
+    return v;
+  }
+  return 1.0;
+}
+
+double Tolerance(const JsonNode& node) {
+  if (auto t = node.Find("tolerance")) {
+    const double v = t->Number();
+    if (!(v > 0.0 && v <= 1.0))
+      t->Fail(fmt::format("a relative tolerance must lie in (0, 1], found {}", v));
+    return v;
+  }
+  return 0.01;
+}
+
+std::optional<TimeHistory> Override(const std::optional<JsonNode>& block, const char* key, QK kind,
+                                    const std::string& base) {
+  if (!block) return std::nullopt;
+  if (auto h = block->Find(key)) return ReadHistory(*h, kind, base);
+  return std::nullopt;
+}
+
+IdentifyRun ReadRun(const JsonNode& node, std::size_t index, const Problem& problem,
+                    const std::string& base) {
+  node.ExpectObject({"name", "file", "time_column", "time_unit", "signals", "window", "t_end",
+                     "flow", "measured_loads"});
+  IdentifyRun run;
+  run.pointer = node.pointer();
+  run.name = node.Has("name") ? node.At("name").String() : fmt::format("run {}", index + 1);
+  const JsonNode file = node.At("file");
+  const CsvTable table = ReadTrace(file, base);
+  run.file = table.file;
+  if (table.rows() < 2)
+    file.Fail(fmt::format("{} has {} data row: a trace needs at least two", table.file,
+                          table.rows()));
+  const std::vector<double> t =
+      TraceColumn(node, table, "time_column", table.names[0], ValueFactor(node, QK::kTime, "time_unit"));
+  CheckTraceTimes(node, table, t);
+
+  // The window, in the trace's time, inside the trace and the simulation.
+  const double t0 = problem.simulation->t_start_s;
+  run.window = {std::max(t.front(), t0), t.back()};
+  if (auto w = node.Find("window")) {
+    const auto e = w->Elements();
+    if (e.size() != 2) w->Fail("the window is [t_from, t_to]");
+    const double a = e[0].Quantity(QK::kTime), b = e[1].Quantity(QK::kTime);
+    if (!(b > a)) e[1].Fail("the window must end after it starts");
+    const double slack = 1e-9 * std::max(1.0, std::fabs(t.back()));
+    if (a < t.front() - slack || b > t.back() + slack)
+      w->Fail(fmt::format("the window {} to {} s is not inside the trace {} ({} to {} s)", a, b,
+                          table.file, t.front(), t.back()));
+    if (a < t0)
+      w->Fail(fmt::format("the window starts at {} s, before the simulation (t_start {} s)", a, t0));
+    run.window = {a, b};
+  }
+  if (!(run.window.second > run.window.first))
+    file.Fail(fmt::format("{} ends ({} s) before the simulation starts ({} s)", table.file,
+                          t.back(), t0));
+
+  const JsonNode signals = node.At("signals");
+  std::set<TraceQuantity> seen;
+  for (const JsonNode& s : signals.Elements(true)) {
+    s.ExpectObject({"quantity", "column", "unit", "weight", "scale"});
+    TraceSignal sig;
+    sig.pointer = s.pointer();
+    sig.quantity = ReadQuantity(s.At("quantity"));
+    if (!seen.insert(sig.quantity).second)
+      s.At("quantity").Fail(fmt::format("{} is measured twice in this run", ToString(sig.quantity)));
+    sig.column = s.At("column").String();
+    const std::vector<double> v =
+        TraceColumn(s, table, "column", sig.column, ValueFactor(s, SignalKind(sig.quantity)));
+    for (std::size_t i = 0; i < t.size(); ++i)
+      if (t[i] >= run.window.first - 1e-12 && t[i] <= run.window.second + 1e-12) {
+        sig.t.push_back(t[i]);
+        sig.value.push_back(v[i]);
+        sig.lines.push_back(table.lines[i]);
+      }
+    if (sig.t.size() < 2)
+      (node.Find("window") ? node.At("window") : file)
+          .Fail(fmt::format("the window holds {} sample of {}: at least two are needed",
+                            sig.t.size(), table.file));
+    sig.weight = Weight(s);
+    if (auto sc = s.Find("scale")) sig.scale = sc->PositiveQuantity(SignalKind(sig.quantity));
+    run.signals.push_back(std::move(sig));
+  }
+
+  const auto flow = node.Find("flow");
+  const auto loads = node.Find("measured_loads");
+  if ((flow || loads) && !problem.aerodynamics)
+    (flow ? *flow : *loads).Fail("a run's forcing replaces the problem's aerodynamics histories: "
+                                 "the problem needs an aerodynamics block");
+  if (flow) flow->ExpectObject({"q", "V", "alpha_p", "x_o", "z_o"});
+  if (loads) loads->ExpectObject({"N_T1", "M_T1"});
+  run.q = Override(flow, "q", QK::kStress, base);
+  run.V = Override(flow, "V", QK::kVelocity, base);
+  run.alpha_p = Override(flow, "alpha_p", QK::kAngle, base);
+  run.x_o = Override(flow, "x_o", QK::kLength, base);
+  run.z_o = Override(flow, "z_o", QK::kLength, base);
+  run.measured_normal = Override(loads, "N_T1", QK::kForce, base);
+  run.measured_moment = Override(loads, "M_T1", QK::kMoment, base);
+  if (run.measured_moment && !run.measured_normal && !problem.aerodynamics->measured_normal)
+    loads->At("M_T1").Fail("a measured M_T1 needs a measured N_T1 (here or in the aerodynamics)");
+  if (auto e = node.Find("t_end")) {
+    run.t_end_s = e->Quantity(QK::kTime);
+    if (!(run.t_end_s > t0)) e->Fail("the run must end after the simulation starts");
+  }
+  return run;
+}
+
+IdentifyParameter ReadParameter(const JsonNode& node, const IdentifySettings& s,
+                                const Problem& problem, std::size_t lumps) {
+  node.ExpectObject({"parameter", "name", "min", "max", "start", "lump", "joint", "run", "signal"});
+  IdentifyParameter p;
+  p.pointer = node.pointer();
+  const JsonNode kn = node.At("parameter");
+  const std::string kind = kn.String();
+  const KindInfo* info = nullptr;
+  for (const KindInfo& k : kKinds)
+    if (kind == k.name) info = &k;
+  if (!info) {
+    std::string valid;
+    for (const KindInfo& k : kKinds) valid += fmt::format("{}\"{}\"", valid.empty() ? "" : ", ", k.name);
+    kn.Fail(fmt::format("unknown parameter '{}' (valid: {})", kind, valid));
+  }
+  p.kind = info->kind;
+  QK quantity = info->quantity;
+  const bool per_lump = p.kind == IdentifyKind::kFcof || p.kind == IdentifyKind::kFcom ||
+                        p.kind == IdentifyKind::kCoulombForce || p.kind == IdentifyKind::kCoulombMoment;
+  const bool per_joint = p.kind == IdentifyKind::kJointKTheta || p.kind == IdentifyKind::kJointKz;
+  const bool per_run = p.kind == IdentifyKind::kTimeShift || p.kind == IdentifyKind::kOffset;
+  auto forbid = [&](const char* key, bool allowed) {
+    if (!allowed && node.Has(key)) node.At(key).Fail(fmt::format("'{}' does not apply to {}", key, kind));
+  };
+  forbid("lump", per_lump);
+  forbid("joint", per_joint);
+  forbid("run", per_run);
+  forbid("signal", p.kind == IdentifyKind::kOffset);
+  std::string suffix;
+  if (auto l = node.Find("lump")) {
+    p.lump = static_cast<int>(l->Integer(1, static_cast<long>(lumps))) - 1;
+    suffix = fmt::format("[lump {}]", p.lump + 1);
+  }
+  if (per_joint) {
+    if (problem.joints.empty()) kn.Fail(fmt::format("{} needs a joint in /sting/joints", kind));
+    p.joint = static_cast<int>(node.At("joint").Integer(0, static_cast<long>(problem.joints.size()) - 1));
+    suffix = fmt::format("[joint {}]", p.joint);
+    p.log_scale = true;
+  }
+  if (per_run) {
+    if (s.runs.empty()) kn.Fail(fmt::format("{} needs a measured run", kind));
+    if (s.runs.size() == 1 && !node.Has("run"))
+      p.run = 0;
+    else
+      p.run = static_cast<int>(node.At("run").Integer(0, static_cast<long>(s.runs.size()) - 1));
+    suffix = fmt::format("[run {}]", p.run);
+    if (p.kind == IdentifyKind::kOffset) {
+      const IdentifyRun& run = s.runs[static_cast<std::size_t>(p.run)];
+      const JsonNode sn = node.At("signal");
+      const TraceQuantity q = ReadQuantity(sn);
+      for (std::size_t k = 0; k < run.signals.size(); ++k)
+        if (run.signals[k].quantity == q) p.signal = static_cast<int>(k);
+      if (p.signal < 0)
+        sn.Fail(fmt::format("{} is not a signal of {}", ToString(q), run.name));
+      quantity = SignalKind(q);
+      suffix = fmt::format("[run {} {}]", p.run, ToString(q));
+    }
+  }
+  if ((IsDamping(p.kind) || p.kind == IdentifyKind::kTimeShift) && s.runs.empty())
+    kn.Fail(fmt::format("{} acts on the transient only: give a measured run", kind));
+  if (IsStiffness(p.kind) && s.runs.empty() && s.calibration.empty() && s.frequencies.empty())
+    kn.Fail("a stiffness parameter needs a run, a calibration point or a frequency");
+  p.name = node.Has("name") ? node.At("name").String() : kind + suffix;
+  if (p.name.empty()) node.At("name").Fail("a parameter name must not be empty");
+
+  const JsonNode lo = node.At("min"), hi = node.At("max");
+  p.lower = lo.Quantity(quantity);
+  p.upper = hi.Quantity(quantity);
+  if (!(p.upper > p.lower))
+    hi.Fail(fmt::format("max {} must exceed min {}", hi.Describe(p.upper, quantity),
+                        lo.Describe(p.lower, quantity)));
+  switch (p.kind) {
+    case IdentifyKind::kFcof:
+    case IdentifyKind::kFcom:
+      if (p.lower < 0.0 || p.upper > 10.0) node.Fail(fmt::format("{} must lie in [0, 10]", kind));
+      break;
+    case IdentifyKind::kViscousRatio:
+      if (p.lower < 0.0 || p.upper >= 1.0) node.Fail("a damping ratio must lie in [0, 1)");
+      break;
+    case IdentifyKind::kCoulombForce:
+    case IdentifyKind::kCoulombMoment:
+    case IdentifyKind::kRayleighMass:
+    case IdentifyKind::kRayleighStiffness:
+      if (p.lower < 0.0) lo.Fail(fmt::format("{} must not be negative", kind));
+      break;
+    case IdentifyKind::kStiffnessScale:
+      if (!(p.lower > 0.0) || p.upper > 100.0) node.Fail("a stiffness scale must lie in (0, 100]");
+      break;
+    case IdentifyKind::kJointKTheta:
+    case IdentifyKind::kJointKz:
+      if (!(p.lower > 0.0)) lo.Fail("a spring's stiffness must be positive (searched in log k)");
+      break;
+    case IdentifyKind::kTimeShift:
+    case IdentifyKind::kOffset:
+      break;
+  }
+  if (!std::isfinite(p.lower) || !std::isfinite(p.upper)) node.Fail("the bounds must be finite");
+  if (auto st = node.Find("start")) {
+    p.start = st->Quantity(quantity);
+    if (*p.start < p.lower || *p.start > p.upper)
+      st->Fail(fmt::format("the start {} is outside [{}, {}]", st->Describe(*p.start, quantity),
+                           lo.Describe(p.lower, quantity), hi.Describe(p.upper, quantity)));
+  }
+  return p;
+}
+
+}  // namespace
+
+bool IsDamping(IdentifyKind kind) {
+  switch (kind) {
+    case IdentifyKind::kFcof:
+    case IdentifyKind::kFcom:
+    case IdentifyKind::kCoulombForce:
+    case IdentifyKind::kCoulombMoment:
+    case IdentifyKind::kViscousRatio:
+    case IdentifyKind::kRayleighMass:
+    case IdentifyKind::kRayleighStiffness:
+      return true;
+    default:
+      return false;
+  }
+}
+
+bool IsStiffness(IdentifyKind kind) {
+  return kind == IdentifyKind::kStiffnessScale || kind == IdentifyKind::kJointKTheta ||
+         kind == IdentifyKind::kJointKz;
+}
+
+std::string ToString(TraceQuantity quantity) {
+  switch (quantity) {
+    case TraceQuantity::kTheta1: return "theta_1";
+    case TraceQuantity::kZ1: return "z_1";
+    case TraceQuantity::kZNose: return "z_nose";
+  }
+  return "?";
+}
+
+std::string ToString(IdentifyKind kind) {
+  for (const KindInfo& k : kKinds)
+    if (k.kind == kind) return k.name;
+  return "?";
+}
+
+std::string ToString(DampingLaw law) {
+  switch (law) {
+    case DampingLaw::kCoulombLike: return "coulomb_like";
+    case DampingLaw::kCoulomb: return "coulomb";
+    case DampingLaw::kViscous: return "viscous";
+  }
+  return "?";
+}
+
+IdentifySettings ReadIdentify(const JsonNode& node, const Problem& problem) {
+  node.ExpectObject({"runs", "calibration", "frequencies", "parameters", "fit", "compare_laws"});
+  IdentifySettings s;
+  s.pointer = node.pointer();
+  const std::string base = std::filesystem::path(node.file()).parent_path().string();
+  const std::size_t lumps = BuildLumps(problem, BeamModel(problem)).size();
+  if (auto runs = node.Find("runs")) {
+    if (!problem.simulation)
+      runs->Fail("a measured run is simulated: the problem needs a simulation block");
+    const auto e = runs->Elements(true);
+    if (e.size() > 100) runs->Fail(fmt::format("{} runs: at most 100", e.size()));
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < e.size(); ++i) {
+      s.runs.push_back(ReadRun(e[i], i, problem, base));
+      if (!names.insert(s.runs.back().name).second)
+        e[i].Fail(fmt::format("a second run named '{}'", s.runs.back().name));
+    }
+  }
+  if (auto cal = node.Find("calibration")) {
+    const double L = problem.Length();
+    for (const JsonNode& c : cal->Elements(true)) {
+      c.ExpectObject({"x", "fz", "my", "deflection", "rotation", "weight", "tolerance"});
+      CalibrationPoint p;
+      p.pointer = c.pointer();
+      p.x_m = c.Has("x") ? c.At("x").Quantity(QK::kLength) : 0.0;
+      if (p.x_m >= L * (1 - 1e-12) || p.x_m < -1000.0)
+        c.At("x").Fail(fmt::format("the station must lie ahead of the root ({})",
+                                   c.Describe(L, QK::kLength)));
+      if (auto f = c.Find("fz")) p.fz_N = f->Quantity(QK::kForce);
+      if (auto m = c.Find("my")) p.my_Nm = m->Quantity(QK::kMoment);
+      if (p.fz_N == 0.0 && p.my_Nm == 0.0) c.Fail("a calibration point needs a load (fz or my)");
+      if (auto d = c.Find("deflection")) p.deflection_m = d->Quantity(QK::kLength);
+      if (auto r = c.Find("rotation")) p.rotation_rad = r->Quantity(QK::kAngle);
+      if (!p.deflection_m && !p.rotation_rad) c.Fail("give the measured deflection or rotation");
+      for (auto [v, key] : {std::pair{p.deflection_m, "deflection"}, std::pair{p.rotation_rad, "rotation"}})
+        if (v && *v == 0.0)
+          c.At(key).Fail("a measured zero cannot be compared relatively (give the load that moves it)");
+      p.weight = Weight(c);
+      p.tolerance = Tolerance(c);
+      s.calibration.push_back(p);
+    }
+  }
+  if (auto fr = node.Find("frequencies")) {
+    for (const JsonNode& f : fr->Elements(true)) {
+      f.ExpectObject({"mode", "value", "weight", "tolerance"});
+      MeasuredFrequency m;
+      m.pointer = f.pointer();
+      m.mode = f.Has("mode") ? static_cast<int>(f.At("mode").Integer(1, 2 * static_cast<long>(lumps))) : 1;
+      m.hz = f.At("value").PositiveQuantity(QK::kFrequency);
+      m.weight = Weight(f);
+      m.tolerance = Tolerance(f);
+      s.frequencies.push_back(m);
+    }
+  }
+  if (s.runs.empty() && s.calibration.empty() && s.frequencies.empty())
+    node.Fail("nothing to fit to: give runs, calibration points or frequencies");
+
+  const JsonNode params = node.At("parameters");
+  const auto pe = params.Elements(true);
+  if (pe.size() > 50) params.Fail(fmt::format("{} parameters: at most 50", pe.size()));
+  std::set<std::string> names;
+  std::set<std::tuple<int, int, int, int, int>> targets;
+  for (const JsonNode& e : pe) {
+    IdentifyParameter p = ReadParameter(e, s, problem, lumps);
+    if (!names.insert(p.name).second) e.Fail(fmt::format("a second parameter named '{}'", p.name));
+    if (!targets.insert({static_cast<int>(p.kind), p.lump, p.joint, p.run, p.signal}).second)
+      e.Fail(fmt::format("{} is already a parameter", p.name));
+    s.parameters.push_back(std::move(p));
+  }
+  // A law for every lump and for one lump at once would fight.
+  for (const IdentifyParameter& p : s.parameters)
+    if (p.lump >= 0 && targets.count({static_cast<int>(p.kind), -1, -1, -1, -1}))
+      params.Fail(fmt::format("{} is fitted for every lump and for lump {} at once", ToString(p.kind),
+                              p.lump + 1));
+
+  // Each run simulates far enough for the largest time shift.
+  for (std::size_t r = 0; r < s.runs.size(); ++r) {
+    IdentifyRun& run = s.runs[r];
+    double shift_lo = 0.0, shift_hi = 0.0;
+    for (const IdentifyParameter& p : s.parameters)
+      if (p.kind == IdentifyKind::kTimeShift && p.run == static_cast<int>(r)) {
+        shift_lo = std::min(0.0, p.lower);
+        shift_hi = std::max(0.0, p.upper);
+      }
+    const JsonNode rn = node.At("runs").Elements()[r];
+    if (run.window.first + shift_lo < problem.simulation->t_start_s)
+      rn.Fail(fmt::format("the window's start {} s shifted by {} s falls before the simulation "
+                          "starts ({} s)", run.window.first, shift_lo, problem.simulation->t_start_s));
+    const double need = run.window.second + shift_hi;
+    if (run.t_end_s == 0.0) {
+      run.t_end_s = need + 2.0 / problem.simulation->output_rate_Hz;
+    } else if (run.t_end_s < need) {
+      rn.At("t_end").Fail(fmt::format("the run must reach {} s (the window's end plus the largest "
+                                      "time shift)", need));
+    }
+    if ((run.t_end_s - problem.simulation->t_start_s) * problem.simulation->output_rate_Hz > 2e6)
+      rn.Fail("more than 2e6 output samples");
+  }
+
+  std::size_t rows = s.calibration.size() + s.frequencies.size();
+  for (const IdentifyRun& run : s.runs)
+    for (const TraceSignal& sig : run.signals) rows += sig.t.size();
+  if (rows <= s.parameters.size())
+    params.Fail(fmt::format("{} parameters from {} measured values: fewer data than unknowns",
+                            s.parameters.size(), rows));
+
+  if (auto fit = node.Find("fit")) {
+    fit->ExpectObject({"algorithm", "starts", "seed", "tolerance", "max_evaluations", "staged",
+                       "threads"});
+    if (auto a = fit->Find("algorithm")) {
+      s.algorithm = a->String();
+      if (std::none_of(std::begin(kIdentifyAlgorithms), std::end(kIdentifyAlgorithms),
+                       [&](const char* n) { return s.algorithm == n; }))
+        a->Fail(fmt::format("unknown algorithm '{}' (valid: LN_BOBYQA, LN_NELDERMEAD, LN_COBYLA, "
+                            "LN_SBPLX)", s.algorithm));
+    }
+    if (auto v = fit->Find("starts")) s.starts = static_cast<int>(v->Integer(1, 1000));
+    if (auto v = fit->Find("seed")) s.seed = static_cast<unsigned>(v->Integer(0, 4294967295L));
+    if (auto v = fit->Find("tolerance")) {
+      s.tolerance = v->Number();
+      if (!(s.tolerance > 0.0 && s.tolerance < 0.1)) v->Fail("the tolerance must lie in (0, 0.1)");
+    }
+    if (auto v = fit->Find("max_evaluations")) s.max_evaluations = static_cast<int>(v->Integer(1, 10000000));
+    if (auto v = fit->Find("threads")) s.threads = static_cast<int>(v->Integer(0, 256));
+    if (auto v = fit->Find("staged")) {
+      s.staged = v->Bool();
+      if (s.staged) {
+        const bool stiff = std::any_of(s.parameters.begin(), s.parameters.end(),
+                                       [](const IdentifyParameter& p) { return IsStiffness(p.kind); });
+        if (!stiff || (s.calibration.empty() && s.frequencies.empty()))
+          v->Fail("a staged fit first fits stiffness parameters to calibration points or "
+                  "frequencies: give both");
+        if (s.runs.empty()) v->Fail("a staged fit then fits the rest to the runs: give a run");
+      }
+    }
+  }
+  if (auto laws = node.Find("compare_laws")) {
+    s.compare_laws.clear();
+    if (laws->value().is_boolean()) {
+      if (laws->Bool()) s.compare_laws = {DampingLaw::kCoulombLike, DampingLaw::kCoulomb, DampingLaw::kViscous};
+    } else {
+      for (const JsonNode& l : laws->Elements()) {
+        const std::string v = l.String();
+        DampingLaw law;
+        if (v == "coulomb_like")
+          law = DampingLaw::kCoulombLike;
+        else if (v == "coulomb")
+          law = DampingLaw::kCoulomb;
+        else if (v == "viscous")
+          law = DampingLaw::kViscous;
+        else
+          l.Fail(fmt::format("unknown damping law '{}' (valid: \"coulomb_like\", \"coulomb\", "
+                             "\"viscous\")", v));
+        if (std::find(s.compare_laws.begin(), s.compare_laws.end(), law) != s.compare_laws.end())
+          l.Fail(fmt::format("{} is listed twice", v));
+        s.compare_laws.push_back(law);
+      }
+    }
+  }
+  if (s.runs.empty()) s.compare_laws.clear();
+  return s;
+}
+
+}  // namespace sting
