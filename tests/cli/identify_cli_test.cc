@@ -10,6 +10,8 @@
 #include <fmt/format.h>
 
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <functional>
 #include <nlohmann/json.hpp>
 
@@ -55,8 +57,37 @@ TEST(IdentifyCli, TunnelFExampleRecoversTheConstants) {
                    j["parameters"]["fcof"]["value"].get<double>());
   EXPECT_DOUBLE_EQ(fitted["simulation"]["damping"]["fcom"].get<double>(),
                    j["parameters"]["fcom"]["value"].get<double>());
-  const CliResult sim = RunSting("simulate fitted.json --json sim.json", dir.path());
-  EXPECT_EQ(sim.exit_code, 0) << sim.err;
+  const CliResult sim = RunSting("simulate fitted.json --csv sim.csv", dir.path());
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  // The written problem, simulated on its own, is the fitted trace: its
+  // theta_1 at the trace's times equals the plotted fit.
+  std::map<long, double> simulated;  // by time in 0.1 ms
+  {
+    std::istringstream rows(ReadText(dir.path() / "sim.csv"));
+    std::string line;
+    std::getline(rows, line);
+    while (std::getline(rows, line)) {
+      double t = 0, th = 0;
+      std::sscanf(line.c_str(), "%lf,%lf", &t, &th);
+      simulated[std::lround(t * 1e4)] = th;
+    }
+  }
+  int compared = 0;
+  {
+    std::istringstream rows(ReadText(dir.path() / "plots" / "identify_run1_theta_1.csv"));
+    std::string line;
+    std::getline(rows, line);
+    while (std::getline(rows, line)) {
+      if (line.rfind("\"fitted\",", 0) != 0) continue;
+      double t = 0, th = 0;
+      std::sscanf(line.c_str() + 9, "%lf,%lf", &t, &th);
+      const auto it = simulated.find(std::lround(t * 1e4));
+      ASSERT_NE(it, simulated.end()) << t;
+      EXPECT_NEAR(it->second, th, 1e-5) << "t = " << t;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 1001);
   // The fitted run's summary matches the measured trace's (mean and
   // oscillation amplitude over the whole run, as the fit reports them).
   for (const json& s : j["runs"][0]["signals"]) {
@@ -160,6 +191,26 @@ TEST(IdentifyCli, BadTracesAreRejectedNamingTheFileAndLine) {
       {"unknown algorithm",
        [](json* j, std::string*) { j->at("identify")["fit"] = {{"algorithm", "LD_SLSQP"}}; },
        {"/identify/fit/algorithm", "LD_SLSQP"}},
+      {"constant signal",
+       [](json*, std::string* csv) { *csv = "t,theta\n0,0.6\n0.001,0.6\n0.002,0.6\n"; },
+       {"p.json", "/identify/runs/0/signals/0", "constant"}},
+      {"a mode without mass",
+       [](json* j, std::string*) {
+         j->at("masses")[0]["Iy_cg"] = 0;
+         j->at("masses")[0]["cg"] = {0, 0};
+         j->at("identify")["frequencies"] = {{{"mode", 2}, {"value", 50}}};
+       },
+       {"p.json", "/identify/frequencies/0/mode", "1 modes"}},
+      {"t_end short of the window",
+       [](json* j, std::string*) { j->at("identify")["runs"][0]["t_end"] = 0.01; },
+       {"p.json", "/identify/runs/0/t_end", "must reach"}},
+      {"shifted window before the simulation",
+       [](json* j, std::string*) {
+         j->at("identify")["runs"][0]["window"] = {0.0, 0.008};
+         j->at("identify")["parameters"].push_back(
+             {{"parameter", "time_shift"}, {"min", -0.002}, {"max", 0.002}});
+       },
+       {"p.json", "/identify/runs/0/window", "shifted by -0.002"}},
       {"staged without calibration",
        [](json* j, std::string*) { j->at("identify")["fit"] = {{"staged", true}}; },
        {"/identify/fit/staged"}},
@@ -180,6 +231,28 @@ TEST(IdentifyCli, BadTracesAreRejectedNamingTheFileAndLine) {
     // Every command validates the block.
     EXPECT_EQ(RunSting("check p.json", dir.path()).exit_code, 2) << c.what;
   }
+}
+
+// A trace that starts before the simulation is fine when the time shift
+// keeps every compared sample inside it (model time = trace time + shift).
+TEST(IdentifyCli, AShiftMayBringAnEarlyTraceIntoTheRun) {
+  ScratchDir dir;
+  json j = SmallProblem();
+  j["identify"]["parameters"].push_back({{"parameter", "time_shift"}, {"min", 0.002}, {"max", 0.004}});
+  j["identify"]["compare_laws"] = false;
+  WriteText(dir.path() / "p.json", j.dump(1));
+  std::string csv = "t,theta\n";
+  for (int i = -4; i <= 16; ++i) csv += fmt::format("{:.4f},{:.5f}\n", i * 0.0005, 0.6 * std::cos(i * 0.1));
+  WriteText(dir.path() / "trace.csv", csv);
+  const CliResult r = RunSting("identify p.json --json out.json", dir.path());
+  EXPECT_NE(r.exit_code, 2) << r.err;
+  const json out = json::parse(ReadText(dir.path() / "out.json"));
+  EXPECT_EQ(out["runs"][0]["window"][0].get<double>(), -0.002);
+  EXPECT_EQ(out["runs"][0]["signals"][0]["samples"].get<int>(), 21);
+  // With a window of its own the rule is the same.
+  j["identify"]["runs"][0]["window"] = {-0.002, 0.006};
+  WriteText(dir.path() / "p.json", j.dump(1));
+  EXPECT_NE(RunSting("identify p.json", dir.path()).exit_code, 2);
 }
 
 TEST(IdentifyCli, TraceOptionReplacesTheRunsFile) {

@@ -14,6 +14,7 @@
 #include "sting/beam/modes.h"
 #include "sting/beam/statics.h"
 #include "sting/io/identify_reader.h"
+#include "sting/io/identify_results.h"
 #include "sting/io/problem_reader.h"
 #include "synthetic.h"
 
@@ -22,8 +23,8 @@ namespace {
 
 using test::ScratchDir;
 
-nlohmann::json Load(const std::string& relative) {
-  std::ifstream in(test::SourcePath(relative));
+nlohmann::json Load(const std::string& path, bool absolute = false) {
+  std::ifstream in(absolute ? path : test::SourcePath(path));
   return nlohmann::json::parse(in);
 }
 
@@ -256,22 +257,161 @@ TEST(Identify, StagedFitTakesTheStiffnessFromTheCalibration) {
   EXPECT_NEAR(r.frequencies[0].fitted_hz, f1 * std::sqrt(scale), 1e-4 * f1);
 }
 
-// The fitted constants go back into a problem: the residual there, with
-// the parameters at their fitted values, equals the fit's.
-TEST(Identify, ResidualsAtTheFitReproduceTheObjective) {
+// The fit's optimum: 0.9 and 1.1 times the fitted value fit worse.
+TEST(Identify, TheFittedValueIsAMinimum) {
   ScratchDir dir;
   const Problem p = MakeProblem(dir, FreeVibrationN1(),
-                          [](Problem* q) { q->simulation->damping.fcom.values = {0.05}; },
-                          OneRun({Signal("theta_1", "theta_1_deg", "deg")}, {Parameter("fcom", 0, 0.2)}));
+                                [](Problem* q) { q->simulation->damping.fcom.values = {0.05}; },
+                                OneRun({Signal("theta_1", "theta_1_deg", "deg")}, {Parameter("fcom", 0, 0.2)}));
   const IdentifyResult r = Identify(p);
   Eigen::VectorXd res;
-  ASSERT_TRUE(IdentifyResiduals(p, {r.parameters[0].value}, &res));
-  EXPECT_NEAR(res.squaredNorm(), r.objective, 1e-9 * r.objective);
-  // Any other value fits worse.
   for (double f : {0.9, 1.1}) {
     ASSERT_TRUE(IdentifyResiduals(p, {f * r.parameters[0].value}, &res));
     EXPECT_GT(res.squaredNorm(), r.objective);
   }
+}
+
+// Samples off the model's output grid: a trace from a 40 kHz run, taken a
+// quarter of a 10 kHz step off the grid, against the 10 kHz model at the
+// true constants. The cubic Hermite from the state and its rate leaves
+// (omega h)^4 / 384 of the amplitude, ~1e-8 for the 60 Hz mode; a linear
+// interpolation would leave (omega h)^2 / 8, ~2e-4.
+TEST(Identify, SamplesBetweenOutputsAreInterpolatedToFourthOrder) {
+  ScratchDir dir;
+  nlohmann::json j = FreeVibrationN1();
+  nlohmann::json fine = j;
+  fine["simulation"]["output_rate"] = "40000 Hz";
+  const auto file = dir.path() / "p.json";
+  auto truth = [](Problem* q) { q->simulation->damping.modal_ratios = {0.02}; };
+  test::WriteSyntheticTrace(fine, file.string(), truth, 0.0, 0.2, 8, 0.0, 1, dir.path() / "trace.csv", 1);
+  j["simulation"]["damping"] = {{"modal", {0.02}}};
+  j["identify"] = OneRun({Signal("theta_1", "theta_1_deg", "deg"), Signal("z_1", "z_1_m", "m")},
+                         {Parameter("viscous_ratio", 0, 0.2)});
+  test::WriteText(file, j.dump(1));
+  const Problem p = ReadProblemFile(file.string());
+  ASSERT_NEAR(p.identify->runs[0].signals[0].t[0], 0.000025, 1e-12);  // off the grid
+  Eigen::VectorXd res;
+  ASSERT_TRUE(IdentifyResiduals(p, {0.02}, &res));
+  EXPECT_LT(res.cwiseAbs().maxCoeff(), 1e-5);  // of each signal's standard deviation
+}
+
+// A parameter with no effect is said, and leaves the others' uncertainty
+// as it is without it (no false near-singularity).
+TEST(Identify, ADeadParameterIsSaidAndLeavesTheOthersAlone) {
+  ScratchDir dir;
+  auto truth = [](Problem* q) {
+    q->simulation->damping.fcof.values = {0.03};
+    q->simulation->damping.fcom.values = {0.05};
+  };
+  nlohmann::json identify = OneRun({Signal("theta_1", "theta_1_deg", "deg")},
+                                   {Parameter("fcof", 0, 0.2), Parameter("fcom", 0, 0.2)});
+  identify["compare_laws"] = false;
+  const IdentifyResult alone = Identify(MakeProblem(dir, FreeVibrationN1(), truth, identify));
+  identify["parameters"].push_back(Parameter("rayleigh_mass", 0, 1e-30));
+  const IdentifyResult with_dead = Identify(MakeProblem(dir, FreeVibrationN1(), truth, identify));
+  EXPECT_TRUE(HasWarning(with_dead, "rayleigh_mass has no measurable effect"));
+  EXPECT_FALSE(HasWarning(with_dead, "near-singular"));
+  EXPECT_TRUE(std::isnan(Find(with_dead, "rayleigh_mass").uncertainty));
+  for (const char* name : {"fcof", "fcom"}) {
+    EXPECT_NEAR(Find(with_dead, name).value, Find(alone, name).value, 1e-3 * Find(alone, name).value);
+    EXPECT_NEAR(Find(with_dead, name).uncertainty, Find(alone, name).uncertainty,
+                0.02 * Find(alone, name).uncertainty) << name;
+  }
+}
+
+// The written problem is the fitted model, whatever the order of the
+// parameters: a joint spring listed before the stiffness scale is the
+// spring used, E carries the scale, and the written problem's residuals
+// (read back, nothing fitted) equal the fit's.
+TEST(Identify, TheWrittenProblemIsTheFittedModel) {
+  ScratchDir dir;
+  nlohmann::json j = FreeVibrationN1();
+  j["sting"]["joints"] = {{{"x", 48.5}, {"k_theta", "4e8 N*m/rad"}}};
+  const nlohmann::json k_range = {{"parameter", "joint_k_theta"}, {"joint", 0}, {"min", "1e7 N*m/rad"},
+                                  {"max", "1e10 N*m/rad"}};
+  const Problem p = MakeProblem(dir, j, [](Problem*) {},
+                                OneRun({Signal("theta_1", "theta_1_deg", "deg")},
+                                       {k_range, Parameter("stiffness_scale", 0.5, 1.5)}));
+  IdentifyResult r;
+  r.parameters.resize(2);
+  r.parameters[0].value = 3e8;
+  r.parameters[1].value = 0.9;
+  const std::string target = (dir.path() / "fitted.json").string();
+  const nlohmann::json written = FittedProblemJson(Load(p.file, true), p, r, p.file, target);
+  const Problem fitted = ReadProblem(written, target);
+  ASSERT_EQ(fitted.joints.size(), 1u);
+  EXPECT_NEAR(fitted.joints[0].k_theta_Nm_per_rad, 3e8, 1e-6 * 3e8);
+  for (std::size_t i = 0; i < p.sections.size(); ++i)
+    EXPECT_NEAR(fitted.sections[i].material.youngs_modulus_Pa, 0.9 * p.sections[i].material.youngs_modulus_Pa,
+                1e-9 * p.sections[i].material.youngs_modulus_Pa);
+  Eigen::VectorXd a, b;
+  ASSERT_TRUE(IdentifyResiduals(p, {3e8, 0.9}, &a));
+  ASSERT_TRUE(IdentifyResiduals(fitted, {3e8, 1.0}, &b));
+  EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-6);
+  // Either order of the two parameters gives the same model.
+  Problem swapped = p;
+  std::swap(swapped.identify->parameters[0], swapped.identify->parameters[1]);
+  ASSERT_TRUE(IdentifyResiduals(swapped, {0.9, 3e8}, &b));
+  EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+// The three derivative-free algorithms of the issue find the same constants.
+TEST(Identify, EveryAlgorithmRecoversTheConstants) {
+  for (const char* algorithm : {"LN_BOBYQA", "LN_NELDERMEAD", "LN_COBYLA"}) {
+    ScratchDir dir;
+    nlohmann::json identify = OneRun({Signal("theta_1", "theta_1_deg", "deg")},
+                                     {Parameter("fcof", 0, 0.2), Parameter("fcom", 0, 0.2)});
+    identify["fit"] = {{"algorithm", algorithm}};
+    identify["compare_laws"] = false;
+    const Problem p = MakeProblem(dir, FreeVibrationN1(),
+                                  [](Problem* q) {
+                                    q->simulation->damping.fcof.values = {0.03};
+                                    q->simulation->damping.fcom.values = {0.05};
+                                  },
+                                  identify);
+    const IdentifyResult r = Identify(p);
+    SCOPED_TRACE(algorithm);
+    EXPECT_TRUE(r.converged) << r.status;
+    ExpectRecovered(r, "fcof", 0.03);
+    ExpectRecovered(r, "fcom", 0.05);
+  }
+}
+
+// Two runs with their own forcing (the sting preset 2.72 deg and 1.5 deg
+// under the same q(t) rise): one FCOF fits both, which it could not if the
+// second run's alpha_p were not the one simulated.
+TEST(Identify, RunsCarryTheirOwnForcing) {
+  ScratchDir dir;
+  nlohmann::json j = Load("problems/hirt_composite_n1.json");
+  j["simulation"] = {{"t_end", 0.3}, {"output_rate", "10000 Hz"}};
+  auto truth = [](Problem* q) { q->simulation->damping.fcof.values = {0.04}; };
+  const auto file = dir.path() / "p.json";
+  test::WriteSyntheticTrace(j, file.string(), truth, 0.0, 0.3, 2, 0.02, 3, dir.path() / "run1.csv");
+  nlohmann::json j2 = j;
+  j2["aerodynamics"]["flow"]["alpha_p"] = 1.5;
+  test::WriteSyntheticTrace(j2, file.string(), truth, 0.0, 0.3, 2, 0.02, 4, dir.path() / "run2.csv");
+  nlohmann::json run1 = {{"file", "run1.csv"}, {"signals", {Signal("theta_1", "theta_1_deg", "deg")}}};
+  nlohmann::json run2 = run1;
+  run2["file"] = "run2.csv";
+  run2["flow"] = {{"alpha_p", 1.5}};
+  j["identify"] = {{"runs", {run1, run2}},
+                   {"parameters", nlohmann::json::array({Parameter("fcof", 0, 0.2)})},
+                   {"compare_laws", false}};
+  test::WriteText(file, j.dump(1));
+  const Problem p = ReadProblemFile(file.string());
+  ASSERT_EQ(p.identify->runs.size(), 2u);
+  const IdentifyResult r = Identify(p);
+  ExpectRecovered(r, "fcof", 0.04);
+  ASSERT_EQ(r.signals.size(), 2u);
+  // Each run's fitted mean is its own: the preset sets the mean rotation.
+  EXPECT_NEAR(r.signals[1].fitted_mean / r.signals[0].fitted_mean, 1.5 / 2.72, 0.02);
+  for (const SignalFit& f : r.signals) EXPECT_LT(f.residual_rms, 0.05 * f.measured_amplitude);
+  // Without the second run's own alpha_p the fit is far worse.
+  Problem wrong = p;
+  wrong.identify->runs[1].alpha_p.reset();
+  Eigen::VectorXd res;
+  ASSERT_TRUE(IdentifyResiduals(wrong, {r.parameters[0].value}, &res));
+  EXPECT_GT(res.squaredNorm(), 10.0 * r.objective);
 }
 
 }  // namespace

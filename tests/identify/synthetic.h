@@ -45,12 +45,12 @@ inline double DetrendedHalfRange(const std::vector<double>& t, const std::vector
 
 // Simulates `json` (a problem with a simulation block) after `edit` has
 // changed the read problem (the true constants), keeps every `stride`-th
-// output in [from, to] and writes "t,theta_1_deg,z_1_m" to `csv` with noise
+// output from the `first` in [from, to] and writes "t,theta_1_deg,z_1_m" to `csv` with noise
 // of `noise` times each signal's amplitude over those samples.
 inline SyntheticTrace WriteSyntheticTrace(const nlohmann::json& json, const std::string& file,
                                           const std::function<void(Problem*)>& edit, double from,
                                           double to, int stride, double noise, unsigned seed,
-                                          const std::filesystem::path& csv) {
+                                          const std::filesystem::path& csv, int first = 0) {
   Problem p = ReadProblem(json, file);
   edit(&p);
   const BeamModel model(p);
@@ -58,7 +58,7 @@ inline SyntheticTrace WriteSyntheticTrace(const nlohmann::json& json, const std:
   const TransientResult r = system.Simulate();
   const int n = system.lumps();
   std::vector<double> t, th, z;
-  for (std::size_t k = 0; k < r.t.size(); k += static_cast<std::size_t>(stride))
+  for (std::size_t k = static_cast<std::size_t>(first); k < r.t.size(); k += static_cast<std::size_t>(stride))
     if (r.t[k] >= from - 1e-12 && r.t[k] <= to + 1e-12) {
       t.push_back(r.t[k]);
       th.push_back(r.q[k](n));

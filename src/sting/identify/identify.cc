@@ -11,6 +11,7 @@
 #include <nlopt.hpp>
 #include <numeric>
 #include <random>
+#include <stdexcept>
 
 #include "sting/beam/beam_model.h"
 #include "sting/beam/lumping.h"
@@ -104,20 +105,9 @@ class ResidualModel {
                                     std::min(run.window.second, set.t_end_s));
       runs_.push_back(std::move(p));
     }
+    // The reader has set every scale (given, or the measured deviation).
     for (const IdentifyRun& run : s_.runs)
-      for (const TraceSignal& sig : run.signals) {
-        double scale = sig.scale;
-        if (scale == 0.0) {
-          const double m = Mean(sig.value);
-          double ss = 0.0;
-          for (double v : sig.value) ss += (v - m) * (v - m);
-          scale = std::sqrt(ss / static_cast<double>(sig.value.size()));
-          if (!(scale > 0.0))
-            throw InputError(base_.file, sig.pointer,
-                             "the measured signal is constant in the window: give its scale");
-        }
-        scales_.push_back(scale);
-      }
+      for (const TraceSignal& sig : run.signals) scales_.push_back(sig.scale);
     rows_ = Rows();
   }
 
@@ -498,7 +488,9 @@ void Uncertainty(const Problem& problem, const IdentifySettings& s, const std::v
   std::vector<bool> dead(P, false);
   for (std::size_t k = 0; k < P; ++k) {
     const double effect = norms(static_cast<Eigen::Index>(k)) * Jacobian(s.parameters[k], ToU(s.parameters[k], values[k]));
-    if (!(effect > 1e-9 * largest_effect) || effect == 0.0) {
+    if (!errors[k].empty()) {
+      dead[k] = true;  // said above
+    } else if (!(effect > 1e-9 * largest_effect) || effect == 0.0) {
       dead[k] = true;
       result->warnings.push_back(fmt::format(
           "{} has no measurable effect on the data: it is not identifiable from them",
@@ -512,24 +504,42 @@ void Uncertainty(const Problem& problem, const IdentifySettings& s, const std::v
   }
   const Eigen::MatrixXd A = Js.transpose() * Js;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(A);
-  const double lmax = eig.eigenvalues().maxCoeff(), lmin = eig.eigenvalues().minCoeff();
-  result->condition = lmin > 0.0 ? lmax / lmin : std::numeric_limits<double>::infinity();
+  const double lmax = eig.eigenvalues().maxCoeff();
+  {
+    // The conditioning of the parameters that act (a dead one is said apart).
+    std::vector<Eigen::Index> live;
+    for (std::size_t k = 0; k < P; ++k)
+      if (!dead[k]) live.push_back(static_cast<Eigen::Index>(k));
+    Eigen::MatrixXd Al(static_cast<Eigen::Index>(live.size()), static_cast<Eigen::Index>(live.size()));
+    for (std::size_t a = 0; a < live.size(); ++a)
+      for (std::size_t b = 0; b < live.size(); ++b)
+        Al(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = A(live[a], live[b]);
+    if (live.empty()) {
+      result->condition = std::numeric_limits<double>::infinity();
+    } else {
+      const Eigen::VectorXd l = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Al, Eigen::EigenvaluesOnly).eigenvalues();
+      result->condition = l.minCoeff() > 0.0 ? l.maxCoeff() / l.minCoeff() : std::numeric_limits<double>::infinity();
+    }
+  }
   // Cov of the scaled columns, by the pseudo-inverse (a singular direction
   // gets an infinite variance, reported as NaN).
   Eigen::MatrixXd cov_scaled = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(P), static_cast<Eigen::Index>(P));
-  bool singular = false;
+  // A parameter with a share in a singular direction has no finite variance.
+  std::vector<bool> unbounded(P, false);
   for (Eigen::Index i = 0; i < eig.eigenvalues().size(); ++i) {
     const double l = eig.eigenvalues()(i);
-    if (l > 1e-12 * lmax)
+    if (l > 1e-12 * lmax) {
       cov_scaled += eig.eigenvectors().col(i) * eig.eigenvectors().col(i).transpose() / l;
-    else
-      singular = true;
+    } else {
+      for (std::size_t k = 0; k < P; ++k)
+        if (std::fabs(eig.eigenvectors()(static_cast<Eigen::Index>(k), i)) > 1e-6) unbounded[k] = true;
+    }
   }
   result->correlation = Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(P), static_cast<Eigen::Index>(P));
   for (std::size_t k = 0; k < P; ++k) {
     const auto c = static_cast<Eigen::Index>(k);
     ParameterEstimate& e = result->parameters[k];
-    if (dead[k] || (singular && result->condition > 1e12)) {
+    if (dead[k] || unbounded[k]) {
       e.standard_error = e.uncertainty = kNaN;
     } else {
       e.standard_error = std::sqrt(s2 * cov_scaled(c, c)) / norms(c);
@@ -627,6 +637,16 @@ bool MainFitIsLaw(DampingLaw law, const IdentifySettings& s, const Problem& prob
 
 void ApplyIdentified(const IdentifySettings& s, const std::vector<double>& values, int lumps,
                      Problem* p) {
+  // The stiffness scale first, so that a fitted joint spring is the spring
+  // used whatever the order of the parameters.
+  for (std::size_t k = 0; k < s.parameters.size(); ++k)
+    if (s.parameters[k].kind == IdentifyKind::kStiffnessScale) {
+      for (Section& sec : p->sections) sec.material.youngs_modulus_Pa *= values[k];
+      for (Joint& j : p->joints) {
+        if (std::isfinite(j.k_theta_Nm_per_rad)) j.k_theta_Nm_per_rad *= values[k];
+        if (std::isfinite(j.k_z_N_per_m)) j.k_z_N_per_m *= values[k];
+      }
+    }
   for (std::size_t k = 0; k < s.parameters.size(); ++k) {
     const IdentifyParameter& q = s.parameters[k];
     const double v = values[k];
@@ -639,12 +659,7 @@ void ApplyIdentified(const IdentifySettings& s, const std::vector<double>& value
       case IdentifyKind::kViscousRatio: if (d) d->modal_ratios = {v}; break;
       case IdentifyKind::kRayleighMass: if (d) d->rayleigh_mass = v; break;
       case IdentifyKind::kRayleighStiffness: if (d) d->rayleigh_stiffness = v; break;
-      case IdentifyKind::kStiffnessScale:
-        for (Section& sec : p->sections) sec.material.youngs_modulus_Pa *= v;
-        for (Joint& j : p->joints) {
-          if (std::isfinite(j.k_theta_Nm_per_rad)) j.k_theta_Nm_per_rad *= v;
-          if (std::isfinite(j.k_z_N_per_m)) j.k_z_N_per_m *= v;
-        }
+      case IdentifyKind::kStiffnessScale:  // above
         break;
       case IdentifyKind::kJointKTheta: p->joints[static_cast<std::size_t>(q.joint)].k_theta_Nm_per_rad = v; break;
       case IdentifyKind::kJointKz: p->joints[static_cast<std::size_t>(q.joint)].k_z_N_per_m = v; break;
@@ -657,12 +672,15 @@ void ApplyIdentified(const IdentifySettings& s, const std::vector<double>& value
 
 bool IdentifyResiduals(const Problem& problem, const std::vector<double>& values,
                        Eigen::VectorXd* residuals, IdentifyResult* details) {
+  if (!problem.identify || values.size() != problem.identify->parameters.size())
+    throw std::invalid_argument("IdentifyResiduals: the problem's identify block and one value per parameter");
   ResidualModel model(problem, true, true);
   return model.Evaluate(values, residuals, details);
 }
 
 IdentifyResult Identify(const Problem& problem) {
   const auto started = std::chrono::steady_clock::now();
+  if (!problem.identify) throw std::invalid_argument("Identify: the problem has no identify block");
   const IdentifySettings& s = *problem.identify;
   IdentifyResult result;
   const std::size_t P = s.parameters.size();
@@ -732,10 +750,6 @@ IdentifyResult Identify(const Problem& problem) {
       Eigen::VectorXd r;
       m.Evaluate(values, &r, nullptr, &max_force, &max_moment);
     }
-    std::vector<int> shifts;  // time shifts and offsets: refitted with each law
-    for (std::size_t k = 0; k < P; ++k)
-      if (s.parameters[k].kind == IdentifyKind::kTimeShift || s.parameters[k].kind == IdentifyKind::kOffset)
-        shifts.push_back(static_cast<int>(k));
     for (DampingLaw law : s.compare_laws) {
       if (InterruptRequested()) break;
       IdentifySettings ls = s;

@@ -32,8 +32,8 @@
 // The damping laws compared: the report's Coulomb-like law (FCOF, FCOM for
 // every lump), plain Coulomb friction (one force and one moment for every
 // lump) and viscous modal damping (one ratio for every mode), each fitted
-// alone with the stiffness, time shifts and offsets of the main fit held,
-// reported by their residual RMS.
+// alone with the stiffness of the main fit held and its time shifts and
+// offsets refitted, reported by their residual RMS over the trace rows.
 #pragma once
 
 #include <Eigen/Dense>

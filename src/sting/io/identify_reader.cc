@@ -10,6 +10,7 @@
 
 #include "sting/beam/beam_model.h"
 #include "sting/beam/lumping.h"
+#include "sting/beam/modes.h"
 #include "sting/io/aero_reader.h"
 #include "sting/io/csv_reader.h"
 #include "sting/model/errors.h"
@@ -93,9 +94,9 @@ IdentifyRun ReadRun(const JsonNode& node, std::size_t index, const Problem& prob
       TraceColumn(node, table, "time_column", table.names[0], ValueFactor(node, QK::kTime, "time_unit"));
   CheckTraceTimes(node, table, t);
 
-  // The window, in the trace's time, inside the trace and the simulation.
-  const double t0 = problem.simulation->t_start_s;
-  run.window = {std::max(t.front(), t0), t.back()};
+  // The window, in the trace's time, inside the trace (the simulation's
+  // span is checked with the time shifts, in ReadIdentify).
+  run.window = {t.front(), t.back()};
   if (auto w = node.Find("window")) {
     const auto e = w->Elements();
     if (e.size() != 2) w->Fail("the window is [t_from, t_to]");
@@ -105,13 +106,8 @@ IdentifyRun ReadRun(const JsonNode& node, std::size_t index, const Problem& prob
     if (a < t.front() - slack || b > t.back() + slack)
       w->Fail(fmt::format("the window {} to {} s is not inside the trace {} ({} to {} s)", a, b,
                           table.file, t.front(), t.back()));
-    if (a < t0)
-      w->Fail(fmt::format("the window starts at {} s, before the simulation (t_start {} s)", a, t0));
     run.window = {a, b};
   }
-  if (!(run.window.second > run.window.first))
-    file.Fail(fmt::format("{} ends ({} s) before the simulation starts ({} s)", table.file,
-                          t.back(), t0));
 
   const JsonNode signals = node.At("signals");
   std::set<TraceQuantity> seen;
@@ -123,18 +119,10 @@ IdentifyRun ReadRun(const JsonNode& node, std::size_t index, const Problem& prob
     if (!seen.insert(sig.quantity).second)
       s.At("quantity").Fail(fmt::format("{} is measured twice in this run", ToString(sig.quantity)));
     sig.column = s.At("column").String();
-    const std::vector<double> v =
-        TraceColumn(s, table, "column", sig.column, ValueFactor(s, SignalKind(sig.quantity)));
-    for (std::size_t i = 0; i < t.size(); ++i)
-      if (t[i] >= run.window.first - 1e-12 && t[i] <= run.window.second + 1e-12) {
-        sig.t.push_back(t[i]);
-        sig.value.push_back(v[i]);
-        sig.lines.push_back(table.lines[i]);
-      }
-    if (sig.t.size() < 2)
-      (node.Find("window") ? node.At("window") : file)
-          .Fail(fmt::format("the window holds {} sample of {}: at least two are needed",
-                            sig.t.size(), table.file));
+    // Every sample for now; ReadIdentify keeps those in the window.
+    sig.t = t;
+    sig.value = TraceColumn(s, table, "column", sig.column, ValueFactor(s, SignalKind(sig.quantity)));
+    sig.lines = table.lines;
     sig.weight = Weight(s);
     if (auto sc = s.Find("scale")) sig.scale = sc->PositiveQuantity(SignalKind(sig.quantity));
     run.signals.push_back(std::move(sig));
@@ -158,7 +146,7 @@ IdentifyRun ReadRun(const JsonNode& node, std::size_t index, const Problem& prob
     loads->At("M_T1").Fail("a measured M_T1 needs a measured N_T1 (here or in the aerodynamics)");
   if (auto e = node.Find("t_end")) {
     run.t_end_s = e->Quantity(QK::kTime);
-    if (!(run.t_end_s > t0)) e->Fail("the run must end after the simulation starts");
+    if (!(run.t_end_s > problem.simulation->t_start_s)) e->Fail("the run must end after the simulation starts");
   }
   return run;
 }
@@ -357,12 +345,21 @@ IdentifySettings ReadIdentify(const JsonNode& node, const Problem& problem) {
       s.calibration.push_back(p);
     }
   }
+  int available_modes = -1;
   if (auto fr = node.Find("frequencies")) {
     for (const JsonNode& f : fr->Elements(true)) {
       f.ExpectObject({"mode", "value", "weight", "tolerance"});
       MeasuredFrequency m;
       m.pointer = f.pointer();
       m.mode = f.Has("mode") ? static_cast<int>(f.At("mode").Integer(1, 2 * static_cast<long>(lumps))) : 1;
+      if (available_modes < 0) {
+        const BeamModel model(problem);
+        available_modes = static_cast<int>(LumpedModes(problem, model, 2 * static_cast<int>(lumps)).frequencies_Hz.size());
+      }
+      if (m.mode > available_modes)
+        (f.Has("mode") ? f.At("mode") : f)
+            .Fail(fmt::format("the lumped system has {} modes with mass (massless directions have none)",
+                              available_modes));
       m.hz = f.At("value").PositiveQuantity(QK::kFrequency);
       m.weight = Weight(f);
       m.tolerance = Tolerance(f);
@@ -390,28 +387,69 @@ IdentifySettings ReadIdentify(const JsonNode& node, const Problem& problem) {
       params.Fail(fmt::format("{} is fitted for every lump and for lump {} at once", ToString(p.kind),
                               p.lump + 1));
 
-  // Each run simulates far enough for the largest time shift.
+  // Each run's window in model time (trace time plus the shift) lies inside
+  // the simulation, which runs far enough for the largest shift.
+  const double t0 = problem.simulation ? problem.simulation->t_start_s : 0.0;
   for (std::size_t r = 0; r < s.runs.size(); ++r) {
     IdentifyRun& run = s.runs[r];
+    const JsonNode rn = node.At("runs").Elements()[r];
     double shift_lo = 0.0, shift_hi = 0.0;
     for (const IdentifyParameter& p : s.parameters)
       if (p.kind == IdentifyKind::kTimeShift && p.run == static_cast<int>(r)) {
-        shift_lo = std::min(0.0, p.lower);
-        shift_hi = std::max(0.0, p.upper);
+        shift_lo = p.lower;
+        shift_hi = p.upper;
       }
-    const JsonNode rn = node.At("runs").Elements()[r];
-    if (run.window.first + shift_lo < problem.simulation->t_start_s)
-      rn.Fail(fmt::format("the window's start {} s shifted by {} s falls before the simulation "
-                          "starts ({} s)", run.window.first, shift_lo, problem.simulation->t_start_s));
-    const double need = run.window.second + shift_hi;
+    if (!rn.Has("window")) {
+      run.window.first = std::max(run.window.first, t0 - shift_lo);
+      if (!(run.window.second > run.window.first))
+        rn.At("file").Fail(fmt::format("{} ends ({} s) before the simulation starts ({} s)", run.file,
+                                       run.window.second, t0 - shift_lo));
+    } else if (run.window.first + shift_lo < t0 - 1e-12) {
+      rn.At("window").Fail(fmt::format("the window's start {} s shifted by {} s falls before the "
+                                       "simulation starts ({} s)", run.window.first, shift_lo, t0));
+    }
+    const double rate = problem.simulation->output_rate_Hz;
+    const double need = run.window.second + shift_hi + 1.0 / rate;  // the last output reaches it
     if (run.t_end_s == 0.0) {
-      run.t_end_s = need + 2.0 / problem.simulation->output_rate_Hz;
+      run.t_end_s = need + 1.0 / rate;
     } else if (run.t_end_s < need) {
       rn.At("t_end").Fail(fmt::format("the run must reach {} s (the window's end plus the largest "
-                                      "time shift)", need));
+                                      "time shift and one output interval)", need));
     }
-    if ((run.t_end_s - problem.simulation->t_start_s) * problem.simulation->output_rate_Hz > 2e6)
-      rn.Fail("more than 2e6 output samples");
+    if ((run.t_end_s - t0) * rate > 2e6) rn.Fail("more than 2e6 output samples");
+    // The samples in the window, and each signal's scale.
+    for (TraceSignal& sig : run.signals) {
+      TraceSignal kept = sig;
+      kept.t.clear();
+      kept.value.clear();
+      kept.lines.clear();
+      for (std::size_t i = 0; i < sig.t.size(); ++i)
+        if (sig.t[i] >= run.window.first - 1e-12 && sig.t[i] <= run.window.second + 1e-12) {
+          kept.t.push_back(sig.t[i]);
+          kept.value.push_back(sig.value[i]);
+          kept.lines.push_back(sig.lines[i]);
+        }
+      if (kept.t.size() < 2)
+        (rn.Has("window") ? rn.At("window") : rn.At("file"))
+            .Fail(fmt::format("the window holds {} sample of {}: at least two are needed",
+                              kept.t.size(), run.file));
+      if (kept.scale == 0.0) {
+        double mean = 0.0, largest = 0.0;
+        for (double v : kept.value) {
+          mean += v;
+          largest = std::max(largest, std::fabs(v));
+        }
+        mean /= static_cast<double>(kept.value.size());
+        double ss = 0.0;
+        for (double v : kept.value) ss += (v - mean) * (v - mean);
+        kept.scale = std::sqrt(ss / static_cast<double>(kept.value.size()));
+        if (!(kept.scale > 1e-12 * largest) || kept.scale == 0.0)
+          throw InputError(node.file(), kept.pointer,
+                           fmt::format("the measured {} is constant in the window: give its scale",
+                                       ToString(kept.quantity)));
+      }
+      sig = std::move(kept);
+    }
   }
 
   std::size_t rows = s.calibration.size() + s.frequencies.size();

@@ -216,8 +216,8 @@ std::string IdentifyTable(const Problem& problem, const IdentifyResult& r) {
   for (std::size_t k = 0; k < r.parameters.size(); ++k) {
     const ParameterEstimate& p = r.parameters[k];
     const QK q = ParameterQuantity(s, k);
-    out += fmt::format("  {:<28} {:>13.6g} {:>12.3g}   {:<24} {}{}\n", p.name, u(p.value, q),
-                       u(p.uncertainty, q), fmt::format("[{:.4g}, {:.4g}]", u(p.lower, q), u(p.upper, q)),
+    out += fmt::format("  {:<28} {:>13.6g} {:>12}   {:<24} {}{}\n", p.name, u(p.value, q),
+                       std::isfinite(p.uncertainty) ? fmt::format("{:.3g}", u(p.uncertainty, q)) : "-", fmt::format("[{:.4g}, {:.4g}]", u(p.lower, q), u(p.upper, q)),
                        q == QK::kDimensionless ? "-" : Unit(u, q), p.at_bound ? "  (on a bound)" : "");
   }
   out += fmt::format("\n  residual rms {:.5g} (each row divided by its scale); {}; {} evaluations, {:.2f} s\n",
@@ -248,7 +248,8 @@ std::string IdentifyTable(const Problem& problem, const IdentifyResult& r) {
       std::string values;
       for (const ParameterEstimate& p : l.parameters)
         values += fmt::format(" {} = {:.5g}", p.name, u(p.value, KindQuantity(p.kind)));
-      out += fmt::format("    {:<13} {:>10.5g}{}  {}\n", ToString(l.law), l.residual_rms,
+      out += fmt::format("    {:<13} {:>10}{}  {}\n", ToString(l.law),
+                         std::isfinite(l.residual_rms) ? fmt::format("{:.5g}", l.residual_rms) : "failed",
                          l.best ? " (best)" : "       ", values);
     }
   }
