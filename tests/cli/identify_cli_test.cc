@@ -177,6 +177,12 @@ TEST(IdentifyCli, BadTracesAreRejectedNamingTheFileAndLine) {
              {{"parameter", "offset"}, {"signal", "z_1"}, {"min", -1}, {"max", 1}});
        },
        {"/identify/parameters/1/signal", "z_1"}},
+      {"lump and joint at once",
+       [](json* j, std::string*) {
+         j->at("identify")["parameters"][0]["lump"] = 1;
+         j->at("identify")["parameters"][0]["joint"] = 0;
+       },
+       {"/identify/parameters/0/joint", "not both"}},
       {"duplicate parameter",
        [](json* j, std::string*) {
          j->at("identify")["parameters"].push_back({{"parameter", "fcof"}, {"min", 0}, {"max", 1}});

@@ -11,11 +11,13 @@
 #include <fstream>
 
 #include "../cli/cli_support.h"
+#include "sting/beam/lumping.h"
 #include "sting/beam/modes.h"
 #include "sting/beam/statics.h"
 #include "sting/io/identify_reader.h"
 #include "sting/io/identify_results.h"
 #include "sting/io/problem_reader.h"
+#include "sting/model/errors.h"
 #include "synthetic.h"
 
 namespace sting {
@@ -412,6 +414,48 @@ TEST(Identify, RunsCarryTheirOwnForcing) {
   Eigen::VectorXd res;
   ASSERT_TRUE(IdentifyResiduals(wrong, {r.parameters[0].value}, &res));
   EXPECT_GT(res.squaredNorm(), 10.0 * r.objective);
+}
+
+// Friction at a joint acts on the lumps whose lumping segments hold the
+// joint's station: one segment inside it, both at a segment boundary.
+TEST(Identify, FrictionAtAJointActsOnTheLumpsThere) {
+  nlohmann::json j = Load("problems/tunnel_f_identify.json");
+  const std::string file = test::SourcePath("problems/tunnel_f_identify.json");
+  // 14 segments of 3 in: the joint at 22 in lies in segment 7 (21 to 24 in);
+  // a joint moved to 21 in is the boundary of segments 6 and 7.
+  j["identify"]["parameters"] = {{{"parameter", "fcof"}, {"joint", 1}, {"min", 0}, {"max", 0.2}},
+                                 {{"parameter", "fcom"}, {"joint", 0}, {"min", 0}, {"max", 0.2}}};
+  j["sting"]["joints"][0]["x"] = 21.0;
+  j["sting"]["joints"][1]["x"] = 22.0;
+  const Problem p = ReadProblem(j, file);
+  const std::vector<Lump> lumps = BuildLumps(p, BeamModel(p));
+  auto lumps_of = [&](std::initializer_list<int> segments) {
+    std::vector<int> out;
+    for (std::size_t l = 0; l < lumps.size(); ++l)
+      for (int s : lumps[l].segments)
+        for (int want : segments)
+          if (s == want) out.push_back(static_cast<int>(l));
+    return out;
+  };
+  const auto& params = p.identify->parameters;
+  EXPECT_EQ(params[0].name, "fcof[joint 1]");
+  EXPECT_EQ(params[0].lumps, lumps_of({7}));
+  EXPECT_EQ(params[1].lumps, lumps_of({6, 7}));
+  ASSERT_EQ(params[1].lumps.size(), 2u);
+  Problem applied = p;
+  ApplyIdentified(*p.identify, {0.1, 0.2}, static_cast<int>(lumps.size()), &applied);
+  const auto& fcof = applied.simulation->damping.fcof.values;
+  const auto& fcom = applied.simulation->damping.fcom.values;
+  ASSERT_EQ(fcof.size(), lumps.size());
+  for (int l = 0; l < static_cast<int>(lumps.size()); ++l) {
+    const bool at1 = l == params[0].lumps[0];
+    const bool at0 = l == params[1].lumps[0] || l == params[1].lumps[1];
+    EXPECT_EQ(fcof[static_cast<std::size_t>(l)], at1 ? 0.1 : 0.01) << l;  // 0.01: the problem's own
+    EXPECT_EQ(fcom[static_cast<std::size_t>(l)], at0 ? 0.2 : 0.01) << l;
+  }
+  // The same law twice on one lump is refused.
+  j["identify"]["parameters"].push_back({{"parameter", "fcof"}, {"lump", params[0].lumps[0] + 1}, {"min", 0}, {"max", 1}});
+  EXPECT_THROW(ReadProblem(j, file), InputError);
 }
 
 }  // namespace

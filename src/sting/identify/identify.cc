@@ -45,14 +45,14 @@ double Jacobian(const IdentifyParameter& p, double u) {
   return p.upper - p.lower;
 }
 
-void SetPerLump(PerLump* field, int lump, double value, int lumps) {
-  if (lump < 0) {
+void SetPerLump(PerLump* field, const std::vector<int>& which, double value, int lumps) {
+  if (which.empty()) {
     field->values = {value};
     return;
   }
   if (field->values.size() != static_cast<std::size_t>(lumps))
     field->values.assign(static_cast<std::size_t>(lumps), field->values.empty() ? 0.0 : field->values.front());
-  field->values[static_cast<std::size_t>(lump)] = value;
+  for (int lump : which) field->values[static_cast<std::size_t>(lump)] = value;
 }
 
 // Least-squares line through (t, x); half the peak-to-peak of x less it.
@@ -588,7 +588,7 @@ std::vector<IdentifyParameter> LawParameters(DampingLaw law, const IdentifySetti
     p.lower = lo;
     p.upper = hi;
     for (const IdentifyParameter& q : s.parameters)
-      if (q.kind == kind && q.lump < 0) {
+      if (q.kind == kind && q.lumps.empty()) {
         p.lower = q.lower;
         p.upper = q.upper;
         p.name = q.name;
@@ -615,7 +615,7 @@ bool MainFitIsLaw(DampingLaw law, const IdentifySettings& s, const Problem& prob
   std::vector<IdentifyKind> have;
   for (const IdentifyParameter& p : s.parameters)
     if (IsDamping(p.kind)) {
-      if (p.lump >= 0) return false;
+      if (!p.lumps.empty()) return false;
       have.push_back(p.kind);
     }
   std::sort(want.begin(), want.end());
@@ -652,10 +652,10 @@ void ApplyIdentified(const IdentifySettings& s, const std::vector<double>& value
     const double v = values[k];
     DampingSettings* d = p->simulation ? &p->simulation->damping : nullptr;
     switch (q.kind) {
-      case IdentifyKind::kFcof: if (d) SetPerLump(&d->fcof, q.lump, v, lumps); break;
-      case IdentifyKind::kFcom: if (d) SetPerLump(&d->fcom, q.lump, v, lumps); break;
-      case IdentifyKind::kCoulombForce: if (d) SetPerLump(&d->coulomb_force, q.lump, v, lumps); break;
-      case IdentifyKind::kCoulombMoment: if (d) SetPerLump(&d->coulomb_moment, q.lump, v, lumps); break;
+      case IdentifyKind::kFcof: if (d) SetPerLump(&d->fcof, q.lumps, v, lumps); break;
+      case IdentifyKind::kFcom: if (d) SetPerLump(&d->fcom, q.lumps, v, lumps); break;
+      case IdentifyKind::kCoulombForce: if (d) SetPerLump(&d->coulomb_force, q.lumps, v, lumps); break;
+      case IdentifyKind::kCoulombMoment: if (d) SetPerLump(&d->coulomb_moment, q.lumps, v, lumps); break;
       case IdentifyKind::kViscousRatio: if (d) d->modal_ratios = {v}; break;
       case IdentifyKind::kRayleighMass: if (d) d->rayleigh_mass = v; break;
       case IdentifyKind::kRayleighStiffness: if (d) d->rayleigh_stiffness = v; break;
@@ -696,7 +696,7 @@ IdentifyResult Identify(const Problem& problem) {
       const DampingSettings* d = own.simulation ? &own.simulation->damping : nullptr;
       auto lump_value = [&](const PerLump& f) {
         if (f.values.empty()) return 0.0;
-        return f.values.size() == 1 || p.lump < 0 ? f.values.front() : f.values.at(static_cast<std::size_t>(p.lump));
+        return f.values.size() == 1 || p.lumps.empty() ? f.values.front() : f.values.at(static_cast<std::size_t>(p.lumps.front()));
       };
       switch (p.kind) {
         case IdentifyKind::kFcof: if (d) v = lump_value(d->fcof); break;
@@ -765,7 +765,7 @@ IdentifyResult Identify(const Problem& problem) {
         // Start from the main fit's value of the same parameter, if any.
         double v = 0.5 * (p.lower + p.upper);
         for (std::size_t k = 0; k < P; ++k)
-          if (s.parameters[k].kind == p.kind && s.parameters[k].lump < 0) v = values[k];
+          if (s.parameters[k].kind == p.kind && s.parameters[k].lumps.empty()) v = values[k];
         ls.parameters.push_back(p);
         lv.push_back(v);
       }

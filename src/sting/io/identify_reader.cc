@@ -152,7 +152,7 @@ IdentifyRun ReadRun(const JsonNode& node, std::size_t index, const Problem& prob
 }
 
 IdentifyParameter ReadParameter(const JsonNode& node, const IdentifySettings& s,
-                                const Problem& problem, std::size_t lumps) {
+                                const Problem& problem, const std::vector<Lump>& lumps) {
   node.ExpectObject({"parameter", "name", "min", "max", "start", "lump", "joint", "run", "signal"});
   IdentifyParameter p;
   p.pointer = node.pointer();
@@ -176,13 +176,35 @@ IdentifyParameter ReadParameter(const JsonNode& node, const IdentifySettings& s,
     if (!allowed && node.Has(key)) node.At(key).Fail(fmt::format("'{}' does not apply to {}", key, kind));
   };
   forbid("lump", per_lump);
-  forbid("joint", per_joint);
+  forbid("joint", per_joint || per_lump);
+  if (node.Has("lump") && node.Has("joint")) node.At("joint").Fail("give a lump or a joint, not both");
   forbid("run", per_run);
   forbid("signal", p.kind == IdentifyKind::kOffset);
   std::string suffix;
   if (auto l = node.Find("lump")) {
-    p.lump = static_cast<int>(l->Integer(1, static_cast<long>(lumps))) - 1;
+    p.lump = static_cast<int>(l->Integer(1, static_cast<long>(lumps.size()))) - 1;
+    p.lumps = {p.lump};
     suffix = fmt::format("[lump {}]", p.lump + 1);
+  }
+  if (per_lump && node.Has("joint")) {
+    // Friction at a joint: on the lumps of the lumping segments that hold
+    // the joint's station (both, when it is a segment boundary).
+    if (problem.joints.empty()) kn.Fail(fmt::format("{} at a joint needs a joint in /sting/joints", kind));
+    p.joint = static_cast<int>(node.At("joint").Integer(0, static_cast<long>(problem.joints.size()) - 1));
+    const double x = problem.joints[static_cast<std::size_t>(p.joint)].x_m;
+    const auto& b = problem.lump_boundaries_m;
+    const double tol = 1e-9 * std::max(1.0, problem.Length());
+    for (std::size_t seg = 0; seg + 1 < b.size(); ++seg)
+      if (x >= b[seg] - tol && x <= b[seg + 1] + tol)
+        for (std::size_t l = 0; l < lumps.size(); ++l)
+          for (int sg : lumps[l].segments)
+            if (sg == static_cast<int>(seg) &&
+                std::find(p.lumps.begin(), p.lumps.end(), static_cast<int>(l)) == p.lumps.end())
+              p.lumps.push_back(static_cast<int>(l));
+    if (p.lumps.empty())
+      node.At("joint").Fail("no lump of the sting holds this joint (a massless sting has no segments)");
+    std::sort(p.lumps.begin(), p.lumps.end());
+    suffix = fmt::format("[joint {}]", p.joint);
   }
   if (per_joint) {
     if (problem.joints.empty()) kn.Fail(fmt::format("{} needs a joint in /sting/joints", kind));
@@ -308,7 +330,8 @@ IdentifySettings ReadIdentify(const JsonNode& node, const Problem& problem) {
   IdentifySettings s;
   s.pointer = node.pointer();
   const std::string base = std::filesystem::path(node.file()).parent_path().string();
-  const std::size_t lumps = BuildLumps(problem, BeamModel(problem)).size();
+  const std::vector<Lump> lump_list = BuildLumps(problem, BeamModel(problem));
+  const std::size_t lumps = lump_list.size();
   if (auto runs = node.Find("runs")) {
     if (!problem.simulation)
       runs->Fail("a measured run is simulated: the problem needs a simulation block");
@@ -375,17 +398,21 @@ IdentifySettings ReadIdentify(const JsonNode& node, const Problem& problem) {
   std::set<std::string> names;
   std::set<std::tuple<int, int, int, int, int>> targets;
   for (const JsonNode& e : pe) {
-    IdentifyParameter p = ReadParameter(e, s, problem, lumps);
+    IdentifyParameter p = ReadParameter(e, s, problem, lump_list);
     if (!names.insert(p.name).second) e.Fail(fmt::format("a second parameter named '{}'", p.name));
     if (!targets.insert({static_cast<int>(p.kind), p.lump, p.joint, p.run, p.signal}).second)
       e.Fail(fmt::format("{} is already a parameter", p.name));
     s.parameters.push_back(std::move(p));
   }
-  // A law for every lump and for one lump at once would fight.
-  for (const IdentifyParameter& p : s.parameters)
-    if (p.lump >= 0 && targets.count({static_cast<int>(p.kind), -1, -1, -1, -1}))
-      params.Fail(fmt::format("{} is fitted for every lump and for lump {} at once", ToString(p.kind),
-                              p.lump + 1));
+  // Two values of one law on one lump would fight.
+  for (std::size_t a = 0; a < s.parameters.size(); ++a)
+    for (std::size_t b = 0; b < a; ++b) {
+      const IdentifyParameter &p = s.parameters[a], &q = s.parameters[b];
+      if (p.kind != q.kind || !IsDamping(p.kind)) continue;
+      bool overlap = p.lumps.empty() || q.lumps.empty();
+      for (int l : p.lumps) overlap |= std::find(q.lumps.begin(), q.lumps.end(), l) != q.lumps.end();
+      if (overlap) pe[a].Fail(fmt::format("{} and {} act on the same lump", q.name, p.name));
+    }
 
   // Each run's window in model time (trace time plus the shift) lies inside
   // the simulation, which runs far enough for the largest shift.

@@ -62,7 +62,7 @@ struct MeasuredFrequency {
 };
 
 enum class IdentifyKind {
-  kFcof,           // the report's FCOF (Eq. 34), all lumps or one
+  kFcof,           // the report's FCOF (Eq. 34): every lump, one, or those at a joint
   kFcom,           // FCOM
   kCoulombForce,   // plain Coulomb force, N
   kCoulombMoment,  // plain Coulomb moment, N m
@@ -82,8 +82,10 @@ bool IsStiffness(IdentifyKind kind);
 struct IdentifyParameter {
   std::string name;  // unique; the result key
   IdentifyKind kind = IdentifyKind::kFcof;
-  int lump = -1;   // 0-based; -1: every lump
-  int joint = -1;  // 0-based index into /sting/joints
+  int lump = -1;   // 0-based; -1: every lump (or the lumps of a joint)
+  int joint = -1;  // 0-based index into /sting/joints (springs, or friction at a joint)
+  // The lumps a friction parameter acts on (0-based); empty: every lump.
+  std::vector<int> lumps;
   int run = -1;    // 0-based (time shift, offset)
   int signal = -1; // index into the run's signals (offset)
   double lower = 0.0, upper = 0.0;
