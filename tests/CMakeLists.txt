@@ -31,7 +31,7 @@ sting_test(cli_test cli/cli_test.cc cli/validation_test.cc cli/problems_test.cc 
 add_dependencies(cli_test sting_cli)
 
 # The fuzz corpora replayed as ordinary tests (tests/fuzz/run.sh fuzzes).
-foreach(target problem_reader units csv)
+foreach(target problem_reader units csv identify)
   add_executable(replay_${target} fuzz/fuzz_${target}.cc fuzz/replay_main.cc)
   target_link_libraries(replay_${target} PRIVATE sting::core sting_warnings)
   add_test(NAME fuzz_corpus_${target}

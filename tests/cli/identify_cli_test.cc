@@ -183,6 +183,12 @@ TEST(IdentifyCli, BadTracesAreRejectedNamingTheFileAndLine) {
          j->at("identify")["parameters"][0]["joint"] = 0;
        },
        {"/identify/parameters/0/joint", "not both"}},
+      {"two forms of friction",
+       [](json* j, std::string*) {
+         j->at("simulation")["damping"] = {{"fcof", 0.02}};
+         j->at("identify")["parameters"][0]["parameter"] = "coulomb_force";
+       },
+       {"/identify/parameters/0", "coulomb_force is fitted while the simulation's damping has fcof"}},
       {"duplicate parameter",
        [](json* j, std::string*) {
          j->at("identify")["parameters"].push_back({{"parameter", "fcof"}, {"min", 0}, {"max", 1}});

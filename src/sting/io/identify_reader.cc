@@ -414,6 +414,34 @@ IdentifySettings ReadIdentify(const JsonNode& node, const Problem& problem) {
       if (overlap) pe[a].Fail(fmt::format("{} and {} act on the same lump", q.name, p.name));
     }
 
+  // One form of friction per kind of DOF (the simulation refuses both).
+  if (problem.simulation) {
+    const DampingSettings& d = problem.simulation->damping;
+    auto fitted = [&](IdentifyKind k) {
+      for (std::size_t i = 0; i < s.parameters.size(); ++i)
+        if (s.parameters[i].kind == k) return static_cast<int>(i);
+      return -1;
+    };
+    const struct {
+      IdentifyKind a, b;
+      bool a_set, b_set;
+    } pairs[] = {{IdentifyKind::kFcof, IdentifyKind::kCoulombForce, d.fcof.Any(), d.coulomb_force.Any()},
+                 {IdentifyKind::kFcom, IdentifyKind::kCoulombMoment, d.fcom.Any(), d.coulomb_moment.Any()}};
+    for (const auto& pr : pairs) {
+      const int ia = fitted(pr.a), ib = fitted(pr.b);
+      if (ia >= 0 && ib >= 0)
+        pe[static_cast<std::size_t>(std::max(ia, ib))].Fail(fmt::format(
+            "{} and {} are two forms of friction on the same DOFs: fit one", ToString(pr.a), ToString(pr.b)));
+      if ((ia >= 0 && pr.b_set) || (ib >= 0 && pr.a_set)) {
+        const IdentifyKind fit = ia >= 0 ? pr.a : pr.b, other = ia >= 0 ? pr.b : pr.a;
+        pe[static_cast<std::size_t>(std::max(ia, ib))].Fail(fmt::format(
+            "{} is fitted while the simulation's damping has {}, a second form of friction on the same "
+            "DOFs: set it to 0 there",
+            ToString(fit), ToString(other)));
+      }
+    }
+  }
+
   // Each run's window in model time (trace time plus the shift) lies inside
   // the simulation, which runs far enough for the largest shift.
   const double t0 = problem.simulation ? problem.simulation->t_start_s : 0.0;
