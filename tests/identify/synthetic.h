@@ -24,25 +24,6 @@ struct SyntheticTrace {
   int rows = 0;
 };
 
-// Half the peak-to-peak of x less its least-squares line.
-inline double DetrendedHalfRange(const std::vector<double>& t, const std::vector<double>& x) {
-  const double n = static_cast<double>(t.size());
-  double st = 0, sx = 0, stt = 0, stx = 0;
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    st += t[i];
-    sx += x[i];
-    stt += t[i] * t[i];
-    stx += t[i] * x[i];
-  }
-  const double b = (n * stx - st * sx) / (n * stt - st * st), a = (sx - b * st) / n;
-  double lo = 0, hi = 0;
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    lo = std::min(lo, x[i] - a - b * t[i]);
-    hi = std::max(hi, x[i] - a - b * t[i]);
-  }
-  return 0.5 * (hi - lo);
-}
-
 // Simulates `json` (a problem with a simulation block) after `edit` has
 // changed the read problem (the true constants), keeps every `stride`-th
 // output from the `first` in [from, to] and writes "t,theta_1_deg,z_1_m" to `csv` with noise
@@ -65,8 +46,8 @@ inline SyntheticTrace WriteSyntheticTrace(const nlohmann::json& json, const std:
       z.push_back(r.q[k](0));
     }
   SyntheticTrace out;
-  out.theta_amplitude_rad = DetrendedHalfRange(t, th);
-  out.z_amplitude_m = DetrendedHalfRange(t, z);
+  out.theta_amplitude_rad = OscillationAmplitude(t, th);
+  out.z_amplitude_m = OscillationAmplitude(t, z);
   out.rows = static_cast<int>(t.size());
   std::mt19937 rng(seed);
   std::normal_distribution<double> gauss(0.0, 1.0);

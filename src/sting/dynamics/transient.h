@@ -236,6 +236,10 @@ class TransientModel {
 // above 1e-12 of the largest).
 Eigen::MatrixXd NullSpace(const Eigen::MatrixXd& A);
 
+// Half the peak-to-peak of x(t) less its least-squares line: the
+// oscillation amplitude of SeriesSummary (the report's Figs. 15c, d).
+double OscillationAmplitude(const std::vector<double>& t, const std::vector<double>& x);
+
 // Reads nothing: runs the problem's simulation block (which must exist).
 TransientResult Simulate(const Problem& problem, const BeamModel& model,
                          const SimulationSettings& settings);

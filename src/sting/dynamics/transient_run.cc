@@ -179,6 +179,17 @@ SeriesSummary Summarise(const std::vector<double>& t, const std::vector<double>&
 
 }  // namespace
 
+double OscillationAmplitude(const std::vector<double>& t, const std::vector<double>& x) {
+  if (t.empty()) return 0.0;
+  const auto [a, b] = Trend(t, x);
+  double lo = 0, hi = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    lo = std::min(lo, x[i] - (a + b * t[i]));
+    hi = std::max(hi, x[i] - (a + b * t[i]));
+  }
+  return 0.5 * (hi - lo);
+}
+
 TransientResult TransientModel::Simulate() const {
   TransientResult result;
   Simulate(&result);

@@ -55,28 +55,6 @@ void SetPerLump(PerLump* field, const std::vector<int>& which, double value, int
   for (int lump : which) field->values[static_cast<std::size_t>(lump)] = value;
 }
 
-// Least-squares line through (t, x); half the peak-to-peak of x less it.
-double DetrendedAmplitude(const std::vector<double>& t, const std::vector<double>& x) {
-  const double n = static_cast<double>(t.size());
-  double st = 0, sx = 0, stt = 0, stx = 0;
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    st += t[i];
-    sx += x[i];
-    stt += t[i] * t[i];
-    stx += t[i] * x[i];
-  }
-  const double den = n * stt - st * st;
-  const double b = den > 0 ? (n * stx - st * sx) / den : 0.0;
-  const double a = (sx - b * st) / n;
-  double lo = 0, hi = 0;
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    const double d = x[i] - (a + b * t[i]);
-    lo = std::min(lo, d);
-    hi = std::max(hi, d);
-  }
-  return 0.5 * (hi - lo);
-}
-
 double Mean(const std::vector<double>& x) {
   return std::accumulate(x.begin(), x.end(), 0.0) / static_cast<double>(x.size());
 }
@@ -218,8 +196,8 @@ class ResidualModel {
               fit.residual_rms = std::sqrt(ss / static_cast<double>(sig.t.size()));
               fit.measured_mean = Mean(fit.measured);
               fit.fitted_mean = Mean(fit.fitted);
-              fit.measured_amplitude = DetrendedAmplitude(fit.t, fit.measured);
-              fit.fitted_amplitude = DetrendedAmplitude(fit.t, fit.fitted);
+              fit.measured_amplitude = OscillationAmplitude(fit.t, fit.measured);
+              fit.fitted_amplitude = OscillationAmplitude(fit.t, fit.fitted);
               details->signals.push_back(std::move(fit));
             }
           }
