@@ -75,6 +75,10 @@ add_library(sting_core
   src/sting/io/optimize_reader.cc
   src/sting/io/identify_reader.cc
   src/sting/io/identify_results.cc
+  src/sting/io/study_reader.cc
+  src/sting/io/study_results.cc
+  src/sting/study/analyses.cc
+  src/sting/study/study.cc
   src/sting/identify/identify.cc
   src/sting/io/atomic_file.cc
   src/sting/io/results.cc
@@ -107,6 +111,7 @@ add_executable(sting_cli
   cli/cmd_simulate.cc
   cli/cmd_optimize.cc
   cli/cmd_identify.cc
+  cli/cmd_study.cc
 )
 set_target_properties(sting_cli PROPERTIES OUTPUT_NAME sting
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

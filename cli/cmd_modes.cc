@@ -41,23 +41,11 @@ int RunModes(const ModesCommandOptions& options) {
   }
   const Problem problem = ReadProblemFile(options.problem);
   const BeamModel model(problem);
-  ModesReport report;
-  report.count = options.count;
-  report.tolerance = options.tolerance;
-  report.lump_count = static_cast<int>(BuildLumps(problem, model).size());
-  report.lumped = LumpedModes(problem, model, options.count);
-  report.translational = TranslationalModes(problem, model, options.count);
-  ReferenceOptions ref;
-  ref.count = options.count;
-  ref.tolerance = options.tolerance;
-  ref.theory = theory;
-  report.reference = ConvergedReference(problem, model, ref);
-  if (theory != BeamTheory::kTimoshenko) {
-    ReferenceOptions shear = ref;
-    shear.theory = BeamTheory::kTimoshenko;
-    report.shear = ConvergedReference(problem, model, shear);
-  }
-  report.rayleigh = RayleighFrequency(problem, model);
+  ModesSettings settings;
+  settings.count = options.count;
+  settings.tolerance = options.tolerance;
+  settings.theory = theory;
+  const ModesReport report = ComputeModes(problem, model, settings);
   const nlohmann::json json = ModesJson(problem, report);
   CheckFinite(json, "modes");
   std::vector<std::pair<std::string, std::string>> outputs;

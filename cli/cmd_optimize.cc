@@ -72,39 +72,23 @@ int RunOptimize(const OptimizeCommandOptions& options) {
   // the program at once.
   ClearInterrupt();
   const auto previous = std::signal(SIGINT, OnInterrupt);
-  OptimizeResult result;
-  try {
-    result = Optimize(problem);
-  } catch (const InterruptedError&) {
-    std::signal(SIGINT, previous);
-    throw NumericalError("interrupted before any design was analysed: nothing written");
-  }
-  std::signal(SIGINT, previous);
-  const CandidateResult& w = result.candidates[static_cast<std::size_t>(result.winner)];
-  const DesignSpace space(problem, w.materials);
-  const Problem design = space.Apply(w.x);
   // The design as written: relative paths from the folder it goes to.
   const std::string target =
       options.out_problem.empty() || options.out_problem == "-" ? problem.file : options.out_problem;
-  const nlohmann::json design_json = DesignJson(source, problem, design, problem.file, target);
-  // The exact re-check: the written design, read back and analysed again.
-  Recheck recheck;
-  {
-    Problem reread;
-    try {
-      reread = ReadProblem(design_json, target);
-    } catch (const InputError& e) {
-      throw NumericalError(fmt::format("the optimal design does not read back as a valid problem: {}",
-                                       e.what()));
-    }
-    const Evaluator ev(space, ObjectiveScales(problem));
-    recheck.evaluation = ev.AnalyseProblem(reread);
-    if (!recheck.evaluation.ok)
-      throw NumericalError("the re-check of the optimal design failed: " + recheck.evaluation.error);
-    recheck.feasible = recheck.evaluation.max_violation <= 1e-6;
-    recheck.active = ActiveConstraints(recheck.evaluation);
+  OptimizeOutcome outcome;
+  try {
+    outcome = RunOptimization(source, problem, target);
+  } catch (...) {
+    std::signal(SIGINT, previous);
+    throw;
   }
-  const nlohmann::json json = OptimizeJson(problem, result, design_json, recheck);
+  std::signal(SIGINT, previous);
+  const OptimizeResult& result = outcome.result;
+  const CandidateResult& w = result.candidates[static_cast<std::size_t>(result.winner)];
+  const Problem& design = outcome.design;
+  const nlohmann::json& design_json = outcome.design_json;
+  const Recheck& recheck = outcome.recheck;
+  const nlohmann::json& json = outcome.json;
   CheckFinite(json, "optimize");
   std::vector<std::pair<std::string, std::string>> outputs;
   if (!options.json.empty()) outputs.emplace_back(options.json, json.dump(2) + "\n");

@@ -55,34 +55,9 @@ int RunTrim(const TrimCommandOptions& options) {
     request.alpha_p_rad = angle(options.alpha_p, "--alpha-p");
   else
     request.alpha_p_rad = aero.flow.alpha_p.Value(0.0);
-  const double q_ref = request.q_inf_Pa > 0 ? request.q_inf_Pa : aero.q_max_Pa;
-  // The divergence pressure beside the trim, linearised at its alpha_p; for
-  // tables it may fail where the trim does not, and then it is reported as
-  // unknown rather than failing the trim.
-  auto divergence_at = [&](double alpha_p) {
-    try {
-      return SolveDivergence(c->system, c->influence.C, c->influence.K, alpha_p, q_ref);
-    } catch (const NumericalError&) {
-      DivergenceResult none;
-      none.q_divergence_Pa = std::numeric_limits<double>::quiet_NaN();
-      none.shape = Eigen::VectorXd::Zero(2 * c->system.n);
-      return none;
-    }
-  };
-  TrimResult t;
-  try {
-    t = SolveTrim(c->problem, *c->model, c->system, c->influence.C, request);
-  } catch (const NumericalError& e) {
-    const DivergenceResult d0 =
-        divergence_at(request.alpha_p_rad.value_or(request.target_alpha_T_rad.value_or(0.0)));
-    const double to = SystemUnit(units, QuantityKind::kStress).to_si;
-    const std::string label = SystemUnit(units, QuantityKind::kStress).label;
-    throw NumericalError(fmt::format(
-        "trim at q = {:.6g} {} (divergence at {}): {}", request.q_inf_Pa / to, label,
-        d0.diverges ? fmt::format("{:.6g} {}", d0.q_divergence_Pa / to, label) : "none found",
-        e.what()));
-  }
-  const DivergenceResult d = divergence_at(t.alpha_p_rad);
+  const TrimReport report = SolveTrimReport(*c, request);
+  const TrimResult& t = report.trim;
+  const DivergenceResult& d = report.divergence;
   const nlohmann::json json = TrimJson(c->problem, *c->model, c->lumps, c->system, t, d);
   CheckFinite(json, "trim");
   std::vector<std::pair<std::string, std::string>> outputs;

@@ -38,20 +38,7 @@ double ParseOptionQuantity(const std::string& text, QuantityKind kind, UnitSyste
 }
 
 std::unique_ptr<AeroContext> LoadAeroContext(const std::string& path, const std::string& command) {
-  auto c = std::make_unique<AeroContext>();
-  c->problem = ReadProblemFile(path);
-  if (!c->problem.aerodynamics || c->problem.aerodynamics->bodies.empty())
-    throw InputError(path, c->problem.aerodynamics ? "/aerodynamics/bodies" : "/aerodynamics",
-                     fmt::format("`sting {}` needs an aerodynamics block with at least one "
-                                 "body (see README.md, \"Aerodynamics\")",
-                                 command));
-  c->model = std::make_unique<BeamModel>(c->problem);
-  c->lumps = BuildLumps(c->problem, *c->model);
-  std::vector<double> stations;
-  for (const auto& l : c->lumps) stations.push_back(l.x_m);
-  c->influence = ComputeInfluence(*c->model, stations);
-  c->system = BuildAeroSystem(c->problem, *c->model, c->lumps, c->influence.K);
-  return c;
+  return BuildAeroContext(ReadProblemFile(path), command);
 }
 
 void CheckDistinctOutputs(const std::vector<std::string>& paths) {

@@ -15,6 +15,7 @@
 #include "sting/beam/influence.h"
 #include "sting/beam/lumping.h"
 #include "sting/model/problem.h"
+#include "sting/study/analyses.h"
 
 namespace sting::cli {
 
@@ -31,17 +32,11 @@ void SetupSimulate(CLI::App& app, Runner* runner);
 void SetupOptimize(CLI::App& app, Runner* runner);
 void SetupIdentify(CLI::App& app, Runner* runner);
 
-// A problem with its lumped aeroelastic system (the system points into the
-// problem, so the context stays where it was made).
-struct AeroContext {
-  Problem problem;
-  std::unique_ptr<BeamModel> model;
-  std::vector<Lump> lumps;
-  InfluenceResult influence;
-  AeroSystem system;
-};
-// Reads the problem and builds the system; a problem without an
-// `aerodynamics` block with a body is bad input for `command`.
+void SetupStudy(CLI::App& app, Runner* runner);
+
+// Reads the problem and builds its lumped aeroelastic system (analyses.h); a
+// problem without an `aerodynamics` block with a body is bad input for
+// `command`.
 std::unique_ptr<AeroContext> LoadAeroContext(const std::string& path, const std::string& command);
 
 // A value given on the command line: a number in the file's unit of the kind

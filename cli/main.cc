@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   sting::cli::SetupSimulate(app, &runner);
   sting::cli::SetupOptimize(app, &runner);
   sting::cli::SetupIdentify(app, &runner);
+  sting::cli::SetupStudy(app, &runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

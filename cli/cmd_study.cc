@@ -1,0 +1,155 @@
+// sting study STUDY.json: a trade study over a base problem (README.md,
+// "sting study"). Cases run in parallel, each appended to DIR/cases.jsonl as
+// it finishes; DIR/results.csv and DIR/results.json are written at the end.
+// Exit 1 when interrupted (the finished cases are kept; --resume goes on) or
+// when a merge is missing cases.
+#include <fmt/format.h>
+
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+
+#include "common.h"
+#include "sting/io/study_reader.h"
+#include "sting/io/study_results.h"
+#include "sting/model/errors.h"
+#include "sting/study/study.h"
+
+namespace sting::cli {
+namespace {
+
+extern "C" void OnStudyInterrupt(int) {
+  RequestInterrupt();
+  std::signal(SIGINT, SIG_DFL);
+}
+
+struct StudyCommandOptions {
+  std::string study, out, shard;
+  int jobs = 0;
+  long case_problem = -1;
+  bool resume = false, plot = false, quiet = false;
+  std::vector<std::string> merge;
+};
+
+void WriteResults(const Study& study, const std::vector<CaseRecord>& records, long expected,
+                  const std::string& out, const std::string& shard, bool plot) {
+  nlohmann::json json = StudyJson(study, records, expected);
+  json["shard"] = shard;
+  namespace fs = std::filesystem;
+  WriteOutputs({{(fs::path(out) / "results.csv").string(), StudyCsv(study, records)},
+                {(fs::path(out) / "results.json").string(), json.dump(2) + "\n"}});
+  if (plot)
+    for (const PlotOutcome& p : PlotStudy((fs::path(out) / "plots").string(), study, records))
+      if (!p.message.empty()) {
+        fmt::print(stderr, "note: {}\n", p.message);
+        break;
+      }
+}
+
+int RunStudyCommand(const StudyCommandOptions& options) {
+  int shard = 1, shards = 1;
+  if (!options.shard.empty()) {
+    char slash = 0;
+    char rest = 0;
+    if (std::sscanf(options.shard.c_str(), "%d%c%d%c", &shard, &slash, &shards, &rest) != 3 ||
+        slash != '/' || shards < 1 || shard < 1 || shard > shards)
+      throw InputError("", "--shard", fmt::format("'{}' is not K/N with 1 <= K <= N", options.shard));
+  }
+  if (!options.merge.empty() && (options.resume || !options.shard.empty()))
+    throw InputError("", "--merge", "--merge joins finished folders: it takes no --resume or --shard");
+  const Study study = ReadStudyFile(options.study);
+  if (options.case_problem >= 0) {
+    if (options.case_problem >= static_cast<long>(study.cases.size()))
+      throw InputError("", "--case-problem",
+                       fmt::format("the study has cases 0 to {}", study.cases.size() - 1));
+    WriteOutputs({{options.out.empty() ? "-" : options.out,
+                   CaseProblem(study, study.cases[static_cast<std::size_t>(options.case_problem)]).dump(2) + "\n"}});
+    return 0;
+  }
+  namespace fs = std::filesystem;
+  std::string out = options.out;
+  if (out.empty()) {
+    std::string stem = fs::path(options.study).stem().string();
+    if (fs::path(stem).extension() == ".study") stem = fs::path(stem).stem().string();
+    out = stem + "_results";
+  }
+
+  if (!options.merge.empty()) {
+    std::map<long, CaseRecord> all;
+    for (const auto& dir : options.merge) {
+      for (auto& r : ReadStudyRecords(study, dir)) all.emplace(r.index, std::move(r));
+    }
+    std::vector<CaseRecord> records;
+    for (auto& [i, r] : all) records.push_back(std::move(r));
+    const long expected = static_cast<long>(study.cases.size());
+    std::error_code ec;
+    fs::create_directories(out, ec);
+    WriteResults(study, records, expected, out, "merged", options.plot);
+    if (!options.quiet) fmt::print("{}", StudyTable(study, records, expected));
+    const long missing = expected - static_cast<long>(records.size());
+    if (missing > 0) {
+      fmt::print(stderr, "check failed: {} of {} cases are in none of the merged folders\n", missing, expected);
+      return 1;
+    }
+    return 0;
+  }
+
+  StudyRunOptions run;
+  run.out_dir = out;
+  run.jobs = options.jobs;
+  run.shard = shard;
+  run.shards = shards;
+  run.resume = options.resume;
+  run.progress = !options.quiet;
+  std::vector<CaseRecord> records;
+  ClearInterrupt();
+  const auto previous = std::signal(SIGINT, OnStudyInterrupt);
+  StudyRunSummary summary;
+  try {
+    summary = RunStudy(study, run, &records);
+  } catch (...) {
+    std::signal(SIGINT, previous);
+    throw;
+  }
+  std::signal(SIGINT, previous);
+  WriteResults(study, records, summary.in_shard, out, fmt::format("{}/{}", shard, shards), options.plot);
+  if (!options.quiet) fmt::print("{}", StudyTable(study, records, summary.in_shard));
+  if (summary.failed > 0)
+    fmt::print(stderr, "note: {} case(s) failed; their reasons are in {}/results.csv\n", summary.failed, out);
+  if (summary.interrupted) {
+    fmt::print(stderr,
+               "interrupted: {} of {} cases are done and kept in {}/cases.jsonl; --resume runs the rest\n",
+               records.size(), summary.in_shard, out);
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+void SetupStudy(CLI::App& app, Runner* runner) {
+  auto options = std::make_shared<StudyCommandOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "study", "A trade study: factors set by JSON pointer in a base problem, cases run in "
+               "parallel, responses from the analyses into DIR/results.csv and results.json. "
+               "Exit 1 if interrupted (Ctrl-C: the finished cases are kept) or a merge is incomplete.");
+  sub->add_option("study", options->study, "Study JSON file")->required();
+  sub->add_option("--out", options->out, "Output folder (default: <study name>_results)");
+  sub->add_option("--jobs", options->jobs, "Cases in parallel (default 0: every core)")
+      ->check(CLI::Range(0, 1024));
+  sub->add_option("--shard", options->shard, "Run only the K-th of N slices of the cases (K/N)");
+  sub->add_flag("--resume", options->resume, "Run only the cases missing from DIR/cases.jsonl");
+  sub->add_option("--merge", options->merge,
+                  "Join the output folders of shards into --out instead of running")
+      ->expected(1, -1);
+  sub->add_flag("--plot", options->plot, "Plot each response against each factor into DIR/plots");
+  sub->add_option("--case-problem", options->case_problem,
+                  "Write the problem of case K (to --out or stdout) and stop")
+      ->check(CLI::Range(0L, 100000000L));
+  sub->add_flag("--quiet", options->quiet, "No progress bar and no summary table");
+  sub->callback([options, runner] { *runner = [options] { return RunStudyCommand(*options); }; });
+}
+
+}  // namespace sting::cli

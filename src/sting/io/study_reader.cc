@@ -1,0 +1,453 @@
+#include "sting/io/study_reader.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <numeric>
+
+#include "sting/beam/fem.h"
+#include "sting/io/json_reader.h"
+#include "sting/io/problem_reader.h"
+#include "sting/model/errors.h"
+
+namespace sting {
+namespace {
+
+// splitmix64: a small, fully specified generator, so a seeded Latin
+// hypercube is the same on every machine and every shard.
+struct SplitMix64 {
+  std::uint64_t state;
+  std::uint64_t Next() {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+  }
+  double Uniform() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }  // [0, 1)
+  std::size_t Below(std::size_t n) { return static_cast<std::size_t>(Uniform() * static_cast<double>(n)); }
+};
+
+nlohmann::json::json_pointer ParsePointer(const JsonNode& node) {
+  const std::string text = node.String();
+  if (text.empty() || text[0] != '/')
+    node.Fail(fmt::format("'{}' is not a JSON pointer into the problem (it must start with '/')", text));
+  try {
+    return nlohmann::json::json_pointer(text);
+  } catch (const nlohmann::json::exception& e) {
+    node.Fail(fmt::format("'{}' is not a valid JSON pointer", text));
+  }
+}
+
+// The deepest existing prefix of a pointer that does not resolve, for the
+// message.
+std::string MissingPart(const nlohmann::json& doc, const nlohmann::json::json_pointer& p) {
+  nlohmann::json::json_pointer prefix = p;
+  while (!prefix.empty() && !doc.contains(prefix)) prefix = prefix.parent_pointer();
+  return prefix.empty() ? std::string("the top level") : "'" + prefix.to_string() + "'";
+}
+
+// A range value, with the factor's unit when it has one.
+nlohmann::json RangeValue(double v, const std::string& unit) {
+  if (unit.empty()) return v;
+  return fmt::format("{} {}", v, unit);
+}
+
+bool SameLevel(const nlohmann::json& a, const nlohmann::json& b) {
+  if (a.is_number() && b.is_number()) return a.get<double>() == b.get<double>();
+  return a == b;
+}
+
+std::vector<std::string> SplitName(const std::string& name) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t dot = name.find('.', start);
+    parts.push_back(name.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  return parts;
+}
+
+}  // namespace
+
+StudyResponse ParseResponseName(const std::string& name, const std::string& file,
+                                const std::string& pointer) {
+  auto fail = [&](const std::string& why) {
+    throw InputError(file, pointer, fmt::format("response '{}': {}", name, why));
+  };
+  StudyResponse r;
+  r.name = name;
+  const std::vector<std::string> parts = SplitName(name);
+  const auto a = AnalysisFromName(parts[0]);
+  if (!a)
+    fail(fmt::format("unknown analysis '{}' (known: {})", parts[0], fmt::join(kAnalysisNames, ", ")));
+  r.analysis = *a;
+  if (parts.size() < 2) fail("name a result after the analysis, e.g. 'static.tip.rotation_deg'");
+  for (std::size_t i = 1; i < parts.size(); ++i) {
+    const std::string& part = parts[i];
+    const std::size_t bracket = part.find('[');
+    const std::string key = part.substr(0, bracket);
+    if (key.empty()) fail(fmt::format("empty key in '{}'", part));
+    r.path.push_back({key, -1});
+    std::size_t at = bracket;
+    while (at != std::string::npos && at < part.size()) {
+      const std::size_t close = part.find(']', at);
+      if (part[at] != '[' || close == std::string::npos || close == at + 1)
+        fail(fmt::format("malformed index in '{}'", part));
+      const std::string digits = part.substr(at + 1, close - at - 1);
+      if (!std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }) ||
+          digits.size() > 6)
+        fail(fmt::format("index '{}' is not a non-negative integer", digits));
+      r.path.push_back({"", std::stol(digits)});
+      at = close + 1;
+    }
+  }
+  const auto& keys = ResponseKeys(r.analysis);
+  if (std::find(keys.begin(), keys.end(), r.path[0].key) == keys.end())
+    fail(fmt::format("'{}' is not a result of {} (known: {})", r.path[0].key, parts[0],
+                     fmt::join(keys, ", ")));
+  return r;
+}
+
+std::string StudyConstraint::Describe(const std::string& name) const {
+  if (min && max) return fmt::format("{} <= {} <= {}", *min, name, *max);
+  if (min) return fmt::format("{} >= {}", name, *min);
+  return fmt::format("{} <= {}", name, *max);
+}
+
+Study ReadStudyFile(const std::string& path) { return ReadStudy(ReadJsonFile(path), path); }
+
+Study ReadStudy(const nlohmann::json& json, const std::string& file) {
+  Study study;
+  study.file = file;
+  const JsonNode root(json, file, "", UnitSystem::kSI);
+  root.ExpectObject({"description", "base", "set", "factors", "design", "responses",
+                     "constraints", "pareto", "modes"});
+
+  // The base problem: a path relative to the study file, or inline.
+  const JsonNode base = root.At("base");
+  if (base.value().is_string()) {
+    const std::filesystem::path p(base.String());
+    study.base_file = p.is_absolute() ? p.string()
+                                      : (std::filesystem::path(file).parent_path() / p).string();
+    try {
+      study.base = ReadJsonFile(study.base_file);
+    } catch (const InputError& e) {
+      if (e.file() == study.base_file && e.pointer().empty())
+        base.Fail(fmt::format("{}: {}", study.base_file, e.message()));
+      throw;
+    }
+  } else if (base.value().is_object()) {
+    study.base_file = file;
+    study.base = base.value();
+  } else {
+    base.Fail("expected the path of a problem file or an inline problem object");
+  }
+  if (auto set = root.Find("set")) {
+    if (!set->value().is_object()) set->Fail("expected an object of JSON pointer: value");
+    for (const auto& [key, value] : set->value().items()) {
+      const JsonNode item(value, file, set->pointer() + "/" + EscapePointerToken(key), UnitSystem::kSI);
+      if (key.empty() || key[0] != '/')
+        item.Fail(fmt::format("'{}' is not a JSON pointer into the problem", key));
+      nlohmann::json::json_pointer ptr;
+      try {
+        ptr = nlohmann::json::json_pointer(key);
+      } catch (const nlohmann::json::exception&) {
+        item.Fail(fmt::format("'{}' is not a valid JSON pointer", key));
+      }
+      // A value may be replaced or a key added to an existing object.
+      if (!study.base.contains(ptr) &&
+          !(study.base.contains(ptr.parent_pointer()) && study.base[ptr.parent_pointer()].is_object()))
+        item.Fail(fmt::format("'{}' does not exist in the base problem (missing from {})", key,
+                              MissingPart(study.base, ptr.parent_pointer())));
+      study.base[ptr] = value;
+    }
+  }
+  // The base itself must be a valid problem.
+  (void)ReadProblem(study.base, study.base_file);
+
+  // The design decides what a factor must give.
+  std::string design = "grid";
+  const nlohmann::json* design_json = nullptr;
+  std::optional<JsonNode> design_node;
+  if (auto d = root.Find("design")) {
+    design_node = *d;
+    if (d->value().is_string()) {
+      design = d->String();
+    } else if (d->value().is_object()) {
+      d->ExpectObject({"type", "samples", "seed", "cases"});
+      design = d->At("type").String();
+      design_json = &d->value();
+    } else {
+      d->Fail("expected \"grid\", \"one_at_a_time\", {\"type\": \"lhs\", ...} or {\"type\": \"list\", ...}");
+    }
+    if (design != "grid" && design != "one_at_a_time" && design != "lhs" && design != "list")
+      (d->value().is_string() ? *d : d->At("type"))
+          .Fail(fmt::format("unknown design '{}' (grid, one_at_a_time, lhs, list)", design));
+    if (design_json) {
+      if (design != "lhs" && (d->Has("samples") || d->Has("seed")))
+        d->Fail("'samples' and 'seed' belong to a Latin hypercube (\"type\": \"lhs\")");
+      if (design != "list" && d->Has("cases")) d->Fail("'cases' belongs to \"type\": \"list\"");
+    }
+  }
+  study.design = design;
+  const bool list = design == "list";
+  const bool lhs = design == "lhs";
+
+  const JsonNode factors = root.At("factors");
+  std::vector<std::string> used_pointers;
+  for (const JsonNode& f : factors.Elements(true)) {
+    f.ExpectObject({"pointer", "with", "values", "range", "log_range", "unit"});
+    StudyFactor factor;
+    std::vector<std::pair<nlohmann::json::json_pointer, JsonNode>> pointers;
+    const JsonNode pointer = f.At("pointer");
+    pointers.emplace_back(ParsePointer(pointer), pointer);
+    factor.pointer = pointer.String();
+    if (auto with = f.Find("with"))
+      for (const JsonNode& w : with->Elements(true)) {
+        pointers.emplace_back(ParsePointer(w), w);
+        factor.with.push_back(w.String());
+      }
+    for (const auto& [ptr, node] : pointers) {
+      if (!study.base.contains(ptr))
+        node.Fail(fmt::format("'{}' does not exist in the base problem (missing from {})",
+                              ptr.to_string(), MissingPart(study.base, ptr)));
+      const std::string text = ptr.to_string();
+      for (const std::string& other : used_pointers) {
+        const bool nested = (text.size() > other.size() && text.compare(0, other.size(), other) == 0 &&
+                             text[other.size()] == '/') ||
+                            (other.size() > text.size() && other.compare(0, text.size(), text) == 0 &&
+                             other[text.size()] == '/');
+        if (text == other || nested)
+          node.Fail(fmt::format("'{}' is {} '{}', set by another factor", text,
+                                text == other ? "the same as" : "nested with", other));
+      }
+      used_pointers.push_back(text);
+    }
+    factor.base = study.base[pointers.front().first];
+    for (std::size_t i = 1; i < pointers.size(); ++i)
+      if (study.base[pointers[i].first] != factor.base)
+        pointers[i].second.Fail(fmt::format(
+            "'{}' holds {} in the base problem but '{}' holds {}: linked values must start equal",
+            pointers[i].first.to_string(), study.base[pointers[i].first].dump(), factor.pointer,
+            factor.base.dump()));
+
+    const int given = f.Has("values") + f.Has("range") + f.Has("log_range");
+    if (list) {
+      if (given) f.Fail("a list design gives the values in design.cases; a factor has only 'pointer' and 'with'");
+      if (f.Has("unit")) f.At("unit").Fail("a list design gives the values in design.cases");
+      factor.kind = StudyFactor::Kind::kList;
+      study.factors.push_back(std::move(factor));
+      continue;
+    }
+    if (given != 1) f.Fail("give exactly one of 'values', 'range' and 'log_range'");
+    if (auto values = f.Find("values")) {
+      if (f.Has("unit")) f.At("unit").Fail("'unit' applies to a range; write the values with their units");
+      factor.kind = StudyFactor::Kind::kValues;
+      const auto elements = values->Elements(false);
+      if (elements.empty()) values->Fail("empty list of values: a factor needs at least one");
+      for (std::size_t i = 0; i < elements.size(); ++i) {
+        const nlohmann::json& v = elements[i].value();
+        if (v.is_number_float() && !std::isfinite(v.get<double>())) elements[i].Fail("not a finite number");
+        for (std::size_t j = 0; j < i; ++j)
+          if (SameLevel(elements[j].value(), v))
+            elements[i].Fail(fmt::format("{} is given twice (also at index {})", v.dump(), j));
+        factor.levels.push_back(v);
+      }
+    } else {
+      const bool log = f.Has("log_range");
+      const JsonNode range = f.At(log ? "log_range" : "range");
+      factor.kind = log ? StudyFactor::Kind::kLogRange : StudyFactor::Kind::kRange;
+      range.ExpectObject({"from", "to", "count"});
+      factor.from = range.At("from").Number();
+      factor.to = range.At("to").Number();
+      if (auto unit = f.Find("unit")) {
+        factor.unit = unit->String();
+        if (factor.unit.empty()) unit->Fail("empty unit");
+      }
+      if (log && !(factor.from > 0.0)) range.At("from").Fail("a log range needs from > 0");
+      if (log && !(factor.to > 0.0)) range.At("to").Fail("a log range needs to > 0");
+      long count = 0;
+      if (auto c = range.Find("count")) {
+        count = c->Integer(0, kMaxStudyCases);
+        if (count == 0) c->Fail("empty range: count must be at least 1");
+      } else if (!lhs) {
+        range.Fail("missing 'count' (the number of levels from 'from' to 'to')");
+      }
+      if (count > 1 && factor.from == factor.to)
+        range.Fail(fmt::format("empty range: from = to = {} with count {}", factor.from, count));
+      if (lhs && factor.from == factor.to)
+        range.Fail(fmt::format("empty range: from = to = {}", factor.from));
+      for (long i = 0; i < count; ++i) {
+        const double u = count == 1 ? 0.0 : static_cast<double>(i) / static_cast<double>(count - 1);
+        double v = log ? factor.from * std::pow(factor.to / factor.from, u)
+                       : factor.from + (factor.to - factor.from) * u;
+        if (i == count - 1 && count > 1) v = factor.to;
+        factor.levels.push_back(RangeValue(v, factor.unit));
+      }
+    }
+    study.factors.push_back(std::move(factor));
+  }
+
+  // Responses, then what refers to them.
+  const JsonNode responses = root.At("responses");
+  for (const JsonNode& r : responses.Elements(true)) {
+    StudyResponse response = ParseResponseName(r.String(), file, r.pointer());
+    for (const auto& other : study.responses)
+      if (other.name == response.name) r.Fail(fmt::format("'{}' is given twice", response.name));
+    study.responses.push_back(std::move(response));
+  }
+  auto response_index = [&](const JsonNode& n) {
+    const std::string name = n.String();
+    for (std::size_t i = 0; i < study.responses.size(); ++i)
+      if (study.responses[i].name == name) return i;
+    n.Fail(fmt::format("'{}' is not one of the study's responses", name));
+  };
+  if (auto constraints = root.Find("constraints"))
+    for (const JsonNode& c : constraints->Elements(false)) {
+      c.ExpectObject({"response", "min", "max"});
+      StudyConstraint k;
+      k.response = response_index(c.At("response"));
+      if (auto v = c.Find("min")) k.min = v->Number();
+      if (auto v = c.Find("max")) k.max = v->Number();
+      if (!k.min && !k.max) c.Fail("give 'min', 'max' or both");
+      if (k.min && k.max && !(*k.min <= *k.max)) c.At("max").Fail("max is below min");
+      study.constraints.push_back(k);
+    }
+  if (auto pareto = root.Find("pareto")) {
+    const auto terms = pareto->Elements(false);
+    if (terms.size() < 2 || terms.size() > 3)
+      pareto->Fail(fmt::format("a Pareto front needs two or three responses, found {}", terms.size()));
+    for (const JsonNode& t : terms) {
+      t.ExpectObject({"response", "goal"});
+      StudyParetoTerm term;
+      term.response = response_index(t.At("response"));
+      const std::string goal = t.At("goal").String();
+      if (goal != "min" && goal != "max") t.At("goal").Fail(fmt::format("goal '{}' is not min or max", goal));
+      term.maximize = goal == "max";
+      for (const auto& other : study.pareto)
+        if (other.response == term.response) t.At("response").Fail("given twice in the front");
+      study.pareto.push_back(term);
+    }
+  }
+  if (auto modes = root.Find("modes")) {
+    modes->ExpectObject({"count", "tolerance", "theory"});
+    if (auto c = modes->Find("count")) study.settings.modes.count = static_cast<int>(c->Integer(1, 12));
+    if (auto t = modes->Find("tolerance")) {
+      study.settings.modes.tolerance = t->Number();
+      if (!(study.settings.modes.tolerance >= 1e-7 && study.settings.modes.tolerance <= 1e-2))
+        t->Fail(fmt::format("{} is out of range [1e-7, 1e-2]", study.settings.modes.tolerance));
+    }
+    if (auto t = modes->Find("theory")) {
+      try {
+        study.settings.modes.theory = BeamTheoryFromString(t->String());
+      } catch (const std::invalid_argument& e) {
+        t->Fail(e.what());
+      }
+    }
+  }
+  study.settings.modes.shear = false;
+  for (const auto& r : study.responses) {
+    if (std::find(study.analyses.begin(), study.analyses.end(), r.analysis) == study.analyses.end())
+      study.analyses.push_back(r.analysis);
+    if (r.analysis == Analysis::kModes && r.path.size() >= 2 && r.path[0].key == "reference" &&
+        r.path[1].key == "shear")
+      study.settings.modes.shear = true;
+  }
+  std::sort(study.analyses.begin(), study.analyses.end());
+
+  // The cases.
+  const std::size_t nf = study.factors.size();
+  auto add_case = [&](std::vector<nlohmann::json> values) {
+    StudyCase c;
+    c.index = static_cast<long>(study.cases.size());
+    c.values = std::move(values);
+    study.cases.push_back(std::move(c));
+  };
+  if (design == "grid") {
+    double total = 1.0;
+    for (const auto& f : study.factors) total *= static_cast<double>(f.levels.size());
+    if (total > static_cast<double>(kMaxStudyCases))
+      factors.Fail(fmt::format("the grid has {:.0f} cases, more than the limit of {}", total, kMaxStudyCases));
+    const auto n = static_cast<std::size_t>(total);
+    for (std::size_t i = 0; i < n; ++i) {
+      std::vector<nlohmann::json> values(nf);
+      std::size_t rest = i;
+      for (std::size_t k = nf; k-- > 0;) {  // the last factor varies fastest
+        const std::size_t L = study.factors[k].levels.size();
+        values[k] = study.factors[k].levels[rest % L];
+        rest /= L;
+      }
+      add_case(std::move(values));
+    }
+  } else if (design == "one_at_a_time") {
+    std::vector<nlohmann::json> nominal;
+    for (const auto& f : study.factors) nominal.push_back(f.base);
+    add_case(nominal);
+    for (std::size_t k = 0; k < nf; ++k)
+      for (const auto& level : study.factors[k].levels) {
+        if (SameLevel(level, study.factors[k].base)) continue;
+        std::vector<nlohmann::json> values = nominal;
+        values[k] = level;
+        add_case(std::move(values));
+        if (study.cases.size() > static_cast<std::size_t>(kMaxStudyCases))
+          factors.Fail(fmt::format("more than the limit of {} cases", kMaxStudyCases));
+      }
+  } else if (design == "lhs") {
+    const long samples = design_node->At("samples").Integer(1, kMaxStudyCases);
+    SplitMix64 rng{design_node->Has("seed")
+                       ? static_cast<std::uint64_t>(design_node->At("seed").Integer(0, 4294967295L))
+                       : 1u};
+    const auto n = static_cast<std::size_t>(samples);
+    std::vector<std::vector<nlohmann::json>> values(n, std::vector<nlohmann::json>(nf));
+    for (std::size_t k = 0; k < nf; ++k) {
+      const StudyFactor& f = study.factors[k];
+      std::vector<std::size_t> perm(n);
+      std::iota(perm.begin(), perm.end(), 0);
+      for (std::size_t i = n; i > 1; --i) std::swap(perm[i - 1], perm[rng.Below(i)]);
+      for (std::size_t i = 0; i < n; ++i) {
+        const double u = (static_cast<double>(perm[i]) + rng.Uniform()) / static_cast<double>(n);
+        if (f.kind == StudyFactor::Kind::kValues) {
+          values[i][k] = f.levels[std::min(f.levels.size() - 1,
+                                           static_cast<std::size_t>(u * static_cast<double>(f.levels.size())))];
+        } else {
+          const double v = f.kind == StudyFactor::Kind::kLogRange
+                               ? f.from * std::pow(f.to / f.from, u)
+                               : f.from + (f.to - f.from) * u;
+          values[i][k] = RangeValue(v, f.unit);
+        }
+      }
+    }
+    for (auto& v : values) add_case(std::move(v));
+  } else {  // list
+    if (!design_node->value().is_object()) design_node->Fail("a list design is {\"type\": \"list\", \"cases\": [...]}");
+    const JsonNode cases = design_node->At("cases");
+    const auto rows = cases.Elements(false);
+    if (rows.empty()) cases.Fail("empty list of cases");
+    if (rows.size() > static_cast<std::size_t>(kMaxStudyCases))
+      cases.Fail(fmt::format("more than the limit of {} cases", kMaxStudyCases));
+    for (const JsonNode& row : rows) {
+      const auto items = row.Elements(false);
+      if (items.size() != nf)
+        row.Fail(fmt::format("{} values for {} factors", items.size(), nf));
+      std::vector<nlohmann::json> values;
+      for (const auto& item : items) values.push_back(item.value());
+      add_case(std::move(values));
+    }
+  }
+
+  // The definition: the study with its base resolved (a resumed study on a
+  // moved or edited base problem is a different study).
+  study.definition = json;
+  study.definition.erase("description");
+  study.definition.erase("set");
+  study.definition["base"] = study.base;
+  return study;
+}
+
+}  // namespace sting

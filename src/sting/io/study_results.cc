@@ -1,0 +1,345 @@
+#include "sting/io/study_results.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <map>
+#include <sstream>
+
+namespace sting {
+namespace {
+
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string CsvValue(const nlohmann::json& v) {
+  if (v.is_null()) return "";
+  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
+  if (v.is_number_integer()) return fmt::format("{}", v.get<long long>());
+  if (v.is_number_unsigned()) return fmt::format("{}", v.get<unsigned long long>());
+  // The shortest text that reads back to the same double.
+  if (v.is_number()) return fmt::format("{}", v.get<double>());
+  if (v.is_string()) return CsvField(v.get<std::string>());
+  return CsvField(v.dump());
+}
+
+std::optional<double> Number(const nlohmann::json& v) {
+  if (v.is_number()) return v.get<double>();
+  if (v.is_boolean()) return v.get<bool>() ? 1.0 : 0.0;
+  return std::nullopt;
+}
+
+bool AtNominal(const Study& study, const CaseRecord& r, std::size_t except) {
+  for (std::size_t k = 0; k < study.factors.size(); ++k)
+    if (k != except && r.factors[k] != study.factors[k].base) return false;
+  return true;
+}
+
+std::string LevelText(const nlohmann::json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
+
+std::string FileStem(const std::string& text) {
+  std::string out;
+  for (char c : text) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-') ? c : '_';
+  while (!out.empty() && out.front() == '_') out.erase(out.begin());
+  return out;
+}
+
+}  // namespace
+
+std::optional<double> FactorNumber(const StudyFactor& f, const nlohmann::json& v) {
+  if (v.is_number()) return v.get<double>();
+  if (v.is_string() && !f.unit.empty()) {
+    const std::string s = v.get<std::string>();
+    char* end = nullptr;
+    const double x = std::strtod(s.c_str(), &end);
+    if (end != s.c_str()) return x;
+  }
+  return std::nullopt;
+}
+
+std::string StudyCsv(const Study& study, const std::vector<CaseRecord>& records) {
+  std::string out = "case";
+  for (const auto& f : study.factors) out += "," + CsvField(f.pointer);
+  for (const auto& r : study.responses) out += "," + CsvField(r.name);
+  out += ",feasible,status\n";
+  for (const auto& rec : records) {
+    out += fmt::format("{}", rec.index);
+    for (const auto& v : rec.factors) out += "," + CsvValue(v);
+    for (const auto& v : rec.responses) out += "," + CsvValue(v);
+    out += fmt::format(",{},{}\n", rec.feasible ? "true" : "false", CsvField(rec.status));
+  }
+  return out;
+}
+
+nlohmann::json StudySensitivity(const Study& study, const std::vector<CaseRecord>& records) {
+  nlohmann::json out = nlohmann::json::object();
+  const bool oat = study.design == "one_at_a_time";
+  for (std::size_t i = 0; i < study.responses.size(); ++i) {
+    nlohmann::json per = nlohmann::json::object();
+    for (std::size_t k = 0; k < study.factors.size(); ++k) {
+      const StudyFactor& f = study.factors[k];
+      std::vector<double> xs, ys;
+      bool numeric = true;
+      std::map<std::string, std::pair<double, int>> levels;
+      for (const auto& rec : records) {
+        if (!rec.ok) continue;
+        if (oat && !AtNominal(study, rec, k)) continue;
+        const auto y = Number(rec.responses[i]);
+        if (!y || !std::isfinite(*y)) continue;
+        const auto x = FactorNumber(f, rec.factors[k]);
+        if (x) xs.push_back(*x);
+        else numeric = false;
+        ys.push_back(*y);
+        auto& level = levels[LevelText(rec.factors[k])];
+        level.first += *y;
+        level.second += 1;
+      }
+      nlohmann::json s = {{"slope", nullptr}, {"standardized", nullptr}, {"main_effect", nullptr}};
+      if (numeric && xs.size() >= 2) {
+        const double n = static_cast<double>(xs.size());
+        double mx = 0, my = 0;
+        for (std::size_t j = 0; j < xs.size(); ++j) mx += xs[j] / n, my += ys[j] / n;
+        double sxx = 0, sxy = 0, syy = 0;
+        for (std::size_t j = 0; j < xs.size(); ++j) {
+          sxx += (xs[j] - mx) * (xs[j] - mx);
+          sxy += (xs[j] - mx) * (ys[j] - my);
+          syy += (ys[j] - my) * (ys[j] - my);
+        }
+        if (sxx > 0) {
+          const double slope = sxy / sxx;
+          s["slope"] = slope;
+          s["standardized"] = syy > 0 ? slope * std::sqrt(sxx / syy) : 0.0;
+        }
+      }
+      const bool repeated = levels.size() < ys.size();
+      if (levels.size() >= 2 && (repeated || oat)) {
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        nlohmann::json means = nlohmann::json::object();
+        for (const auto& [name, sum] : levels) {
+          const double m = sum.first / sum.second;
+          lo = std::min(lo, m);
+          hi = std::max(hi, m);
+          means[name] = m;
+        }
+        s["main_effect"] = hi - lo;
+        if (levels.size() <= 32) s["level_means"] = means;
+      }
+      per[f.pointer] = s;
+    }
+    out[study.responses[i].name] = per;
+  }
+  return out;
+}
+
+std::vector<long> ParetoFront(const Study& study, const std::vector<CaseRecord>& records) {
+  std::vector<std::pair<long, std::vector<double>>> points;
+  for (const auto& rec : records) {
+    if (!rec.ok || !rec.feasible) continue;
+    std::vector<double> p;
+    for (const auto& t : study.pareto) {
+      const auto v = Number(rec.responses[t.response]);
+      if (!v || !std::isfinite(*v)) break;
+      p.push_back(t.maximize ? -*v : *v);  // every goal as a minimum
+    }
+    if (p.size() == study.pareto.size()) points.emplace_back(rec.index, std::move(p));
+  }
+  std::vector<long> front;
+  for (const auto& a : points) {
+    bool dominated = false;
+    for (const auto& b : points) {
+      if (&a == &b) continue;
+      bool no_worse = true, better = false;
+      for (std::size_t j = 0; j < a.second.size(); ++j) {
+        if (b.second[j] > a.second[j]) no_worse = false;
+        if (b.second[j] < a.second[j]) better = true;
+      }
+      if (no_worse && better) {
+        dominated = true;
+        break;
+      }
+    }
+    if (!dominated) front.push_back(a.first);
+  }
+  return front;
+}
+
+nlohmann::json StudyJson(const Study& study, const std::vector<CaseRecord>& records,
+                         long expected_cases) {
+  nlohmann::json j;
+  j["study"] = study.file;
+  j["design"] = study.design;
+  j["cases"] = expected_cases;
+  j["completed"] = records.size();
+  j["missing"] = expected_cases - static_cast<long>(records.size());
+  j["failed"] = std::count_if(records.begin(), records.end(), [](const CaseRecord& r) { return !r.ok; });
+  j["feasible"] = std::count_if(records.begin(), records.end(), [](const CaseRecord& r) { return r.feasible; });
+  j["factors"] = nlohmann::json::array();
+  for (const auto& f : study.factors) j["factors"].push_back(f.pointer);
+  j["responses"] = nlohmann::json::array();
+  for (const auto& r : study.responses) j["responses"].push_back(r.name);
+  j["constraints"] = nlohmann::json::array();
+  for (const auto& c : study.constraints) j["constraints"].push_back(c.Describe(study.responses[c.response].name));
+  nlohmann::json best = nlohmann::json::object();
+  for (std::size_t i = 0; i < study.responses.size(); ++i) {
+    const CaseRecord* lo = nullptr;
+    const CaseRecord* hi = nullptr;
+    double vlo = 0, vhi = 0;
+    for (const auto& rec : records) {
+      if (!rec.feasible) continue;
+      const auto v = Number(rec.responses[i]);
+      if (!v || !std::isfinite(*v)) continue;
+      if (!lo || *v < vlo) lo = &rec, vlo = *v;
+      if (!hi || *v > vhi) hi = &rec, vhi = *v;
+    }
+    best[study.responses[i].name] =
+        lo ? nlohmann::json{{"min", {{"case", lo->index}, {"value", vlo}}},
+                            {"max", {{"case", hi->index}, {"value", vhi}}}}
+           : nlohmann::json(nullptr);
+  }
+  j["best"] = best;
+  j["sensitivity"] = StudySensitivity(study, records);
+  if (!study.pareto.empty()) {
+    nlohmann::json p;
+    for (const auto& t : study.pareto) {
+      p["responses"].push_back(study.responses[t.response].name);
+      p["goals"].push_back(t.maximize ? "max" : "min");
+    }
+    p["cases"] = ParetoFront(study, records);
+    j["pareto"] = p;
+  }
+  j["failed_cases"] = nlohmann::json::array();
+  for (const auto& rec : records)
+    if (!rec.ok) j["failed_cases"].push_back({{"case", rec.index}, {"status", rec.status}});
+  j["case_status"] = nlohmann::json::array();
+  for (const auto& rec : records)
+    j["case_status"].push_back({{"case", rec.index}, {"feasible", rec.feasible},
+                                   {"binding", rec.binding}, {"status", rec.status}});
+  return j;
+}
+
+std::string StudyTable(const Study& study, const std::vector<CaseRecord>& records,
+                       long expected_cases) {
+  const nlohmann::json j = StudyJson(study, records, expected_cases);
+  std::string out = fmt::format("Study {} ({} design): {} of {} cases, {} failed, {} feasible\n",
+                                study.file, study.design, records.size(), expected_cases,
+                                j["failed"].get<long>(), j["feasible"].get<long>());
+  std::size_t width = 8;
+  for (const auto& r : study.responses) width = std::max(width, r.name.size());
+  out += fmt::format("\n{:<{}}  {:>14} {:>6}  {:>14} {:>6}\n", "response", width, "min", "case", "max", "case");
+  for (const auto& r : study.responses) {
+    const nlohmann::json& b = j["best"][r.name];
+    if (b.is_null()) {
+      out += fmt::format("{:<{}}  {:>14} {:>6}  {:>14} {:>6}\n", r.name, width, "-", "", "-", "");
+      continue;
+    }
+    out += fmt::format("{:<{}}  {:>14.6g} {:>6}  {:>14.6g} {:>6}\n", r.name, width,
+                       b["min"]["value"].get<double>(), b["min"]["case"].get<long>(),
+                       b["max"]["value"].get<double>(), b["max"]["case"].get<long>());
+  }
+  out += "(over the feasible cases; values in the problem's units)\n";
+  if (j.contains("pareto")) {
+    std::vector<std::string> cases;
+    for (const auto& c : j["pareto"]["cases"]) cases.push_back(std::to_string(c.get<long>()));
+    out += fmt::format("\nPareto front: {} case(s): {}\n", cases.size(),
+                       cases.size() <= 40 ? fmt::format("{}", fmt::join(cases, " ")) : "see results.json");
+  }
+  const auto& failed = j["failed_cases"];
+  if (!failed.empty()) {
+    out += fmt::format("\nFailed cases ({}):\n", failed.size());
+    for (std::size_t i = 0; i < std::min<std::size_t>(failed.size(), 10); ++i)
+      out += fmt::format("  case {}: {}\n", failed[i]["case"].get<long>(), failed[i]["status"].get<std::string>());
+    if (failed.size() > 10) out += "  ... (results.json lists them all)\n";
+  }
+  return out;
+}
+
+std::vector<PlotOutcome> PlotStudy(const std::string& directory, const Study& study,
+                                   const std::vector<CaseRecord>& records) {
+  std::vector<PlotOutcome> outcomes;
+  auto numeric_factor = [&](std::size_t k) {
+    bool any = false;
+    for (const auto& rec : records) {
+      if (!FactorNumber(study.factors[k], rec.factors[k])) return false;
+      any = true;
+    }
+    return any;
+  };
+  auto distinct = [&](std::size_t k) {
+    std::map<std::string, int> levels;
+    for (const auto& rec : records) levels[rec.factors[k].dump()] = 0;
+    return levels.size();
+  };
+  for (std::size_t k = 0; k < study.factors.size(); ++k) {
+    if (!numeric_factor(k)) continue;
+    // Series by the first other factor with few levels (materials against
+    // model weight, the report's Fig. 4).
+    std::optional<std::size_t> group;
+    for (std::size_t g = 0; g < study.factors.size(); ++g)
+      if (g != k && distinct(g) >= 2 && distinct(g) <= 8) {
+        group = g;
+        break;
+      }
+    for (std::size_t i = 0; i < study.responses.size(); ++i) {
+      std::map<std::string, std::vector<std::pair<double, double>>> series;
+      for (const auto& rec : records) {
+        if (!rec.ok) continue;
+        const auto y = Number(rec.responses[i]);
+        if (!y || !std::isfinite(*y)) continue;
+        const std::string name =
+            group ? fmt::format("{} = {}", study.factors[*group].pointer, LevelText(rec.factors[*group])) : "cases";
+        series[name].emplace_back(*FactorNumber(study.factors[k], rec.factors[k]), *y);
+      }
+      if (series.empty()) continue;
+      PlotSpec spec;
+      spec.name = FileStem(study.responses[i].name + "_vs_" + study.factors[k].pointer);
+      spec.title = fmt::format("{} against {}", study.responses[i].name, study.factors[k].pointer);
+      spec.x_label = study.factors[k].pointer + (study.factors[k].unit.empty() ? "" : " (" + study.factors[k].unit + ")");
+      spec.y_label = study.responses[i].name;
+      for (auto& [name, pts] : series) {
+        std::sort(pts.begin(), pts.end());
+        PlotSeries s;
+        s.title = name;
+        s.points = study.design == "lhs";
+        for (const auto& [x, y] : pts) s.x.push_back(x), s.y.push_back(y);
+        spec.series.push_back(std::move(s));
+      }
+      outcomes.push_back(WritePlot(directory, spec));
+    }
+  }
+  if (study.pareto.size() >= 2) {
+    const std::size_t a = study.pareto[0].response, b = study.pareto[1].response;
+    PlotSpec spec;
+    spec.name = "pareto";
+    spec.title = "Pareto front";
+    spec.x_label = study.responses[a].name;
+    spec.y_label = study.responses[b].name;
+    PlotSeries all{"feasible cases", {}, {}, true}, front{"Pareto front", {}, {}, false};
+    const std::vector<long> ids = ParetoFront(study, records);
+    std::vector<std::pair<double, double>> fp;
+    for (const auto& rec : records) {
+      if (!rec.feasible) continue;
+      const auto x = Number(rec.responses[a]);
+      const auto y = Number(rec.responses[b]);
+      if (!x || !y) continue;
+      all.x.push_back(*x), all.y.push_back(*y);
+      if (std::find(ids.begin(), ids.end(), rec.index) != ids.end()) fp.emplace_back(*x, *y);
+    }
+    std::sort(fp.begin(), fp.end());
+    for (const auto& [x, y] : fp) front.x.push_back(x), front.y.push_back(y);
+    spec.series = {all, front};
+    outcomes.push_back(WritePlot(directory, spec));
+  }
+  return outcomes;
+}
+
+}  // namespace sting

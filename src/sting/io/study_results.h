@@ -1,0 +1,43 @@
+// Results of `sting study`: results.csv (one row per case: case, each factor
+// by its JSON pointer, each response by its name, feasible, status),
+// results.json (the summary: best feasible case per response, sensitivities,
+// the Pareto front, the failed cases), the readable summary and the plots.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "sting/io/plot.h"
+#include "sting/model/study.h"
+#include "sting/study/study.h"
+
+namespace sting {
+
+std::string StudyCsv(const Study& study, const std::vector<CaseRecord>& records);
+
+// The sensitivity of each response to each factor over the cases that
+// completed: for a numeric factor the least-squares slope and its
+// standardised form (slope * sd(factor) / sd(response)); for every factor
+// with repeated levels the main effect (the spread of the response's mean
+// over the factor's levels). One-at-a-time designs use, for each factor, the
+// nominal case and that factor's own cases only.
+nlohmann::json StudySensitivity(const Study& study, const std::vector<CaseRecord>& records);
+
+// The non-dominated feasible cases under the study's Pareto goals.
+std::vector<long> ParetoFront(const Study& study, const std::vector<CaseRecord>& records);
+
+nlohmann::json StudyJson(const Study& study, const std::vector<CaseRecord>& records,
+                         long expected_cases);
+std::string StudyTable(const Study& study, const std::vector<CaseRecord>& records,
+                       long expected_cases);
+
+// Each numeric response against each factor, and the Pareto front.
+std::vector<PlotOutcome> PlotStudy(const std::string& directory, const Study& study,
+                                   const std::vector<CaseRecord>& records);
+
+// A factor value as a number (a number, or a range value with its unit), if
+// it has one.
+std::optional<double> FactorNumber(const StudyFactor& f, const nlohmann::json& v);
+
+}  // namespace sting

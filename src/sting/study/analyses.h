@@ -1,0 +1,107 @@
+// The analyses of the single commands, each from a validated Problem to the
+// JSON that the command writes with --json, with the command's default
+// options. `sting static`, `modes`, `divergence`, `trim`, `simulate` and
+// `optimize` call these, and so does `sting study` for every case, so a
+// study's response equals what the single command prints for the same
+// problem.
+#pragma once
+
+#include <Eigen/Dense>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sting/aero/aero_system.h"
+#include "sting/aero/static_aeroelastic.h"
+#include "sting/beam/beam_model.h"
+#include "sting/beam/influence.h"
+#include "sting/beam/lumping.h"
+#include "sting/io/modes_results.h"
+#include "sting/io/optimize_results.h"
+#include "sting/model/problem.h"
+#include "sting/optimize/optimizer.h"
+
+namespace sting {
+
+// A problem with its lumped aeroelastic system (the system points into the
+// problem, so the context stays where it was made).
+struct AeroContext {
+  Problem problem;
+  std::unique_ptr<BeamModel> model;
+  std::vector<Lump> lumps;
+  InfluenceResult influence;
+  AeroSystem system;
+};
+// Builds the system; a problem without an `aerodynamics` block with a body
+// is bad input for `command`.
+std::unique_ptr<AeroContext> BuildAeroContext(Problem problem, const std::string& command);
+
+// `sting modes` options.
+struct ModesSettings {
+  int count = 6;
+  double tolerance = 1e-6;
+  BeamTheory theory = BeamTheory::kRayleigh;
+  // The Timoshenko estimate beside a reference without shear deformation
+  // (reference.shear); a study computes it only when a response asks.
+  bool shear = true;
+};
+ModesReport ComputeModes(const Problem& problem, const BeamModel& model,
+                         const ModesSettings& settings);
+
+// The trim with the divergence pressure beside it, linearised at the trim's
+// alpha_p (unknown, q_divergence NaN, where that solve fails). A failed trim
+// throws NumericalError naming the pressure and the divergence.
+struct TrimReport {
+  TrimResult trim;
+  DivergenceResult divergence;
+};
+TrimReport SolveTrimReport(const AeroContext& c, const TrimRequest& request);
+// The command's default request: q_max, alpha_p(0), no self-weight.
+TrimRequest DefaultTrimRequest(const Problem& problem);
+
+// The optimisation with its exact re-check: the winning design written as a
+// problem (paths relative to `target_file`), read back and analysed again.
+// Throws NumericalError when interrupted before any design was analysed, or
+// when the design does not read back or re-check.
+struct OptimizeOutcome {
+  OptimizeResult result;
+  Problem design;
+  nlohmann::json design_json;
+  Recheck recheck;
+  nlohmann::json json;  // OptimizeJson
+};
+OptimizeOutcome RunOptimization(const nlohmann::json& source, const Problem& problem,
+                                const std::string& target_file);
+
+// The analyses a study can ask for, by the name that starts a response.
+enum class Analysis { kStatic, kModes, kDivergence, kTrim, kSimulate, kOptimize };
+inline constexpr const char* kAnalysisNames[] = {"static", "modes", "divergence",
+                                                 "trim", "simulate", "optimize"};
+std::optional<Analysis> AnalysisFromName(const std::string& name);
+const char* ToString(Analysis a);
+
+// The keys a response may start with after the analysis name: the command's
+// top-level JSON keys and, where a response is resolved inside one object
+// first, that object's keys (static: the first load case; divergence:
+// "divergence"; trim: "trim"; simulate: "summary").
+const std::vector<std::string>& ResponseKeys(Analysis a);
+
+struct AnalysisSettings {
+  ModesSettings modes;
+  int optimize_threads = 1;  // a study runs its cases in parallel instead
+};
+
+// One analysis of a problem with the command's default options: the JSON of
+// the command, or the reason it fails (what the command reports with exit 1:
+// a reference that did not converge, a diverging transient, a failed trim).
+// Bad input throws InputError; a numerical failure gives `failure`.
+struct AnalysisOutcome {
+  nlohmann::json json;
+  std::string failure;  // empty when the analysis succeeded
+};
+AnalysisOutcome RunAnalysis(Analysis a, const Problem& problem, const nlohmann::json& source,
+                            const AnalysisSettings& settings);
+
+}  // namespace sting

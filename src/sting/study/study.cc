@@ -1,0 +1,367 @@
+#include "sting/study/study.h"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "sting/io/atomic_file.h"
+#include "sting/io/json_reader.h"
+#include "sting/io/problem_reader.h"
+#include "sting/model/errors.h"
+
+namespace sting {
+
+nlohmann::json CaseRecord::ToJson() const {
+  return {{"case", index},      {"factors", factors}, {"responses", responses},
+          {"feasible", feasible}, {"binding", binding}, {"status", status}};
+}
+
+CaseRecord CaseRecord::FromJson(const nlohmann::json& j, const Study& study) {
+  CaseRecord r;
+  if (!j.is_object() || !j.contains("case") || !j["case"].is_number_integer())
+    throw std::runtime_error("no case index");
+  r.index = j["case"].get<long>();
+  if (r.index < 0 || r.index >= static_cast<long>(study.cases.size()))
+    throw std::runtime_error(fmt::format("case {} is not a case of this study", r.index));
+  r.factors = j.at("factors").get<std::vector<nlohmann::json>>();
+  r.responses = j.at("responses").get<std::vector<nlohmann::json>>();
+  r.feasible = j.at("feasible").get<bool>();
+  r.binding = j.at("binding").get<std::string>();
+  r.status = j.at("status").get<std::string>();
+  r.ok = r.status == "ok";
+  if (r.factors != study.cases[static_cast<std::size_t>(r.index)].values)
+    throw std::runtime_error(fmt::format("case {} has other factor values than this study's", r.index));
+  if (r.responses.size() != study.responses.size())
+    throw std::runtime_error(fmt::format("case {} has {} responses, the study {}", r.index,
+                                         r.responses.size(), study.responses.size()));
+  return r;
+}
+
+nlohmann::json CaseProblem(const Study& study, const StudyCase& c) {
+  nlohmann::json doc = study.base;
+  for (std::size_t k = 0; k < study.factors.size(); ++k) {
+    const StudyFactor& f = study.factors[k];
+    doc[nlohmann::json::json_pointer(f.pointer)] = c.values[k];
+    for (const auto& w : f.with) doc[nlohmann::json::json_pointer(w)] = c.values[k];
+  }
+  return doc;
+}
+
+nlohmann::json ResolveResponse(const StudyResponse& r, const nlohmann::json& analysis,
+                               std::string* error) {
+  // Where a key not at the top is looked up next.
+  const nlohmann::json* inner = nullptr;
+  auto member = [&](const char* key) -> const nlohmann::json* {
+    return analysis.contains(key) ? &analysis[key] : nullptr;
+  };
+  switch (r.analysis) {
+    case Analysis::kStatic:
+      if (analysis.contains("load_cases") && !analysis["load_cases"].empty())
+        inner = &analysis["load_cases"][0];
+      break;
+    case Analysis::kDivergence: inner = member("divergence"); break;
+    case Analysis::kTrim: inner = member("trim"); break;
+    case Analysis::kSimulate: inner = member("summary"); break;
+    default: break;
+  }
+  const nlohmann::json* at = &analysis;
+  if (!analysis.contains(r.path[0].key) && inner && inner->is_object()) at = inner;
+  std::string walked = ToString(r.analysis);
+  for (const auto& token : r.path) {
+    if (token.index < 0) {
+      if (!at->is_object() || !at->contains(token.key)) {
+        *error = fmt::format("response '{}': {} has no '{}'", r.name, walked, token.key);
+        return nullptr;
+      }
+      at = &(*at)[token.key];
+      walked += "." + token.key;
+    } else {
+      if (!at->is_array() || token.index >= static_cast<long>(at->size())) {
+        *error = fmt::format("response '{}': {} has no element [{}]{}", r.name, walked, token.index,
+                             at->is_array() ? fmt::format(" (it has {})", at->size()) : "");
+        return nullptr;
+      }
+      at = &(*at)[static_cast<std::size_t>(token.index)];
+      walked += fmt::format("[{}]", token.index);
+    }
+  }
+  if (at->is_object() || at->is_array()) {
+    *error = fmt::format("response '{}' is {}, not a single value", r.name,
+                         at->is_object() ? "an object" : "an array");
+    return nullptr;
+  }
+  return *at;
+}
+
+void EvaluateConstraints(const Study& study, CaseRecord* record) {
+  record->feasible = record->ok;
+  record->binding.clear();
+  if (!record->ok) return;
+  double least = std::numeric_limits<double>::infinity();
+  for (const StudyConstraint& k : study.constraints) {
+    const nlohmann::json& v = record->responses[k.response];
+    const std::string name = study.responses[k.response].name;
+    if (!v.is_number() && !v.is_boolean()) {
+      // No value (e.g. a transient that never settled): not shown feasible.
+      record->feasible = false;
+      if (least > -std::numeric_limits<double>::infinity()) {
+        least = -std::numeric_limits<double>::infinity();
+        record->binding = k.Describe(name) + " (no value)";
+      }
+      continue;
+    }
+    const double x = v.is_boolean() ? (v.get<bool>() ? 1.0 : 0.0) : v.get<double>();
+    // The margin relative to the limit (absolute for a zero limit).
+    auto margin = [&](double limit, double sign) {
+      return sign * (x - limit) / (limit != 0.0 ? std::fabs(limit) : 1.0);
+    };
+    double m = std::numeric_limits<double>::infinity();
+    if (k.min) m = std::min(m, margin(*k.min, 1.0));
+    if (k.max) m = std::min(m, margin(*k.max, -1.0));
+    if (m < 0.0) record->feasible = false;
+    if (m < least) {
+      least = m;
+      record->binding = k.Describe(name);
+    }
+  }
+}
+
+CaseRecord RunCase(const Study& study, const StudyCase& c) {
+  CaseRecord rec;
+  rec.index = c.index;
+  rec.factors = c.values;
+  rec.responses.assign(study.responses.size(), nullptr);
+  rec.status = "ok";
+  try {
+    const nlohmann::json doc = CaseProblem(study, c);
+    const Problem problem = ReadProblem(doc, study.base_file);
+    for (Analysis a : study.analyses) {
+      const AnalysisOutcome o = RunAnalysis(a, problem, doc, study.settings);
+      if (!o.failure.empty()) {
+        rec.status = fmt::format("failed: {}: {}", ToString(a), o.failure);
+        break;
+      }
+      std::string error;
+      for (std::size_t i = 0; i < study.responses.size(); ++i) {
+        if (study.responses[i].analysis != a) continue;
+        rec.responses[i] = ResolveResponse(study.responses[i], o.json, &error);
+        if (!error.empty()) break;
+      }
+      if (!error.empty()) {
+        rec.status = "failed: " + error;
+        break;
+      }
+    }
+  } catch (const InterruptedError&) {
+    throw;
+  } catch (const InputError& e) {
+    rec.status = fmt::format("failed: bad input: {}", e.what());
+  } catch (const std::exception& e) {
+    rec.status = fmt::format("failed: {}", e.what());
+  }
+  // A status is one line of the table.
+  std::replace(rec.status.begin(), rec.status.end(), '\n', ' ');
+  rec.ok = rec.status == "ok";
+  EvaluateConstraints(study, &rec);
+  return rec;
+}
+
+bool InShard(long index, int shard, int shards) { return index % shards == shard - 1; }
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string StudyJsonPath(const std::string& dir) { return (fs::path(dir) / "study.json").string(); }
+std::string CasesPath(const std::string& dir) { return (fs::path(dir) / "cases.jsonl").string(); }
+
+// Checks that DIR/study.json (when present) defines this study.
+bool CheckSameStudy(const Study& study, const std::string& dir) {
+  const std::string path = StudyJsonPath(dir);
+  if (!fs::exists(path)) return false;
+  const nlohmann::json stored = ReadJsonFile(path);
+  if (!stored.is_object() || !stored.contains("definition") || stored["definition"] != study.definition)
+    throw InputError(path, "/definition",
+                     fmt::format("'{}' holds the results of a different study (or of this one "
+                                 "before its file or base problem changed); use another --out",
+                                 dir));
+  return true;
+}
+
+std::string FormatDuration(double s) {
+  if (!std::isfinite(s) || s < 0) return "--:--";
+  const long t = std::lround(s);
+  if (t >= 3600) return fmt::format("{}:{:02}:{:02}", t / 3600, (t / 60) % 60, t % 60);
+  return fmt::format("{}:{:02}", t / 60, t % 60);
+}
+
+}  // namespace
+
+std::vector<CaseRecord> ReadStudyRecords(const Study& study, const std::string& dir) {
+  if (!CheckSameStudy(study, dir))
+    throw InputError(StudyJsonPath(dir), "", "no such file: the folder holds no study results");
+  std::vector<CaseRecord> records;
+  const std::string path = CasesPath(dir);
+  std::ifstream in(path);
+  if (!in) return records;
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  std::set<long> seen;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    if (lines[i].empty()) continue;
+    try {
+      CaseRecord r = CaseRecord::FromJson(nlohmann::json::parse(lines[i]), study);
+      if (seen.insert(r.index).second) records.push_back(std::move(r));
+    } catch (const std::exception& e) {
+      // The last line of a killed run may be cut short: it is run again.
+      if (i + 1 == lines.size()) break;
+      throw InputError(fmt::format("{}:{}", path, i + 1), "",
+                       fmt::format("not a case record of this study: {}", e.what()));
+    }
+  }
+  std::sort(records.begin(), records.end(),
+            [](const CaseRecord& a, const CaseRecord& b) { return a.index < b.index; });
+  return records;
+}
+
+StudyRunSummary RunStudy(const Study& study, const StudyRunOptions& options,
+                         std::vector<CaseRecord>* records) {
+  const auto start = std::chrono::steady_clock::now();
+  StudyRunSummary summary;
+  std::error_code ec;
+  fs::create_directories(options.out_dir, ec);
+  if (ec || !fs::is_directory(options.out_dir))
+    throw OutputError(fmt::format("{}: cannot create the output folder", options.out_dir));
+  const std::string cases_path = CasesPath(options.out_dir);
+  const bool have = CheckSameStudy(study, options.out_dir);
+  records->clear();
+  if (!options.resume) {
+    if (fs::exists(cases_path) && fs::file_size(cases_path, ec) > 0)
+      throw InputError(cases_path, "",
+                       "holds the cases of an earlier run: --resume runs only what is missing, "
+                       "or choose another --out");
+  } else if (have) {
+    *records = ReadStudyRecords(study, options.out_dir);
+  }
+  // cases.jsonl starts clean (a cut-short last line dropped), then grows.
+  std::string kept;
+  for (const auto& r : *records) kept += r.ToJson().dump() + "\n";
+  const nlohmann::json header = {{"definition", study.definition},
+                                 {"cases", study.cases.size()},
+                                 {"shard", fmt::format("{}/{}", options.shard, options.shards)}};
+  WriteFilesAtomically({{StudyJsonPath(options.out_dir), header.dump(1) + "\n"}, {cases_path, kept}});
+
+  std::set<long> done;
+  for (const auto& r : *records) done.insert(r.index);
+  std::vector<const StudyCase*> pending;
+  for (const auto& c : study.cases)
+    if (InShard(c.index, options.shard, options.shards)) {
+      ++summary.in_shard;
+      if (!done.count(c.index)) pending.push_back(&c);
+    }
+  // Records of other shards in this folder are kept in the file but not
+  // returned.
+  records->erase(std::remove_if(records->begin(), records->end(),
+                                [&](const CaseRecord& r) {
+                                  return !InShard(r.index, options.shard, options.shards);
+                                }),
+                 records->end());
+  summary.previously = static_cast<long>(records->size());
+
+  const int fd = ::open(cases_path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw OutputError(fmt::format("{}: cannot open for appending", cases_path));
+  int jobs = options.jobs > 0 ? options.jobs : static_cast<int>(std::thread::hardware_concurrency());
+  jobs = std::max(1, std::min<int>(jobs, static_cast<int>(std::max<std::size_t>(pending.size(), 1))));
+
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> interrupted{false};
+  std::mutex mutex;
+  std::condition_variable finished;
+  std::string write_error;
+  long completed = 0;
+  int running = jobs;
+  auto worker = [&] {
+    for (;;) {
+      if (InterruptRequested()) {
+        interrupted = true;
+        break;
+      }
+      const std::size_t i = next++;
+      if (i >= pending.size()) break;
+      CaseRecord rec;
+      try {
+        rec = RunCase(study, *pending[i]);
+      } catch (const InterruptedError&) {
+        interrupted = true;
+        break;
+      }
+      const std::string line = rec.ToJson().dump() + "\n";
+      std::lock_guard<std::mutex> lock(mutex);
+      // One write of the whole line: a kill leaves at most one cut line.
+      if (write_error.empty() && ::write(fd, line.data(), line.size()) != static_cast<ssize_t>(line.size()))
+        write_error = fmt::format("{}: write failed", cases_path);
+      records->push_back(std::move(rec));
+      ++completed;
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    --running;
+    finished.notify_all();
+  };
+  std::vector<std::thread> threads;
+  for (int t = 0; t < jobs; ++t) threads.emplace_back(worker);
+
+  const bool tty = ::isatty(2) != 0;
+  // A terminal sees the bar redrawn at once; a log gets a line every 10 s.
+  auto last_print = tty ? start - std::chrono::hours(1) : start;
+  auto progress = [&](bool final) {
+    if (!options.progress) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (!final && now - last_print < std::chrono::milliseconds(tty ? 200 : 10000)) return;
+    last_print = now;
+    const double elapsed = std::chrono::duration<double>(now - start).count();
+    const long total = static_cast<long>(pending.size());
+    const double rate = elapsed > 0 ? static_cast<double>(completed) / elapsed : 0.0;
+    const double left = rate > 0 ? static_cast<double>(total - completed) / rate : NAN;
+    constexpr int kWidth = 28;
+    const int filled = total > 0 ? static_cast<int>(kWidth * completed / total) : kWidth;
+    fmt::print(stderr, "{}study [{}{}] {}/{} cases  {:.1f}/s  {} left{}", tty ? "\r" : "",
+               std::string(static_cast<std::size_t>(filled), '#'),
+               std::string(static_cast<std::size_t>(kWidth - filled), '.'), completed, total, rate,
+               final ? FormatDuration(0) : FormatDuration(left), tty && !final ? "" : "\n");
+    std::fflush(stderr);
+  };
+  {
+    std::unique_lock<std::mutex> lock(mutex);
+    while (running > 0) {
+      finished.wait_for(lock, std::chrono::milliseconds(200));
+      progress(false);
+    }
+    progress(true);
+  }
+  for (auto& t : threads) t.join();
+  ::close(fd);
+  if (!write_error.empty()) throw OutputError(write_error);
+
+  summary.run = completed;
+  summary.interrupted = interrupted && static_cast<long>(records->size()) < summary.in_shard;
+  std::sort(records->begin(), records->end(),
+            [](const CaseRecord& a, const CaseRecord& b) { return a.index < b.index; });
+  summary.failed = std::count_if(records->begin(), records->end(), [](const CaseRecord& r) { return !r.ok; });
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace sting

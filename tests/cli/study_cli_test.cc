@@ -1,0 +1,398 @@
+// `sting study`: a 3 x 4 grid equals the single commands run on the same
+// problems; shards merged equal the unsharded table; a killed study resumed
+// has every case exactly once; a failing case is recorded and the others
+// complete; bad study files are rejected before any case runs.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+
+#include <fstream>
+#include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "cli_support.h"
+
+namespace sting::test {
+namespace {
+
+using nlohmann::json;
+
+// A CSV line split at commas, honouring double quotes.
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') out.back() += '"', ++i;
+      else if (c == '"') quoted = false;
+      else out.back() += c;
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      out.emplace_back();
+    } else {
+      out.back() += c;
+    }
+  }
+  return out;
+}
+
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::string Cell(std::size_t row, const std::string& column) const {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == column) return rows.at(row).at(i);
+    ADD_FAILURE() << "no column " << column;
+    return "";
+  }
+};
+
+Table ReadCsv(const std::filesystem::path& p) {
+  std::istringstream in(ReadText(p));
+  Table t;
+  std::string line;
+  std::getline(in, line);
+  t.header = SplitCsv(line);
+  while (std::getline(in, line)) t.rows.push_back(SplitCsv(line));
+  return t;
+}
+
+std::vector<std::string> Lines(const std::filesystem::path& p) {
+  std::istringstream in(ReadText(p));
+  std::vector<std::string> out;
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+TEST(StudyCli, GridOfTwelveEqualsTheSingleCommands) {
+  ScratchDir dir;
+  const json study = {
+      {"base", SourcePath("problems/hirt_steel.json")},
+      {"factors",
+       {{{"pointer", "/masses/0/weight"}, {"values", {200, 400, 800}}},
+        {{"pointer", "/sting/sections/0/r_start"}, {"range", {{"from", 1.9}, {"to", 2.5}, {"count", 4}}}}}},
+      {"responses",
+       {"static.tip.rotation_deg", "static.load_cases[1].tip.deflection", "static.rayleigh.frequency_hz",
+        "modes.reference.frequencies_hz[0]", "modes.lumped.frequencies_hz[1]", "divergence.margin",
+        "trim.theta_1_deg"}},
+      {"modes", {{"count", 2}, {"tolerance", 1e-5}}}};
+  WriteText(dir.path() / "grid.json", study.dump(1));
+  const CliResult r = RunSting("study grid.json --out out --jobs 2", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Table t = ReadCsv(dir.path() / "out/results.csv");
+  const std::vector<std::string> header = {"case", "/masses/0/weight", "/sting/sections/0/r_start",
+                                           "static.tip.rotation_deg", "static.load_cases[1].tip.deflection",
+                                           "static.rayleigh.frequency_hz", "modes.reference.frequencies_hz[0]",
+                                           "modes.lumped.frequencies_hz[1]", "divergence.margin",
+                                           "trim.theta_1_deg", "feasible", "status"};
+  EXPECT_EQ(t.header, header);
+  ASSERT_EQ(t.rows.size(), 12u);
+  const json base = json::parse(ReadText(SourcePath("problems/hirt_steel.json")));
+  const double weights[] = {200, 400, 800};
+  for (std::size_t i = 0; i < 12; ++i) {
+    SCOPED_TRACE("case " + std::to_string(i));
+    // The case built here, independently of the study: the last factor
+    // varies fastest.
+    const double weight = weights[i / 4];
+    const double r_start = 1.9 + 0.6 * static_cast<double>(i % 4) / 3.0;
+    EXPECT_EQ(t.rows[i][0], std::to_string(i));
+    EXPECT_DOUBLE_EQ(std::stod(t.Cell(i, "/masses/0/weight")), weight);
+    EXPECT_NEAR(std::stod(t.Cell(i, "/sting/sections/0/r_start")), r_start, 1e-15);
+    EXPECT_EQ(t.Cell(i, "status"), "ok");
+    EXPECT_EQ(t.Cell(i, "feasible"), "true");
+    json problem = base;
+    problem["masses"][0]["weight"] = weight;
+    problem["sting"]["sections"][0]["r_start"] = std::stod(t.Cell(i, "/sting/sections/0/r_start"));
+    WriteText(dir.path() / "case.json", problem.dump());
+    ASSERT_EQ(RunSting("static case.json --json static.json", dir.path()).exit_code, 0);
+    ASSERT_EQ(RunSting("modes case.json --count 2 --tolerance 1e-5 --json modes.json", dir.path()).exit_code, 0);
+    const int div = RunSting("divergence case.json --json divergence.json", dir.path()).exit_code;
+    ASSERT_TRUE(div == 0 || div == 1);
+    const int trim = RunSting("trim case.json --json trim.json", dir.path()).exit_code;
+    ASSERT_TRUE(trim == 0 || trim == 1);
+    const json s = json::parse(ReadText(dir.path() / "static.json"));
+    const json m = json::parse(ReadText(dir.path() / "modes.json"));
+    const json d = json::parse(ReadText(dir.path() / "divergence.json"));
+    const json tr = json::parse(ReadText(dir.path() / "trim.json"));
+    EXPECT_EQ(std::stod(t.Cell(i, "static.tip.rotation_deg")),
+              s["load_cases"][0]["tip"]["rotation_deg"].get<double>());
+    EXPECT_EQ(std::stod(t.Cell(i, "static.load_cases[1].tip.deflection")),
+              s["load_cases"][1]["tip"]["deflection"].get<double>());
+    EXPECT_EQ(std::stod(t.Cell(i, "static.rayleigh.frequency_hz")), s["rayleigh"]["frequency_hz"].get<double>());
+    EXPECT_EQ(std::stod(t.Cell(i, "modes.reference.frequencies_hz[0]")),
+              m["reference"]["frequencies_hz"][0].get<double>());
+    EXPECT_EQ(std::stod(t.Cell(i, "modes.lumped.frequencies_hz[1]")), m["lumped"]["frequencies_hz"][1].get<double>());
+    EXPECT_EQ(std::stod(t.Cell(i, "divergence.margin")), d["divergence"]["margin"].get<double>());
+    EXPECT_EQ(std::stod(t.Cell(i, "trim.theta_1_deg")), tr["trim"]["theta_1_deg"].get<double>());
+  }
+  // --case-problem writes the problem a case ran.
+  const CliResult one = RunSting("study grid.json --case-problem 7", dir.path());
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const json p7 = json::parse(one.out);
+  EXPECT_EQ(p7["masses"][0]["weight"].get<double>(), 400.0);
+  const json summary = json::parse(ReadText(dir.path() / "out/results.json"));
+  EXPECT_EQ(summary["cases"].get<long>(), 12);
+  EXPECT_EQ(summary["completed"].get<long>(), 12);
+  // The heaviest model has the lowest frequency; the stiffest forward
+  // frustum the smallest tip rotation.
+  EXPECT_GE(summary["best"]["modes.reference.frequencies_hz[0]"]["min"]["case"].get<long>(), 8);
+  EXPECT_EQ(summary["best"]["static.tip.rotation_deg"]["min"]["case"].get<long>() % 4, 3);
+}
+
+json SmallStudy(int weights) {
+  return {{"base", SourcePath("problems/hirt_steel.json")},
+          {"factors",
+           {{{"pointer", "/masses/0/weight"}, {"range", {{"from", 100}, {"to", 1000}, {"count", weights}}}, {"unit", "lbf"}},
+            {{"pointer", "/sting/sections/0/material"}, {"values", {"steel", "carbide"}}}}},
+          {"responses", {"static.tip.rotation_deg", "modes.lumped.frequencies_hz[0]"}},
+          {"constraints", {{{"response", "static.tip.rotation_deg"}, {"max", 5.0}}}},
+          {"modes", {{"count", 1}, {"tolerance", 1e-4}}}};
+}
+
+TEST(StudyCli, ShardsMergedEqualTheUnshardedTable) {
+  ScratchDir dir;
+  WriteText(dir.path() / "s.json", SmallStudy(7).dump());
+  ASSERT_EQ(RunSting("study s.json --out all --jobs 1 --quiet", dir.path()).exit_code, 0);
+  std::set<long> seen;
+  for (int k = 1; k <= 3; ++k) {
+    const CliResult r = RunSting(fmt::format("study s.json --out shard{} --shard {}/3 --quiet", k, k), dir.path());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    for (const auto& line : Lines(dir.path() / fmt::format("shard{}/cases.jsonl", k))) {
+      const long c = json::parse(line)["case"].get<long>();
+      EXPECT_EQ(c % 3, k - 1);
+      EXPECT_TRUE(seen.insert(c).second) << "case " << c << " in two shards";
+    }
+  }
+  EXPECT_EQ(seen.size(), 14u);
+  const CliResult m = RunSting("study s.json --merge shard1 shard2 shard3 --out merged --quiet", dir.path());
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  const std::string all = ReadText(dir.path() / "all/results.csv");
+  EXPECT_EQ(ReadText(dir.path() / "merged/results.csv"), all);
+  EXPECT_EQ(Lines(dir.path() / "all/results.csv").size(), 15u);
+  // A merge missing a shard says so and exits 1, with what it has.
+  const CliResult part = RunSting("study s.json --merge shard1 shard3 --out part --quiet", dir.path());
+  EXPECT_EQ(part.exit_code, 1);
+  EXPECT_NE(part.err.find("5 of 14 cases are in none"), std::string::npos) << part.err;
+  // A shard of another study is refused.
+  WriteText(dir.path() / "other.json", SmallStudy(6).dump());
+  const CliResult other = RunSting("study other.json --merge shard1 --out x --quiet", dir.path());
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_NE(other.err.find("different study"), std::string::npos) << other.err;
+}
+
+// Every case of the study exactly once in cases.jsonl, and the table equal
+// to an uninterrupted run's.
+void ExpectExactlyOnce(const std::filesystem::path& dir, std::size_t cases) {
+  std::map<long, int> count;
+  for (const auto& line : Lines(dir / "cases.jsonl")) ++count[json::parse(line)["case"].get<long>()];
+  EXPECT_EQ(count.size(), cases);
+  for (const auto& [c, n] : count) EXPECT_EQ(n, 1) << "case " << c;
+}
+
+TEST(StudyCli, KilledStudyResumesWithEveryCaseOnce) {
+  ScratchDir dir;
+  // Enough cases that the kill lands part-way.
+  json study = SmallStudy(400);
+  study["modes"] = {{"count", 6}, {"tolerance", 1e-6}};
+  study["responses"] = {"static.tip.rotation_deg", "modes.reference.frequencies_hz[0]"};
+  WriteText(dir.path() / "s.json", study.dump());
+  ASSERT_EQ(RunSting("study s.json --out ref --jobs 2 --quiet", dir.path()).exit_code, 0);
+  const std::string command = "cd '" + dir.path().string() + "' && ('" STING_BINARY
+                              "' study s.json --out run --jobs 2 --quiet > /dev/null 2>&1 & echo $! > pid)";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const pid_t pid = std::stoi(ReadText(dir.path() / "pid"));
+  // Wait for some cases, then kill without warning.
+  for (int i = 0; i < 200; ++i) {
+    if (std::filesystem::exists(dir.path() / "run/cases.jsonl") &&
+        Lines(dir.path() / "run/cases.jsonl").size() >= 20)
+      break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  }
+  ASSERT_EQ(::kill(pid, SIGKILL), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const std::size_t before = Lines(dir.path() / "run/cases.jsonl").size();
+  EXPECT_GE(before, 20u);
+  EXPECT_LT(before, 800u) << "the study finished before the kill";
+  // Without --resume the folder is refused, untouched.
+  const CliResult again = RunSting("study s.json --out run --quiet", dir.path());
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_NE(again.err.find("--resume"), std::string::npos);
+  EXPECT_EQ(Lines(dir.path() / "run/cases.jsonl").size(), before);
+  // A cut-short last line (a kill inside a write) is run again.
+  {
+    std::ofstream(dir.path() / "run/cases.jsonl", std::ios::app) << "{\"case\": 7, \"facto";
+  }
+  const CliResult resumed = RunSting("study s.json --out run --resume --quiet", dir.path());
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  ExpectExactlyOnce(dir.path() / "run", 800);
+  EXPECT_EQ(ReadText(dir.path() / "run/results.csv"), ReadText(dir.path() / "ref/results.csv"));
+  // Resuming a finished study runs nothing and changes nothing.
+  const CliResult idle = RunSting("study s.json --out run --resume --quiet", dir.path());
+  ASSERT_EQ(idle.exit_code, 0);
+  ExpectExactlyOnce(dir.path() / "run", 800);
+}
+
+TEST(StudyCli, CtrlCKeepsTheFinishedCases) {
+  ScratchDir dir;
+  json study = SmallStudy(400);
+  study["modes"] = {{"count", 6}, {"tolerance", 1e-6}};
+  study["responses"] = {"modes.reference.frequencies_hz[0]"};
+  study.erase("constraints");
+  WriteText(dir.path() / "s.json", study.dump());
+  const std::string command = "cd '" + dir.path().string() + "' && ('" STING_BINARY
+                              "' study s.json --out run --jobs 1 --quiet > out.txt 2> err.txt & echo $! > pid)";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const pid_t pid = std::stoi(ReadText(dir.path() / "pid"));
+  for (int i = 0; i < 200; ++i) {
+    if (std::filesystem::exists(dir.path() / "run/cases.jsonl") &&
+        Lines(dir.path() / "run/cases.jsonl").size() >= 5)
+      break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  }
+  ASSERT_EQ(::kill(pid, SIGINT), 0);
+  for (int i = 0; i < 400 && ::kill(pid, 0) == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  const std::string err = ReadText(dir.path() / "err.txt");
+  EXPECT_NE(err.find("interrupted:"), std::string::npos) << err;
+  // The table of what finished is written.
+  const Table t = ReadCsv(dir.path() / "run/results.csv");
+  EXPECT_EQ(t.rows.size(), Lines(dir.path() / "run/cases.jsonl").size());
+  EXPECT_LT(t.rows.size(), 800u);
+  ASSERT_EQ(RunSting("study s.json --out run --resume --quiet", dir.path()).exit_code, 0);
+  ExpectExactlyOnce(dir.path() / "run", 800);
+}
+
+TEST(StudyCli, FailingCasesAreRecordedAndTheOthersComplete) {
+  ScratchDir dir;
+  // A hole as large as the forward radius (1.9 in) is a bad combination;
+  // q = 40 psi is beyond the steel sting's divergence (21.6 psi), so its
+  // transient diverges.
+  const json study = {
+      {"base", SourcePath("problems/hirt_steel.json")},
+      {"set", {{"/simulation/t_end", 0.4}, {"/simulation/window", {0.3, 0.4}}}},
+      {"factors",
+       {{{"pointer", "/sting/sections/0/r_hole"}, {"values", {0.5, 1.9}}},
+        {{"pointer", "/aerodynamics/flow/q/values/6"}, {"with", {"/aerodynamics/flow/q/values/7"}}, {"values", {20, 40}}}}},
+      {"responses", {"static.tip.rotation_deg", "simulate.theta_1.peak"}}};
+  WriteText(dir.path() / "f.json", study.dump());
+  const CliResult r = RunSting("study f.json --out out", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("3 case(s) failed"), std::string::npos) << r.err;
+  const Table t = ReadCsv(dir.path() / "out/results.csv");
+  ASSERT_EQ(t.rows.size(), 4u);
+  EXPECT_EQ(t.Cell(0, "status"), "ok");
+  EXPECT_FALSE(t.Cell(0, "simulate.theta_1.peak").empty());
+  const std::string diverged = t.Cell(1, "status");
+  EXPECT_EQ(diverged.rfind("failed: simulate: ", 0), 0u) << diverged;
+  EXPECT_NE(diverged.find("would have broken"), std::string::npos) << diverged;
+  // The static response of the diverging case is still there.
+  EXPECT_FALSE(t.Cell(1, "static.tip.rotation_deg").empty());
+  for (std::size_t i : {2u, 3u}) {
+    EXPECT_NE(t.Cell(i, "status").find("/sting/sections/0/r_hole"), std::string::npos) << t.Cell(i, "status");
+    EXPECT_TRUE(t.Cell(i, "static.tip.rotation_deg").empty());
+    EXPECT_EQ(t.Cell(i, "feasible"), "false");
+  }
+  const json summary = json::parse(ReadText(dir.path() / "out/results.json"));
+  EXPECT_EQ(summary["failed"].get<long>(), 3);
+  EXPECT_EQ(summary["failed_cases"].size(), 3u);
+}
+
+TEST(StudyCli, BadStudyFilesAreRejectedBeforeAnyCaseRuns) {
+  const json good = SmallStudy(3);
+  struct Bad {
+    std::string name;
+    std::function<void(json&)> edit;
+    std::string pointer;  // named in the message
+    std::string words;
+  };
+  const std::vector<Bad> table = {
+      {"missing pointer", [](json& s) { s["factors"][0]["pointer"] = "/masses/3/weight"; }, "/factors/0/pointer", "does not exist"},
+      {"missing key", [](json& s) { s["factors"][1]["pointer"] = "/sting/sections/0/materiel"; }, "/factors/1/pointer", "does not exist"},
+      {"not a pointer", [](json& s) { s["factors"][0]["pointer"] = "masses/0/weight"; }, "/factors/0/pointer", "start with '/'"},
+      {"empty range", [](json& s) { s["factors"][0]["range"]["count"] = 0; }, "/factors/0/range/count", "empty range"},
+      {"from = to", [](json& s) { s["factors"][0]["range"]["to"] = 100; }, "/factors/0/range", "empty range"},
+      {"empty values", [](json& s) { s["factors"][1]["values"] = json::array(); }, "/factors/1/values", "empty"},
+      {"twice", [](json& s) { s["factors"][1]["values"] = {"steel", "steel"}; }, "/factors/1/values/1", "twice"},
+      {"log from 0", [](json& s) { s["factors"][0]["log_range"] = s["factors"][0]["range"]; s["factors"][0].erase("range"); s["factors"][0]["log_range"]["from"] = 0; }, "/factors/0/log_range/from", "from > 0"},
+      {"unknown response", [](json& s) { s["responses"][0] = "static.tipp.rotation_deg"; }, "/responses/0", "not a result of static"},
+      {"unknown analysis", [](json& s) { s["responses"][1] = "statics.tip"; }, "/responses/1", "unknown analysis"},
+      {"bad index", [](json& s) { s["responses"][1] = "modes.lumped.frequencies_hz[x]"; }, "/responses/1", "index"},
+      {"constraint on no response", [](json& s) { s["constraints"][0]["response"] = "divergence.margin"; }, "/constraints/0/response", "not one of"},
+      {"constraint without limit", [](json& s) { s["constraints"][0].erase("max"); }, "/constraints/0", "'min', 'max'"},
+      {"pareto of one", [](json& s) { s["pareto"] = {{{"response", "static.tip.rotation_deg"}, {"goal", "min"}}}; }, "/pareto", "two or three"},
+      {"unknown design", [](json& s) { s["design"] = "factorial"; }, "/design", "unknown design"},
+      {"list of wrong length", [](json& s) { s["design"] = {{"type", "list"}, {"cases", {{100}}}}; s["factors"][0].erase("range"); s["factors"][0].erase("unit"); s["factors"][1].erase("values"); }, "/design/cases/0", "1 values for 2 factors"},
+      {"unknown key", [](json& s) { s["factor"] = 1; }, "/factor", "unknown key"},
+      {"two factors on one value", [](json& s) { s["factors"][1]["pointer"] = "/masses/0/weight"; }, "/factors/1/pointer", "set by another"},
+      {"nested pointers", [](json& s) { s["factors"][1]["pointer"] = "/masses/0"; s["factors"][1]["values"] = {1, 2}; }, "/factors/1/pointer", "nested"},
+      {"bad base", [](json& s) { s["base"] = "no_such_problem.json"; }, "", "no_such_problem.json"},
+      {"invalid base", [](json& s) { s["set"] = {{"/masses/0/weight", -1}}; }, "/masses/0/weight", "positive"},
+      {"huge grid", [](json& s) { s["factors"][0]["range"]["count"] = 1000000; s["factors"][1]["values"] = {"steel", "carbide", "aluminum"}; }, "/factors", "limit"},
+  };
+  for (const Bad& bad : table) {
+    SCOPED_TRACE(bad.name);
+    ScratchDir dir;
+    json s = good;
+    bad.edit(s);
+    WriteText(dir.path() / "bad.json", s.dump());
+    const CliResult r = RunSting("study bad.json --out out", dir.path());
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find(bad.words), std::string::npos) << r.err;
+    if (!bad.pointer.empty()) {
+      EXPECT_NE(r.err.find(": " + bad.pointer + ":"), std::string::npos) << r.err;
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir.path() / "out")) << "an output folder was made";
+  }
+  ScratchDir dir;
+  WriteText(dir.path() / "trunc.json", good.dump().substr(0, 60));
+  const CliResult r = RunSting("study trunc.json --out out", dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("trunc.json"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "out"));
+  WriteText(dir.path() / "good.json", good.dump());
+  for (const char* option : {"--shard 0/3", "--shard 4/3", "--shard 1-3", "--merge a --resume"}) {
+    const CliResult o = RunSting(std::string("study good.json --out out ") + option, dir.path());
+    EXPECT_EQ(o.exit_code, 2) << option;
+    EXPECT_FALSE(std::filesystem::exists(dir.path() / "out")) << option;
+  }
+}
+
+TEST(StudyCli, ShippedExamplesRun) {
+  ScratchDir dir;
+  const CliResult r = RunSting("study " + SourcePath("examples/fig4_materials.study.json") + " --out fig4 --plot", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Table t = ReadCsv(dir.path() / "fig4/results.csv");
+  ASSERT_EQ(t.rows.size(), 40u);
+  // Every row is ok; the frequency falls with model weight for each
+  // material, and at each weight the all-carbide sting (3x the modulus) is
+  // the stiffest and the all-steel one the most flexible (Fig. 4).
+  const std::string f = "modes.reference.frequencies_hz[0]";
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    EXPECT_EQ(t.Cell(i, "status"), "ok") << i;
+    if (i % 10 != 0) {
+      EXPECT_LT(std::stod(t.Cell(i, f)), std::stod(t.Cell(i - 1, f))) << i;
+    }
+  }
+  for (std::size_t w = 0; w < 10; ++w) {
+    const double steel = std::stod(t.Cell(w, f)), carbide = std::stod(t.Cell(30 + w, f));
+    EXPECT_GT(carbide, std::stod(t.Cell(10 + w, f)));
+    EXPECT_GT(carbide, std::stod(t.Cell(20 + w, f)));
+    EXPECT_LT(steel, std::stod(t.Cell(10 + w, f)));
+    EXPECT_EQ(std::stod(t.Cell(w, "static.tip.rotation_deg")), std::stod(t.Cell(0, "static.tip.rotation_deg")));
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "fig4/plots/pareto.csv"));
+}
+
+}  // namespace
+}  // namespace sting::test
