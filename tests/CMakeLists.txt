@@ -25,6 +25,7 @@ sting_test(problem_reader_test io/problem_reader_test.cc)
 sting_test(csv_reader_test io/csv_reader_test.cc)
 sting_test(optimize_test optimize/optimize_test.cc)
 sting_test(identify_test identify/identify_test.cc)
+sting_test(study_test study/study_test.cc)
 add_dependencies(identify_test sting_cli)
 sting_test(cli_test cli/cli_test.cc cli/validation_test.cc cli/problems_test.cc cli/modes_cli_test.cc
   cli/aero_cli_test.cc cli/simulate_cli_test.cc cli/optimize_cli_test.cc cli/identify_cli_test.cc
@@ -32,7 +33,7 @@ sting_test(cli_test cli/cli_test.cc cli/validation_test.cc cli/problems_test.cc 
 add_dependencies(cli_test sting_cli)
 
 # The fuzz corpora replayed as ordinary tests (tests/fuzz/run.sh fuzzes).
-foreach(target problem_reader units csv identify)
+foreach(target problem_reader units csv identify study)
   add_executable(replay_${target} fuzz/fuzz_${target}.cc fuzz/replay_main.cc)
   target_link_libraries(replay_${target} PRIVATE sting::core sting_warnings)
   add_test(NAME fuzz_corpus_${target}

@@ -11,3 +11,5 @@ target_compile_definitions(bench_optimize PRIVATE STING_SOURCE_DIR="${PROJECT_SO
 add_executable(bench_identify bench_identify.cc)
 target_link_libraries(bench_identify PRIVATE sting::core benchmark::benchmark sting_warnings)
 target_compile_definitions(bench_identify PRIVATE STING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(bench_study bench_study.cc)
+target_link_libraries(bench_study PRIVATE sting::core benchmark::benchmark sting_warnings)

@@ -391,6 +391,11 @@ TEST(StudyCli, ShippedExamplesRun) {
     EXPECT_LT(steel, std::stod(t.Cell(10 + w, f)));
     EXPECT_EQ(std::stod(t.Cell(w, "static.tip.rotation_deg")), std::stod(t.Cell(0, "static.tip.rotation_deg")));
   }
+  // Table 2's direction: with a light model the carbide-forward sting
+  // (rows 20 to 29) vibrates slower than the steel one, its heavy nose
+  // holding the kinetic energy; a heavy model makes stiffness win.
+  EXPECT_LT(std::stod(t.Cell(20, f)), std::stod(t.Cell(0, f)));
+  EXPECT_GT(std::stod(t.Cell(29, f)), std::stod(t.Cell(9, f)));
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "fig4/plots/pareto.csv"));
 }
 

@@ -284,9 +284,11 @@ Study ReadStudy(const nlohmann::json& json, const std::string& file) {
       if (lhs && factor.from == factor.to)
         range.Fail(fmt::format("empty range: from = to = {}", factor.from));
       for (long i = 0; i < count; ++i) {
-        const double u = count == 1 ? 0.0 : static_cast<double>(i) / static_cast<double>(count - 1);
-        double v = log ? factor.from * std::pow(factor.to / factor.from, u)
-                       : factor.from + (factor.to - factor.from) * u;
+        const double steps = static_cast<double>(std::max(count - 1, 1L));
+        double v = log ? factor.from * std::pow(factor.to / factor.from, static_cast<double>(i) / steps)
+                       : factor.from + (factor.to - factor.from) * static_cast<double>(i) / steps;
+        // Levels as an engineer writes them: 0.1, not 0.09999999999999999.
+        v = std::stod(fmt::format("{:.12g}", v));
         if (i == count - 1 && count > 1) v = factor.to;
         factor.levels.push_back(RangeValue(v, factor.unit));
       }
