@@ -78,6 +78,9 @@ int RunOptimize(const OptimizeCommandOptions& options) {
   OptimizeOutcome outcome;
   try {
     outcome = RunOptimization(source, problem, target);
+  } catch (const InterruptedError&) {
+    std::signal(SIGINT, previous);
+    throw NumericalError("interrupted before any design was analysed: nothing written");
   } catch (...) {
     std::signal(SIGINT, previous);
     throw;

@@ -5,6 +5,7 @@
 // when a merge is missing cases.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -20,9 +21,11 @@
 namespace sting::cli {
 namespace {
 
-extern "C" void OnStudyInterrupt(int) {
+// Ctrl-C, or SIGTERM from a batch scheduler at its time limit: stop handing
+// out cases and keep the finished ones; a second signal ends at once.
+extern "C" void OnStudyInterrupt(int signal) {
   RequestInterrupt();
-  std::signal(SIGINT, SIG_DFL);
+  std::signal(signal, SIG_DFL);
 }
 
 struct StudyCommandOptions {
@@ -39,7 +42,7 @@ void WriteResults(const Study& study, const std::vector<CaseRecord>& records, lo
   json["shard"] = shard;
   namespace fs = std::filesystem;
   WriteOutputs({{(fs::path(out) / "results.csv").string(), StudyCsv(study, records)},
-                {(fs::path(out) / "results.json").string(), json.dump(2) + "\n"}});
+                {(fs::path(out) / "results.json").string(), DumpJson(json, 2) + "\n"}});
   if (plot)
     for (const PlotOutcome& p : PlotStudy((fs::path(out) / "plots").string(), study, records))
       if (!p.message.empty()) {
@@ -51,11 +54,18 @@ void WriteResults(const Study& study, const std::vector<CaseRecord>& records, lo
 int RunStudyCommand(const StudyCommandOptions& options) {
   int shard = 1, shards = 1;
   if (!options.shard.empty()) {
-    char slash = 0;
-    char rest = 0;
-    if (std::sscanf(options.shard.c_str(), "%d%c%d%c", &shard, &slash, &shards, &rest) != 3 ||
-        slash != '/' || shards < 1 || shard < 1 || shard > shards)
-      throw InputError("", "--shard", fmt::format("'{}' is not K/N with 1 <= K <= N", options.shard));
+    const std::string& s = options.shard;
+    const std::size_t slash = s.find('/');
+    auto digits = [](const std::string& t) {
+      return !t.empty() && t.size() <= 6 &&
+             std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; });
+    };
+    if (slash == std::string::npos || !digits(s.substr(0, slash)) || !digits(s.substr(slash + 1)))
+      throw InputError("", "--shard", fmt::format("'{}' is not K/N with 1 <= K <= N", s));
+    shard = std::stoi(s.substr(0, slash));
+    shards = std::stoi(s.substr(slash + 1));
+    if (shards < 1 || shard < 1 || shard > shards)
+      throw InputError("", "--shard", fmt::format("'{}' is not K/N with 1 <= K <= N", s));
   }
   if (!options.merge.empty() && (options.resume || !options.shard.empty()))
     throw InputError("", "--merge", "--merge joins finished folders: it takes no --resume or --shard");
@@ -65,7 +75,7 @@ int RunStudyCommand(const StudyCommandOptions& options) {
       throw InputError("", "--case-problem",
                        fmt::format("the study has cases 0 to {}", study.cases.size() - 1));
     WriteOutputs({{options.out.empty() ? "-" : options.out,
-                   CaseProblem(study, study.cases[static_cast<std::size_t>(options.case_problem)]).dump(2) + "\n"}});
+                   DumpJson(CaseProblem(study, study.cases[static_cast<std::size_t>(options.case_problem)]), 2) + "\n"}});
     return 0;
   }
   namespace fs = std::filesystem;
@@ -79,7 +89,8 @@ int RunStudyCommand(const StudyCommandOptions& options) {
   if (!options.merge.empty()) {
     std::map<long, CaseRecord> all;
     for (const auto& dir : options.merge) {
-      for (auto& r : ReadStudyRecords(study, dir)) all.emplace(r.index, std::move(r));
+      for (auto& r : ReadStudyRecords(study, dir, ": it cannot be merged into this one"))
+        all.emplace(r.index, std::move(r));
     }
     std::vector<CaseRecord> records;
     for (auto& [i, r] : all) records.push_back(std::move(r));
@@ -96,6 +107,15 @@ int RunStudyCommand(const StudyCommandOptions& options) {
     return 0;
   }
 
+  // Before any case: every response resolved in the base problem's results,
+  // and each level read alone into the base.
+  ClearInterrupt();
+  for (const std::string& note : CheckResponsesOnBase(study)) fmt::print(stderr, "note: {}\n", note);
+  const std::vector<std::string> warnings = CheckLevelsOnBase(study);
+  for (std::size_t i = 0; i < std::min<std::size_t>(warnings.size(), 10); ++i)
+    fmt::print(stderr, "warning: {}\n", warnings[i]);
+  if (warnings.size() > 10) fmt::print(stderr, "warning: ... and {} more levels\n", warnings.size() - 10);
+
   StudyRunOptions run;
   run.out_dir = out;
   run.jobs = options.jobs;
@@ -104,16 +124,18 @@ int RunStudyCommand(const StudyCommandOptions& options) {
   run.resume = options.resume;
   run.progress = !options.quiet;
   std::vector<CaseRecord> records;
-  ClearInterrupt();
   const auto previous = std::signal(SIGINT, OnStudyInterrupt);
+  const auto previous_term = std::signal(SIGTERM, OnStudyInterrupt);
   StudyRunSummary summary;
   try {
     summary = RunStudy(study, run, &records);
   } catch (...) {
     std::signal(SIGINT, previous);
+    std::signal(SIGTERM, previous_term);
     throw;
   }
   std::signal(SIGINT, previous);
+  std::signal(SIGTERM, previous_term);
   WriteResults(study, records, summary.in_shard, out, fmt::format("{}/{}", shard, shards), options.plot);
   if (!options.quiet) fmt::print("{}", StudyTable(study, records, summary.in_shard));
   if (summary.failed > 0)

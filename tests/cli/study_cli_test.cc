@@ -289,6 +289,8 @@ TEST(StudyCli, FailingCasesAreRecordedAndTheOthersComplete) {
   const CliResult r = RunSting("study f.json --out out", dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("3 case(s) failed"), std::string::npos) << r.err;
+  // Warned before running: the level refused alone in the base.
+  EXPECT_NE(r.err.find("warning: f.json: /factors/0/values/1: 1.9 set alone"), std::string::npos) << r.err;
   const Table t = ReadCsv(dir.path() / "out/results.csv");
   ASSERT_EQ(t.rows.size(), 4u);
   EXPECT_EQ(t.Cell(0, "status"), "ok");
@@ -299,7 +301,9 @@ TEST(StudyCli, FailingCasesAreRecordedAndTheOthersComplete) {
   // The static response of the diverging case is still there.
   EXPECT_FALSE(t.Cell(1, "static.tip.rotation_deg").empty());
   for (std::size_t i : {2u, 3u}) {
-    EXPECT_NE(t.Cell(i, "status").find("/sting/sections/0/r_hole"), std::string::npos) << t.Cell(i, "status");
+    EXPECT_EQ(t.Cell(i, "status").rfind("failed: bad input (factor /sting/sections/0/r_hole = 1.9): ", 0), 0u)
+        << t.Cell(i, "status");
+    EXPECT_NE(t.Cell(i, "status").find("hirt_steel.json: /sting/sections/0/r_hole: "), std::string::npos);
     EXPECT_TRUE(t.Cell(i, "static.tip.rotation_deg").empty());
     EXPECT_EQ(t.Cell(i, "feasible"), "false");
   }
@@ -337,8 +341,16 @@ TEST(StudyCli, BadStudyFilesAreRejectedBeforeAnyCaseRuns) {
       {"two factors on one value", [](json& s) { s["factors"][1]["pointer"] = "/masses/0/weight"; }, "/factors/1/pointer", "set by another"},
       {"nested pointers", [](json& s) { s["factors"][1]["pointer"] = "/masses/0"; s["factors"][1]["values"] = {1, 2}; }, "/factors/1/pointer", "nested"},
       {"bad base", [](json& s) { s["base"] = "no_such_problem.json"; }, "", "no_such_problem.json"},
-      {"invalid base", [](json& s) { s["set"] = {{"/masses/0/weight", -1}}; }, "/masses/0/weight", "positive"},
-      {"huge grid", [](json& s) { s["factors"][0]["range"]["count"] = 1000000; s["factors"][1]["values"] = {"steel", "carbide", "aluminum"}; }, "/factors", "limit"},
+      {"invalid base", [](json& s) { s["set"] = {{"/masses/0/weight", -1}}; }, "/set/~1masses~10~1weight", "positive"},
+      {"huge grid", [](json& s) { s["factors"][0]["range"]["count"] = 1000000; s["factors"][1]["values"] = {"steel", "carbide", "aluminum"}; }, "/factors/1/values", "limit"},
+      {"misspelt deep key", [](json& s) { s["responses"][0] = "static.tip.rotation_degg"; s.erase("constraints"); }, "/responses/0", "has no 'rotation_degg'"},
+      {"index past the modes", [](json& s) { s["responses"][1] = "modes.lumped.frequencies_hz[3]"; }, "/responses/1", "no element [3]"},
+      {"an object", [](json& s) { s["responses"][0] = "static.rayleigh"; s.erase("constraints"); }, "/responses/0", "not a single value"},
+      {"analysis the base lacks", [](json& s) { s["base"] = SourcePath("problems/uniform_steel.json"); s["factors"][0]["pointer"] = "/load_cases/0/forces/0/fz"; s["factors"][0].erase("unit"); s["responses"][1] = "divergence.margin"; }, "/responses/1", "aerodynamics"},
+      {"bad unit", [](json& s) { s["factors"][0]["unit"] = "furlong"; }, "/factors/0/unit", "furlong"},
+      {"count 1 from != to", [](json& s) { s["factors"][0]["range"]["count"] = 1; }, "/factors/0/range", "count 1"},
+      {"huge index", [](json& s) { s["factors"][0]["pointer"] = "/masses/99999999999999999999999/weight"; }, "/factors/0/pointer", "does not exist"},
+      {"set makes the base invalid", [](json& s) { s["set"] = {{"/sting/sections/0/r_hole", 5.0}}; }, "/set/~1sting~1sections~10~1r_hole", "r_hole"},
   };
   for (const Bad& bad : table) {
     SCOPED_TRACE(bad.name);

@@ -42,12 +42,35 @@ nlohmann::json::json_pointer ParsePointer(const JsonNode& node) {
   }
 }
 
+// Whether the pointer resolves (an array index too large for any array
+// does not).
+bool Contains(const nlohmann::json& doc, const nlohmann::json::json_pointer& p) {
+  try {
+    return doc.contains(p);
+  } catch (const nlohmann::json::exception&) {
+    return false;
+  }
+}
+
 // The deepest existing prefix of a pointer that does not resolve, for the
 // message.
 std::string MissingPart(const nlohmann::json& doc, const nlohmann::json::json_pointer& p) {
   nlohmann::json::json_pointer prefix = p;
-  while (!prefix.empty() && !doc.contains(prefix)) prefix = prefix.parent_pointer();
+  while (!prefix.empty() && !Contains(doc, prefix)) prefix = prefix.parent_pointer();
   return prefix.empty() ? std::string("the top level") : "'" + prefix.to_string() + "'";
+}
+
+bool IsPrefix(const std::string& prefix, const std::string& pointer) {
+  return pointer == prefix ||
+         (pointer.size() > prefix.size() && pointer.compare(0, prefix.size(), prefix) == 0 &&
+          pointer[prefix.size()] == '/');
+}
+
+// The kind of quantity a unit measures (the first kind of its dimension).
+std::optional<QuantityKind> KindOfDimension(const Dimension& d) {
+  for (int k = static_cast<int>(QuantityKind::kDimensionless); k <= static_cast<int>(QuantityKind::kPerAngle); ++k)
+    if (DimensionOf(static_cast<QuantityKind>(k)) == d) return static_cast<QuantityKind>(k);
+  return std::nullopt;
 }
 
 // A range value, with the factor's unit when it has one.
@@ -56,8 +79,12 @@ nlohmann::json RangeValue(double v, const std::string& unit) {
   return fmt::format("{} {}", v, unit);
 }
 
-bool SameLevel(const nlohmann::json& a, const nlohmann::json& b) {
+bool SameLevel(const StudyFactor& f, const nlohmann::json& a, const nlohmann::json& b, UnitSystem units) {
   if (a.is_number() && b.is_number()) return a.get<double>() == b.get<double>();
+  if (!f.unit.empty()) {
+    const auto x = FactorNumber(f, a, units), y = FactorNumber(f, b, units);
+    if (x && y) return std::fabs(*x - *y) <= 1e-12 * std::max(std::fabs(*x), std::fabs(*y));
+  }
   return a == b;
 }
 
@@ -161,15 +188,26 @@ Study ReadStudy(const nlohmann::json& json, const std::string& file) {
         item.Fail(fmt::format("'{}' is not a valid JSON pointer", key));
       }
       // A value may be replaced or a key added to an existing object.
-      if (!study.base.contains(ptr) &&
-          !(study.base.contains(ptr.parent_pointer()) && study.base[ptr.parent_pointer()].is_object()))
+      if (!Contains(study.base, ptr) &&
+          !(Contains(study.base, ptr.parent_pointer()) && study.base[ptr.parent_pointer()].is_object()))
         item.Fail(fmt::format("'{}' does not exist in the base problem (missing from {})", key,
                               MissingPart(study.base, ptr.parent_pointer())));
       study.base[ptr] = value;
     }
   }
-  // The base itself must be a valid problem.
-  (void)ReadProblem(study.base, study.base_file);
+  // The base itself must be a valid problem; an error in what `set` wrote
+  // is the study's.
+  try {
+    (void)ReadProblem(study.base, study.base_file);
+  } catch (const InputError& e) {
+    if (auto set = root.Find("set"))
+      for (const auto& [key, value] : set->value().items())
+        if (e.file() == study.base_file && IsPrefix(key, e.pointer()))
+          throw InputError(file, set->pointer() + "/" + EscapePointerToken(key),
+                           fmt::format("the base problem's {}: {}", e.pointer(), e.message()));
+    throw;
+  }
+  study.units = UnitSystemFromString(study.base.at("units").get<std::string>());
 
   // The design decides what a factor must give.
   std::string design = "grid";
@@ -186,6 +224,9 @@ Study ReadStudy(const nlohmann::json& json, const std::string& file) {
     } else {
       d->Fail("expected \"grid\", \"one_at_a_time\", {\"type\": \"lhs\", ...} or {\"type\": \"list\", ...}");
     }
+    if (d->value().is_string() && (design == "lhs" || design == "list"))
+      d->Fail(design == "lhs" ? "a Latin hypercube is {\"type\": \"lhs\", \"samples\": N, \"seed\": S}"
+                              : "a list design is {\"type\": \"list\", \"cases\": [[...], ...]}");
     if (design != "grid" && design != "one_at_a_time" && design != "lhs" && design != "list")
       (d->value().is_string() ? *d : d->At("type"))
           .Fail(fmt::format("unknown design '{}' (grid, one_at_a_time, lhs, list)", design));
@@ -201,6 +242,15 @@ Study ReadStudy(const nlohmann::json& json, const std::string& file) {
 
   const JsonNode factors = root.At("factors");
   std::vector<std::string> used_pointers;
+  // The number of cases, checked factor by factor before any level is made.
+  double planned = design == "one_at_a_time" ? 1.0 : design == "grid" ? 1.0 : 0.0;
+  auto plan = [&](const JsonNode& where, double levels) {
+    if (design == "grid") planned *= levels;
+    if (design == "one_at_a_time") planned += levels;
+    if (planned > static_cast<double>(kMaxStudyCases))
+      where.Fail(fmt::format("the {} has {:.3g} cases or more, over the limit of {}",
+                             design == "grid" ? "grid" : "sweep", planned, kMaxStudyCases));
+  };
   for (const JsonNode& f : factors.Elements(true)) {
     f.ExpectObject({"pointer", "with", "values", "range", "log_range", "unit"});
     StudyFactor factor;
@@ -214,8 +264,9 @@ Study ReadStudy(const nlohmann::json& json, const std::string& file) {
         factor.with.push_back(w.String());
       }
     for (const auto& [ptr, node] : pointers) {
-      if (!study.base.contains(ptr))
-        node.Fail(fmt::format("'{}' does not exist in the base problem (missing from {})",
+      if (!Contains(study.base, ptr))
+        node.Fail(fmt::format("'{}' does not exist in the base problem (missing from {}; "
+                              "\"set\" can add it first)",
                               ptr.to_string(), MissingPart(study.base, ptr)));
       const std::string text = ptr.to_string();
       for (const std::string& other : used_pointers) {
@@ -251,11 +302,12 @@ Study ReadStudy(const nlohmann::json& json, const std::string& file) {
       factor.kind = StudyFactor::Kind::kValues;
       const auto elements = values->Elements(false);
       if (elements.empty()) values->Fail("empty list of values: a factor needs at least one");
+      plan(*values, static_cast<double>(elements.size()));
       for (std::size_t i = 0; i < elements.size(); ++i) {
         const nlohmann::json& v = elements[i].value();
         if (v.is_number_float() && !std::isfinite(v.get<double>())) elements[i].Fail("not a finite number");
         for (std::size_t j = 0; j < i; ++j)
-          if (SameLevel(elements[j].value(), v))
+          if (SameLevel(factor, elements[j].value(), v, study.units))
             elements[i].Fail(fmt::format("{} is given twice (also at index {})", v.dump(), j));
         factor.levels.push_back(v);
       }
@@ -269,11 +321,19 @@ Study ReadStudy(const nlohmann::json& json, const std::string& file) {
       if (auto unit = f.Find("unit")) {
         factor.unit = unit->String();
         if (factor.unit.empty()) unit->Fail("empty unit");
+        try {
+          const ParsedUnit u = ParseUnit(factor.unit);
+          factor.unit_to_si = u.to_si;
+          factor.unit_kind = KindOfDimension(u.dimension);
+        } catch (const std::invalid_argument& e) {
+          unit->Fail(fmt::format("unit '{}': {}", factor.unit, e.what()));
+        }
       }
       if (log && !(factor.from > 0.0)) range.At("from").Fail("a log range needs from > 0");
       if (log && !(factor.to > 0.0)) range.At("to").Fail("a log range needs to > 0");
       long count = 0;
       if (auto c = range.Find("count")) {
+        if (lhs) c->Fail("a Latin hypercube takes no count: it draws one value per sample from the range");
         count = c->Integer(0, kMaxStudyCases);
         if (count == 0) c->Fail("empty range: count must be at least 1");
       } else if (!lhs) {
@@ -281,15 +341,23 @@ Study ReadStudy(const nlohmann::json& json, const std::string& file) {
       }
       if (count > 1 && factor.from == factor.to)
         range.Fail(fmt::format("empty range: from = to = {} with count {}", factor.from, count));
+      if (count == 1 && factor.from != factor.to)
+        range.Fail(fmt::format("count 1 from {} to {}: give one value in 'values', or count 2 or more",
+                               factor.from, factor.to));
       if (lhs && factor.from == factor.to)
         range.Fail(fmt::format("empty range: from = to = {}", factor.from));
+      if (!lhs) plan(range, static_cast<double>(count));
       for (long i = 0; i < count; ++i) {
         const double steps = static_cast<double>(std::max(count - 1, 1L));
         double v = log ? factor.from * std::pow(factor.to / factor.from, static_cast<double>(i) / steps)
                        : factor.from + (factor.to - factor.from) * static_cast<double>(i) / steps;
         // Levels as an engineer writes them: 0.1, not 0.09999999999999999.
-        v = std::stod(fmt::format("{:.12g}", v));
+        const double rounded = std::strtod(fmt::format("{:.12g}", v).c_str(), nullptr);
+        if (std::isfinite(rounded)) v = rounded;
         if (i == count - 1 && count > 1) v = factor.to;
+        if (!factor.levels.empty() && SameLevel(factor, factor.levels.back(), RangeValue(v, factor.unit), study.units))
+          range.Fail(fmt::format("the range from {} to {} is too narrow for {} distinct levels", factor.from,
+                                 factor.to, count));
         factor.levels.push_back(RangeValue(v, factor.unit));
       }
     }
@@ -374,8 +442,6 @@ Study ReadStudy(const nlohmann::json& json, const std::string& file) {
   if (design == "grid") {
     double total = 1.0;
     for (const auto& f : study.factors) total *= static_cast<double>(f.levels.size());
-    if (total > static_cast<double>(kMaxStudyCases))
-      factors.Fail(fmt::format("the grid has {:.0f} cases, more than the limit of {}", total, kMaxStudyCases));
     const auto n = static_cast<std::size_t>(total);
     for (std::size_t i = 0; i < n; ++i) {
       std::vector<nlohmann::json> values(nf);
@@ -393,7 +459,7 @@ Study ReadStudy(const nlohmann::json& json, const std::string& file) {
     add_case(nominal);
     for (std::size_t k = 0; k < nf; ++k)
       for (const auto& level : study.factors[k].levels) {
-        if (SameLevel(level, study.factors[k].base)) continue;
+        if (SameLevel(study.factors[k], level, study.factors[k].base, study.units)) continue;
         std::vector<nlohmann::json> values = nominal;
         values[k] = level;
         add_case(std::move(values));

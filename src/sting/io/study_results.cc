@@ -56,17 +56,6 @@ std::string FileStem(const std::string& text) {
 
 }  // namespace
 
-std::optional<double> FactorNumber(const StudyFactor& f, const nlohmann::json& v) {
-  if (v.is_number()) return v.get<double>();
-  if (v.is_string() && !f.unit.empty()) {
-    const std::string s = v.get<std::string>();
-    char* end = nullptr;
-    const double x = std::strtod(s.c_str(), &end);
-    if (end != s.c_str()) return x;
-  }
-  return std::nullopt;
-}
-
 std::string StudyCsv(const Study& study, const std::vector<CaseRecord>& records) {
   std::string out = "case";
   for (const auto& f : study.factors) out += "," + CsvField(f.pointer);
@@ -96,7 +85,7 @@ nlohmann::json StudySensitivity(const Study& study, const std::vector<CaseRecord
         if (oat && !AtNominal(study, rec, k)) continue;
         const auto y = Number(rec.responses[i]);
         if (!y || !std::isfinite(*y)) continue;
-        const auto x = FactorNumber(f, rec.factors[k]);
+        const auto x = FactorNumber(f, rec.factors[k], study.units);
         if (x) xs.push_back(*x);
         else numeric = false;
         ys.push_back(*y);
@@ -269,7 +258,7 @@ std::vector<PlotOutcome> PlotStudy(const std::string& directory, const Study& st
   auto numeric_factor = [&](std::size_t k) {
     bool any = false;
     for (const auto& rec : records) {
-      if (!FactorNumber(study.factors[k], rec.factors[k])) return false;
+      if (!FactorNumber(study.factors[k], rec.factors[k], study.units)) return false;
       any = true;
     }
     return any;
@@ -297,7 +286,7 @@ std::vector<PlotOutcome> PlotStudy(const std::string& directory, const Study& st
         if (!y || !std::isfinite(*y)) continue;
         const std::string name =
             group ? fmt::format("{} = {}", study.factors[*group].pointer, LevelText(rec.factors[*group])) : "cases";
-        series[name].emplace_back(*FactorNumber(study.factors[k], rec.factors[k]), *y);
+        series[name].emplace_back(*FactorNumber(study.factors[k], rec.factors[k], study.units), *y);
       }
       if (series.empty()) continue;
       PlotSpec spec;

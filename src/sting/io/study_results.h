@@ -36,8 +36,4 @@ std::string StudyTable(const Study& study, const std::vector<CaseRecord>& record
 std::vector<PlotOutcome> PlotStudy(const std::string& directory, const Study& study,
                                    const std::vector<CaseRecord>& records);
 
-// A factor value as a number (a number, or a range value with its unit), if
-// it has one.
-std::optional<double> FactorNumber(const StudyFactor& f, const nlohmann::json& v);
-
 }  // namespace sting

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "sting/model/units.h"
 #include "sting/study/analyses.h"
 
 namespace sting {
@@ -20,6 +21,8 @@ struct StudyFactor {
   std::vector<nlohmann::json> levels;  // the values to set (kList: none)
   double from = 0.0, to = 0.0;         // kRange, kLogRange (Latin hypercube)
   std::string unit;                    // appended to range values ("" = file units)
+  double unit_to_si = 1.0;             // of `unit`
+  std::optional<QuantityKind> unit_kind;  // the kind with `unit`'s dimension
   nlohmann::json base;                 // the value in the base problem
 };
 
@@ -55,6 +58,7 @@ struct Study {
   std::string file;       // the study file (messages, relative paths)
   std::string base_file;  // anchors the base problem's relative paths
   nlohmann::json base;    // the base problem after `set`
+  UnitSystem units = UnitSystem::kSI;  // the base problem's
   std::vector<StudyFactor> factors;
   std::string design;     // grid, one_at_a_time, lhs, list
   std::vector<StudyResponse> responses;
@@ -70,5 +74,11 @@ struct Study {
 
 // Size limit of a study (cases).
 inline constexpr long kMaxStudyCases = 1000000;
+
+// A factor value as a number, if it has one: a plain number; for a factor
+// with a `unit`, its range values and any number (file units) or quantity
+// string of the same dimension, in that unit, so that a one-at-a-time
+// sweep's base value and its levels compare and fit on one axis.
+std::optional<double> FactorNumber(const StudyFactor& f, const nlohmann::json& v, UnitSystem units);
 
 }  // namespace sting

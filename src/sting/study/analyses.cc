@@ -100,11 +100,7 @@ TrimReport SolveTrimReport(const AeroContext& c, const TrimRequest& request) {
 OptimizeOutcome RunOptimization(const nlohmann::json& source, const Problem& problem,
                                 const std::string& target_file) {
   OptimizeOutcome out;
-  try {
-    out.result = Optimize(problem);
-  } catch (const InterruptedError&) {
-    throw NumericalError("interrupted before any design was analysed: nothing written");
-  }
+  out.result = Optimize(problem);
   const CandidateResult& w = out.result.candidates[static_cast<std::size_t>(out.result.winner)];
   const DesignSpace space(problem, w.materials);
   out.design = space.Apply(w.x);

@@ -63,8 +63,8 @@ TrimRequest DefaultTrimRequest(const Problem& problem);
 
 // The optimisation with its exact re-check: the winning design written as a
 // problem (paths relative to `target_file`), read back and analysed again.
-// Throws NumericalError when interrupted before any design was analysed, or
-// when the design does not read back or re-check.
+// Throws InterruptedError when interrupted before any design was analysed,
+// NumericalError when the design does not read back or re-check.
 struct OptimizeOutcome {
   OptimizeResult result;
   Problem design;

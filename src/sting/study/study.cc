@@ -1,6 +1,7 @@
 #include "sting/study/study.h"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -21,8 +22,15 @@
 #include "sting/io/json_reader.h"
 #include "sting/io/problem_reader.h"
 #include "sting/model/errors.h"
+#include "sting/model/units.h"
 
 namespace sting {
+
+std::string DumpJson(const nlohmann::json& j, int indent) {
+  // A path or message with bytes that are not UTF-8 is written with U+FFFD
+  // rather than stopping the study.
+  return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+}
 
 nlohmann::json CaseRecord::ToJson() const {
   return {{"case", index},      {"factors", factors}, {"responses", responses},
@@ -48,6 +56,31 @@ CaseRecord CaseRecord::FromJson(const nlohmann::json& j, const Study& study) {
     throw std::runtime_error(fmt::format("case {} has {} responses, the study {}", r.index,
                                          r.responses.size(), study.responses.size()));
   return r;
+}
+
+std::optional<double> FactorNumber(const StudyFactor& f, const nlohmann::json& v, UnitSystem units) {
+  if (f.unit.empty()) {
+    if (v.is_number()) return v.get<double>();
+    return std::nullopt;
+  }
+  // In the factor's unit: a number is in the file's unit of the kind.
+  try {
+    if (f.unit_kind && v.is_number())
+      return v.get<double>() * SystemUnit(units, *f.unit_kind).to_si / f.unit_to_si;
+    if (f.unit_kind && v.is_string())
+      return ParseQuantity(v.get<std::string>(), *f.unit_kind, units) / f.unit_to_si;
+  } catch (const std::invalid_argument&) {
+    return std::nullopt;
+  }
+  if (v.is_string()) {  // a unit of no kind the problem knows: its own range values
+    const std::string s = v.get<std::string>();
+    if (s.size() > f.unit.size() + 1 && s.compare(s.size() - f.unit.size(), f.unit.size(), f.unit) == 0) {
+      char* end = nullptr;
+      const double x = std::strtod(s.c_str(), &end);
+      if (end == s.c_str() + (s.size() - f.unit.size() - 1)) return x;
+    }
+  }
+  return std::nullopt;
 }
 
 nlohmann::json CaseProblem(const Study& study, const StudyCase& c) {
@@ -150,6 +183,9 @@ CaseRecord RunCase(const Study& study, const StudyCase& c) {
     const Problem problem = ReadProblem(doc, study.base_file);
     for (Analysis a : study.analyses) {
       const AnalysisOutcome o = RunAnalysis(a, problem, doc, study.settings);
+      // An analysis cut short by Ctrl-C is not a result: the case runs again
+      // on --resume.
+      if (!o.failure.empty() && InterruptRequested()) throw InterruptedError();
       if (!o.failure.empty()) {
         rec.status = fmt::format("failed: {}: {}", ToString(a), o.failure);
         break;
@@ -168,7 +204,20 @@ CaseRecord RunCase(const Study& study, const StudyCase& c) {
   } catch (const InterruptedError&) {
     throw;
   } catch (const InputError& e) {
-    rec.status = fmt::format("failed: bad input: {}", e.what());
+    // Named by the factor that set the offending value, where one did.
+    std::string factor;
+    for (std::size_t k = 0; k < study.factors.size() && factor.empty(); ++k) {
+      std::vector<std::string> pointers = study.factors[k].with;
+      pointers.insert(pointers.begin(), study.factors[k].pointer);
+      for (const auto& p : pointers) {
+        const std::string& q = e.pointer();
+        if (q == p || (q.size() > p.size() && q.compare(0, p.size(), p) == 0 && q[p.size()] == '/')) {
+          factor = fmt::format(" (factor {} = {})", study.factors[k].pointer, DumpJson(c.values[k], -1));
+          break;
+        }
+      }
+    }
+    rec.status = fmt::format("failed: bad input{}: {}", factor, e.what());
   } catch (const std::exception& e) {
     rec.status = fmt::format("failed: {}", e.what());
   }
@@ -177,6 +226,62 @@ CaseRecord RunCase(const Study& study, const StudyCase& c) {
   rec.ok = rec.status == "ok";
   EvaluateConstraints(study, &rec);
   return rec;
+}
+
+std::vector<std::string> CheckResponsesOnBase(const Study& study) {
+  std::vector<std::string> notes;
+  const Problem base = ReadProblem(study.base, study.base_file);
+  for (Analysis a : study.analyses) {
+    std::size_t first = 0;
+    while (study.responses[first].analysis != a) ++first;
+    const std::string where = fmt::format("/responses/{}", first);
+    AnalysisOutcome o;
+    try {
+      o = RunAnalysis(a, base, study.base, study.settings);
+    } catch (const InputError& e) {
+      throw InputError(study.file, where,
+                       fmt::format("'{}' needs {} of the base problem: {}", study.responses[first].name,
+                                   ToString(a), e.what()));
+    }
+    if (!o.failure.empty()) {
+      if (InterruptRequested()) throw InterruptedError();
+      notes.push_back(fmt::format("the base problem's {} fails ({}): its responses are checked case by case",
+                                  ToString(a), o.failure));
+      continue;
+    }
+    for (std::size_t i = 0; i < study.responses.size(); ++i) {
+      if (study.responses[i].analysis != a) continue;
+      std::string error;
+      ResolveResponse(study.responses[i], o.json, &error);
+      if (!error.empty())
+        throw InputError(study.file, fmt::format("/responses/{}", i), error + " (in the base problem's results)");
+    }
+  }
+  return notes;
+}
+
+std::vector<std::string> CheckLevelsOnBase(const Study& study, std::size_t limit) {
+  std::vector<std::string> warnings;
+  for (std::size_t k = 0; k < study.factors.size(); ++k) {
+    const StudyFactor& f = study.factors[k];
+    for (std::size_t j = 0; j < std::min(f.levels.size(), limit); ++j) {
+      nlohmann::json doc = study.base;
+      doc[nlohmann::json::json_pointer(f.pointer)] = f.levels[j];
+      for (const auto& w : f.with) doc[nlohmann::json::json_pointer(w)] = f.levels[j];
+      try {
+        (void)ReadProblem(doc, study.base_file);
+      } catch (const InputError& e) {
+        const std::string where =
+            f.kind == StudyFactor::Kind::kValues
+                ? fmt::format("/factors/{}/values/{}", k, j)
+                : fmt::format("/factors/{}/{}", k, f.kind == StudyFactor::Kind::kLogRange ? "log_range" : "range");
+        warnings.push_back(fmt::format("{}: {}: {} set alone into the base problem: {}; its cases fail "
+                                       "unless another factor makes it valid",
+                                       study.file, where, DumpJson(f.levels[j], -1), e.what()));
+      }
+    }
+  }
+  return warnings;
 }
 
 bool InShard(long index, int shard, int shards) { return index % shards == shard - 1; }
@@ -189,17 +294,38 @@ std::string StudyJsonPath(const std::string& dir) { return (fs::path(dir) / "stu
 std::string CasesPath(const std::string& dir) { return (fs::path(dir) / "cases.jsonl").string(); }
 
 // Checks that DIR/study.json (when present) defines this study.
-bool CheckSameStudy(const Study& study, const std::string& dir) {
+bool CheckSameStudy(const Study& study, const std::string& dir, const char* advice) {
   const std::string path = StudyJsonPath(dir);
   if (!fs::exists(path)) return false;
   const nlohmann::json stored = ReadJsonFile(path);
   if (!stored.is_object() || !stored.contains("definition") || stored["definition"] != study.definition)
     throw InputError(path, "/definition",
                      fmt::format("'{}' holds the results of a different study (or of this one "
-                                 "before its file or base problem changed); use another --out",
-                                 dir));
+                                 "before its file or base problem changed){}",
+                                 dir, advice));
   return true;
 }
+
+// An exclusive lock on DIR for the whole run: two runs appending to one
+// cases.jsonl would lose records.
+class FolderLock {
+ public:
+  explicit FolderLock(const std::string& dir) {
+    const std::string path = (fs::path(dir) / ".lock").string();
+    fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw OutputError(fmt::format("{}: cannot create the lock file", path));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      throw InputError(dir, "", "another `sting study` is running into this folder; give each run its own --out");
+    }
+  }
+  ~FolderLock() { ::close(fd_); }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 
 std::string FormatDuration(double s) {
   if (!std::isfinite(s) || s < 0) return "--:--";
@@ -211,7 +337,11 @@ std::string FormatDuration(double s) {
 }  // namespace
 
 std::vector<CaseRecord> ReadStudyRecords(const Study& study, const std::string& dir) {
-  if (!CheckSameStudy(study, dir))
+  return ReadStudyRecords(study, dir, ": it is not a part of this study");
+}
+
+std::vector<CaseRecord> ReadStudyRecords(const Study& study, const std::string& dir, const char* advice) {
+  if (!CheckSameStudy(study, dir, advice))
     throw InputError(StudyJsonPath(dir), "", "no such file: the folder holds no study results");
   std::vector<CaseRecord> records;
   const std::string path = CasesPath(dir);
@@ -245,24 +375,29 @@ StudyRunSummary RunStudy(const Study& study, const StudyRunOptions& options,
   fs::create_directories(options.out_dir, ec);
   if (ec || !fs::is_directory(options.out_dir))
     throw OutputError(fmt::format("{}: cannot create the output folder", options.out_dir));
+  const FolderLock folder_lock(options.out_dir);
   const std::string cases_path = CasesPath(options.out_dir);
-  const bool have = CheckSameStudy(study, options.out_dir);
+  const bool have = CheckSameStudy(study, options.out_dir, "; use another --out");
+  const bool cases_exist = fs::exists(cases_path) && fs::file_size(cases_path, ec) > 0;
   records->clear();
   if (!options.resume) {
-    if (fs::exists(cases_path) && fs::file_size(cases_path, ec) > 0)
+    if (cases_exist)
       throw InputError(cases_path, "",
                        "holds the cases of an earlier run: --resume runs only what is missing, "
                        "or choose another --out");
   } else if (have) {
-    *records = ReadStudyRecords(study, options.out_dir);
+    *records = ReadStudyRecords(study, options.out_dir, "; use another --out");
+  } else if (cases_exist) {
+    throw InputError(StudyJsonPath(options.out_dir), "",
+                     "is missing beside cases.jsonl: the cases cannot be shown to be this study's");
   }
   // cases.jsonl starts clean (a cut-short last line dropped), then grows.
   std::string kept;
-  for (const auto& r : *records) kept += r.ToJson().dump() + "\n";
+  for (const auto& r : *records) kept += DumpJson(r.ToJson(), -1) + "\n";
   const nlohmann::json header = {{"definition", study.definition},
                                  {"cases", study.cases.size()},
                                  {"shard", fmt::format("{}/{}", options.shard, options.shards)}};
-  WriteFilesAtomically({{StudyJsonPath(options.out_dir), header.dump(1) + "\n"}, {cases_path, kept}});
+  WriteFilesAtomically({{StudyJsonPath(options.out_dir), DumpJson(header, 1) + "\n"}, {cases_path, kept}});
 
   std::set<long> done;
   for (const auto& r : *records) done.insert(r.index);
@@ -308,7 +443,7 @@ StudyRunSummary RunStudy(const Study& study, const StudyRunOptions& options,
         interrupted = true;
         break;
       }
-      const std::string line = rec.ToJson().dump() + "\n";
+      const std::string line = DumpJson(rec.ToJson(), -1) + "\n";
       std::lock_guard<std::mutex> lock(mutex);
       // One write of the whole line: a kill leaves at most one cut line.
       if (write_error.empty() && ::write(fd, line.data(), line.size()) != static_cast<ssize_t>(line.size()))

@@ -40,6 +40,20 @@ CaseRecord RunCase(const Study& study, const StudyCase& c);
 nlohmann::json ResolveResponse(const StudyResponse& r, const nlohmann::json& analysis,
                                std::string* error);
 
+// Runs each analysis the responses need on the base problem and resolves
+// every response there, before any case: a name its results do not hold
+// (a misspelt key, an index past the modes computed, an object) or an
+// analysis the base cannot have (no aerodynamics block) is an InputError
+// naming /responses/i. Where the base's analysis fails numerically its
+// responses cannot be checked: the returned notes say so.
+std::vector<std::string> CheckResponsesOnBase(const Study& study);
+
+// Each factor level set alone into the base problem and read: the levels
+// the problem reader refuses, as warnings naming /factors/k/... (their cases
+// will fail unless another factor's value makes them valid, so they are not
+// refused). At most `limit` levels per factor are read.
+std::vector<std::string> CheckLevelsOnBase(const Study& study, std::size_t limit = 200);
+
 // The feasibility and binding constraint of a record's responses.
 void EvaluateConstraints(const Study& study, CaseRecord* record);
 
@@ -72,5 +86,10 @@ StudyRunSummary RunStudy(const Study& study, const StudyRunOptions& options,
 // The records of a study output folder (its study.json must define the same
 // study). A truncated last line (a killed run) is dropped.
 std::vector<CaseRecord> ReadStudyRecords(const Study& study, const std::string& dir);
+// The same, `advice` ending the message for a folder of another study.
+std::vector<CaseRecord> ReadStudyRecords(const Study& study, const std::string& dir, const char* advice);
+
+// JSON text that never throws on bytes that are not UTF-8 (replaced).
+std::string DumpJson(const nlohmann::json& j, int indent);
 
 }  // namespace sting
