@@ -6,7 +6,6 @@
 // results so far are still written).
 #include <fmt/format.h>
 
-#include <csignal>
 #include <filesystem>
 #include <memory>
 
@@ -21,10 +20,6 @@
 namespace sting::cli {
 namespace {
 
-extern "C" void OnIdentifyInterrupt(int) {
-  RequestInterrupt();
-  std::signal(SIGINT, SIG_DFL);
-}
 
 struct IdentifyCommandOptions {
   std::string problem, json, out_problem, plot;
@@ -56,16 +51,15 @@ int RunIdentify(const IdentifyCommandOptions& options) {
   if (options.starts > 0) problem.identify->starts = options.starts;
   if (options.threads >= 0) problem.identify->threads = options.threads;
 
-  ClearInterrupt();
-  const auto previous = std::signal(SIGINT, OnIdentifyInterrupt);
   IdentifyResult result;
-  try {
-    result = Identify(problem);
-  } catch (const InterruptedError&) {
-    std::signal(SIGINT, previous);
-    throw NumericalError("interrupted before any start of the fit finished: nothing written");
+  {
+    const InterruptScope interrupt;
+    try {
+      result = Identify(problem);
+    } catch (const InterruptedError&) {
+      throw NumericalError("interrupted before any start of the fit finished: nothing written");
+    }
   }
-  std::signal(SIGINT, previous);
 
   const std::string target =
       options.out_problem.empty() || options.out_problem == "-" ? problem.file : options.out_problem;

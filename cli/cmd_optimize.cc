@@ -7,7 +7,6 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
-#include <csignal>
 #include <cstdio>
 #include <memory>
 
@@ -23,10 +22,6 @@
 namespace sting::cli {
 namespace {
 
-extern "C" void OnInterrupt(int) {
-  RequestInterrupt();
-  std::signal(SIGINT, SIG_DFL);
-}
 
 struct OptimizeCommandOptions {
   std::string problem, json, out_problem, plot, library, algorithm;
@@ -68,24 +63,19 @@ int RunOptimize(const OptimizeCommandOptions& options) {
   if (options.max_evaluations > 0) s.max_evaluations = options.max_evaluations;
   if (options.gradient_check) s.gradient_check = true;
 
-  // Ctrl-C stops the solves and keeps what they found; a second one ends
-  // the program at once.
-  ClearInterrupt();
-  const auto previous = std::signal(SIGINT, OnInterrupt);
   // The design as written: relative paths from the folder it goes to.
   const std::string target =
       options.out_problem.empty() || options.out_problem == "-" ? problem.file : options.out_problem;
   OptimizeOutcome outcome;
-  try {
-    outcome = RunOptimization(source, problem, target);
-  } catch (const InterruptedError&) {
-    std::signal(SIGINT, previous);
-    throw NumericalError("interrupted before any design was analysed: nothing written");
-  } catch (...) {
-    std::signal(SIGINT, previous);
-    throw;
+  {
+    // Ctrl-C stops the solves and keeps what they found.
+    const InterruptScope interrupt;
+    try {
+      outcome = RunOptimization(source, problem, target);
+    } catch (const InterruptedError&) {
+      throw NumericalError("interrupted before any design was analysed: nothing written");
+    }
   }
-  std::signal(SIGINT, previous);
   const OptimizeResult& result = outcome.result;
   const CandidateResult& w = result.candidates[static_cast<std::size_t>(result.winner)];
   const Problem& design = outcome.design;

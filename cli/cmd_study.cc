@@ -6,7 +6,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -21,12 +20,6 @@
 namespace sting::cli {
 namespace {
 
-// Ctrl-C, or SIGTERM from a batch scheduler at its time limit: stop handing
-// out cases and keep the finished ones; a second signal ends at once.
-extern "C" void OnStudyInterrupt(int signal) {
-  RequestInterrupt();
-  std::signal(signal, SIG_DFL);
-}
 
 struct StudyCommandOptions {
   std::string study, out, shard;
@@ -109,7 +102,6 @@ int RunStudyCommand(const StudyCommandOptions& options) {
 
   // Before any case: every response resolved in the base problem's results,
   // and each level read alone into the base.
-  ClearInterrupt();
   for (const std::string& note : CheckResponsesOnBase(study)) fmt::print(stderr, "note: {}\n", note);
   const std::vector<std::string> warnings = CheckLevelsOnBase(study);
   for (std::size_t i = 0; i < std::min<std::size_t>(warnings.size(), 10); ++i)
@@ -124,18 +116,12 @@ int RunStudyCommand(const StudyCommandOptions& options) {
   run.resume = options.resume;
   run.progress = !options.quiet;
   std::vector<CaseRecord> records;
-  const auto previous = std::signal(SIGINT, OnStudyInterrupt);
-  const auto previous_term = std::signal(SIGTERM, OnStudyInterrupt);
   StudyRunSummary summary;
-  try {
+  {
+    // Ctrl-C or SIGTERM: no more cases are handed out; the finished ones stay.
+    const InterruptScope interrupt;
     summary = RunStudy(study, run, &records);
-  } catch (...) {
-    std::signal(SIGINT, previous);
-    std::signal(SIGTERM, previous_term);
-    throw;
   }
-  std::signal(SIGINT, previous);
-  std::signal(SIGTERM, previous_term);
   WriteResults(study, records, summary.in_shard, out, fmt::format("{}/{}", shard, shards), options.plot);
   if (!options.quiet) fmt::print("{}", StudyTable(study, records, summary.in_shard));
   if (summary.failed > 0)

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <csignal>
+
 #include <filesystem>
 #include <sstream>
 
@@ -11,6 +13,24 @@
 #include "sting/model/units.h"
 
 namespace sting::cli {
+
+namespace {
+extern "C" void OnInterruptSignal(int signal) {
+  RequestInterrupt();
+  std::signal(signal, SIG_DFL);
+}
+}  // namespace
+
+InterruptScope::InterruptScope() {
+  ClearInterrupt();
+  previous_int_ = std::signal(SIGINT, OnInterruptSignal);
+  previous_term_ = std::signal(SIGTERM, OnInterruptSignal);
+}
+
+InterruptScope::~InterruptScope() {
+  std::signal(SIGINT, previous_int_);
+  std::signal(SIGTERM, previous_term_);
+}
 
 std::vector<double> ParseStations(const std::string& text, UnitSystem units,
                                   const std::string& option) {

@@ -50,6 +50,22 @@ double ParseOptionQuantity(const std::string& text, QuantityKind kind, UnitSyste
 std::vector<double> ParseStations(const std::string& text, UnitSystem units,
                                   const std::string& option);
 
+// For its lifetime, Ctrl-C and SIGTERM (a batch scheduler's time limit) set
+// the interrupt flag that the long runs poll (errors.h), so that they stop
+// and keep what they have; a second signal ends the program at once. The
+// flag is cleared at the start and the previous handlers return at the end.
+class InterruptScope {
+ public:
+  InterruptScope();
+  ~InterruptScope();
+  InterruptScope(const InterruptScope&) = delete;
+  InterruptScope& operator=(const InterruptScope&) = delete;
+
+ private:
+  void (*previous_int_)(int);
+  void (*previous_term_)(int);
+};
+
 // Writes each (path, content) atomically, in order; empty paths are skipped.
 void WriteOutputs(const std::vector<std::pair<std::string, std::string>>& outputs);
 

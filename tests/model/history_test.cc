@@ -143,6 +143,14 @@ TEST(History, BadTablesAreRejected) {
   EXPECT_THROW(TimeHistory::Table({0.0, 1.0}, {1, NAN}, Interpolation::kLinear),
                std::invalid_argument);
   EXPECT_THROW(TimeHistory::Ramp(0, 1, 0.5, 0.5), std::invalid_argument);
+  // Found by fuzzing: values near the largest double made the cubic
+  // interpolation between them infinite; so would a slope over times too
+  // close together.
+  EXPECT_THROW(TimeHistory::Table({0, 1, 2, 6}, {1e300, -1e300, 1e308, 5}, Interpolation::kMonotoneCubic),
+               std::invalid_argument);
+  EXPECT_THROW(TimeHistory::Table({0, 1e-300}, {0, 1e10}, Interpolation::kLinear), std::invalid_argument);
+  const TimeHistory big = TimeHistory::Table({0, 1, 2, 6}, {1e300, -1e300, 1e300, 5}, Interpolation::kMonotoneCubic);
+  for (double t : {0.5, 1.5, 3.0, 5.9}) EXPECT_TRUE(std::isfinite(big.At(t).value)) << t;
   EXPECT_THROW(TimeHistory::Fourier(0, {1}, {}, 1.0), std::invalid_argument);
 }
 

@@ -111,6 +111,13 @@ TimeHistory TimeHistory::Table(std::vector<double> t, std::vector<double> value,
     if (i > 0 && !(t[i] > t[i - 1]))
       throw std::invalid_argument("times must increase strictly: point " +
                                   std::to_string(i) + " does not");
+    // The interpolation takes differences and slopes of the values: beyond
+    // 1e300 (or over times too close for their difference) they overflow.
+    if (std::fabs(value[i]) > 1e300)
+      throw std::invalid_argument("value " + std::to_string(i) + " is beyond +-1e300");
+    if (i > 0 && !std::isfinite((value[i] - value[i - 1]) / (t[i] - t[i - 1])))
+      throw std::invalid_argument("the slope between points " + std::to_string(i - 1) + " and " +
+                                  std::to_string(i) + " overflows");
   }
   TimeHistory h;
   h.kind_ = Kind::kTable;
