@@ -23,7 +23,7 @@ int RunCheck(const CheckOptions& options) {
   const BeamModel model(problem);
   const std::vector<Lump> lumps = BuildLumps(problem, model);
   const nlohmann::json json = CheckJson(problem, model, lumps);
-  CheckFinite(json, "check");
+  CheckFinite(json, "check", problem);
   std::vector<std::pair<std::string, std::string>> outputs;
   if (!options.json.empty()) outputs.emplace_back(options.json, json.dump(2) + "\n");
   if (options.json != "-") outputs.emplace_back("-", CheckTable(problem, model, lumps) + "\nOK: the problem is valid.\n");

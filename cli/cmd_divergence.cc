@@ -40,7 +40,7 @@ int RunDivergence(const DivergenceCommandOptions& options) {
   const DivergenceResult d =
       SolveDivergence(c->system, c->influence.C, c->influence.K, alpha_p, q_max, options.full);
   const nlohmann::json json = DivergenceJson(c->problem, c->lumps, c->system, d);
-  CheckFinite(json, "divergence");
+  CheckFinite(json, "divergence", c->problem);
   std::vector<std::pair<std::string, std::string>> outputs;
   if (!options.json.empty()) outputs.emplace_back(options.json, json.dump(2) + "\n");
   if (options.json != "-")

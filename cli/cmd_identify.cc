@@ -70,7 +70,7 @@ int RunIdentify(const IdentifyCommandOptions& options) {
     throw NumericalError(fmt::format("the fitted problem does not read back as a valid problem: {}", e.what()));
   }
   const nlohmann::json json = IdentifyJson(problem, result);
-  CheckFinite(json, "identify");
+  CheckFinite(json, "identify", problem);
   std::vector<std::pair<std::string, std::string>> outputs;
   if (!options.json.empty()) outputs.emplace_back(options.json, json.dump(2) + "\n");
   if (!options.out_problem.empty()) outputs.emplace_back(options.out_problem, fitted.dump(2) + "\n");

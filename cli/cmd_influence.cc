@@ -44,7 +44,7 @@ int RunInfluence(const InfluenceCommandOptions& options) {
   }
   const InfluenceResult influence = ComputeInfluence(model, stations);
   const nlohmann::json json = InfluenceJson(problem, influence, lumps);
-  CheckFinite(json, "influence");
+  CheckFinite(json, "influence", problem);
   std::vector<std::pair<std::string, std::string>> outputs;
   if (!options.json.empty()) outputs.emplace_back(options.json, json.dump(2) + "\n");
   if (!options.csv.empty())

@@ -47,7 +47,7 @@ int RunModes(const ModesCommandOptions& options) {
   settings.theory = theory;
   const ModesReport report = ComputeModes(problem, model, settings);
   const nlohmann::json json = ModesJson(problem, report);
-  CheckFinite(json, "modes");
+  CheckFinite(json, "modes", problem);
   std::vector<std::pair<std::string, std::string>> outputs;
   if (!options.json.empty()) outputs.emplace_back(options.json, json.dump(2) + "\n");
   if (!options.csv.empty()) outputs.emplace_back(options.csv, ModesCsv(problem, report));

@@ -82,7 +82,7 @@ int RunOptimize(const OptimizeCommandOptions& options) {
   const nlohmann::json& design_json = outcome.design_json;
   const Recheck& recheck = outcome.recheck;
   const nlohmann::json& json = outcome.json;
-  CheckFinite(json, "optimize");
+  CheckFinite(json, "optimize", problem);
   std::vector<std::pair<std::string, std::string>> outputs;
   if (!options.json.empty()) outputs.emplace_back(options.json, json.dump(2) + "\n");
   if (!options.out_problem.empty())

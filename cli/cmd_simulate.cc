@@ -66,7 +66,7 @@ int RunSimulate(const SimulateCommandOptions& options) {
   const TransientModel system(problem, model, settings);
   const TransientResult r = system.Simulate();
   const nlohmann::json json = SimulateJson(problem, model, system, settings, r);
-  CheckFinite(json, "simulate");
+  CheckFinite(json, "simulate", problem);
   std::vector<std::pair<std::string, std::string>> outputs;
   if (!options.json.empty()) outputs.emplace_back(options.json, json.dump(2) + "\n");
   if (!options.csv.empty()) outputs.emplace_back(options.csv, SimulateCsv(problem, r));

@@ -68,7 +68,7 @@ int RunStatic(const StaticCommandOptions& options) {
   for (const auto& c : cases) results.push_back(SolveLoadCase(problem, model, c, static_options));
   const RayleighResult rayleigh = RayleighFrequency(problem, model);
   const nlohmann::json json = StaticJson(problem, model, results, rayleigh);
-  CheckFinite(json, "static");
+  CheckFinite(json, "static", problem);
   std::vector<std::pair<std::string, std::string>> outputs;
   if (!options.json.empty()) outputs.emplace_back(options.json, json.dump(2) + "\n");
   if (!options.csv.empty()) outputs.emplace_back(options.csv, StaticCsv(problem, model, results));

@@ -59,7 +59,7 @@ int RunTrim(const TrimCommandOptions& options) {
   const TrimResult& t = report.trim;
   const DivergenceResult& d = report.divergence;
   const nlohmann::json json = TrimJson(c->problem, *c->model, c->lumps, c->system, t, d);
-  CheckFinite(json, "trim");
+  CheckFinite(json, "trim", c->problem);
   std::vector<std::pair<std::string, std::string>> outputs;
   if (!options.json.empty()) outputs.emplace_back(options.json, json.dump(2) + "\n");
   if (!options.csv.empty()) outputs.emplace_back(options.csv, TrimCsv(c->problem, c->lumps, t));

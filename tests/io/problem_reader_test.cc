@@ -14,6 +14,7 @@
 #include "sting/beam/statics.h"
 #include "sting/io/json_reader.h"
 #include "sting/io/optimize_reader.h"
+#include "sting/io/results.h"
 #include "sting/model/errors.h"
 #include "test_support.h"
 
@@ -345,6 +346,38 @@ TEST(OptimizeReader, FieldNames) {
   EXPECT_EQ(ToString(DesignField::kRHole), "r_hole");
   EXPECT_EQ(ToString(DesignField::kLength), "length");
   EXPECT_FALSE(DesignFieldFromString("radius").has_value());
+}
+
+}  // namespace
+}  // namespace sting
+
+namespace sting {
+namespace {
+
+// A non-finite result is reported with its JSON path and, for a number at a
+// station, the section (the input) that holds it.
+TEST(NumericalGuards, NonFiniteResultNamesTheQuantityAndTheSection) {
+  const Problem p = ReadProblemFile(std::string(STING_SOURCE_DIR) + "/problems/hirt_steel.json");
+  // Sections: 48.5 in, 19 in, 60 in from the model end.
+  const nlohmann::json doc = {
+      {"load_cases", {{{"stations", {{{"x", 10.0}, {"stress", 1.0}}, {{"x", 50.0}, {"stress", NAN}}}}}}}};
+  try {
+    CheckFinite(doc, "static", p);
+    FAIL() << "not thrown";
+  } catch (const NumericalError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "static: the result /load_cases/0/stations/1/stress is not a finite number (at x = 50 in: "
+              "/sting/sections/1, steel, r 2.3 to 3.25 in, hole 0.5 in)");
+  }
+  // Without a station, the quantity alone.
+  const nlohmann::json top = {{"rayleigh", {{"frequency_hz", INFINITY}}}};
+  try {
+    CheckFinite(top, "static", p);
+    FAIL() << "not thrown";
+  } catch (const NumericalError& e) {
+    EXPECT_EQ(std::string(e.what()), "static: the result /rayleigh/frequency_hz is not a finite number");
+  }
+  EXPECT_NO_THROW(CheckFinite(nlohmann::json{{"x", 1.0}, {"y", nullptr}}, "static", p));
 }
 
 }  // namespace

@@ -19,16 +19,20 @@ const std::string& MaterialOf(const BeamModel& model, int section) {
   return model.section(section).material.name;
 }
 
-void FindNonFinite(const nlohmann::json& j, const std::string& path,
-                   std::string* found) {
+// The first non-finite number and the station (the "x" of the innermost
+// object around it that has one, NaN if none).
+void FindNonFinite(const nlohmann::json& j, const std::string& path, double x,
+                   std::string* found, double* found_x) {
   if (!found->empty()) return;
   if (j.is_number_float() && !std::isfinite(j.get<double>())) {
     *found = path.empty() ? "/" : path;
+    *found_x = x;
   } else if (j.is_object()) {
-    for (const auto& [k, v] : j.items()) FindNonFinite(v, path + "/" + k, found);
+    if (j.contains("x") && j["x"].is_number() && std::isfinite(j["x"].get<double>())) x = j["x"].get<double>();
+    for (const auto& [k, v] : j.items()) FindNonFinite(v, path + "/" + k, x, found, found_x);
   } else if (j.is_array()) {
     for (std::size_t i = 0; i < j.size(); ++i)
-      FindNonFinite(j[i], path + "/" + std::to_string(i), found);
+      FindNonFinite(j[i], path + "/" + std::to_string(i), x, found, found_x);
   }
 }
 
@@ -40,10 +44,36 @@ nlohmann::json NumberOrNull(double v) {
 
 void CheckFinite(const nlohmann::json& document, const std::string& what) {
   std::string found;
-  FindNonFinite(document, "", &found);
+  double x = NAN;
+  FindNonFinite(document, "", NAN, &found, &x);
   if (!found.empty())
     throw NumericalError(what + ": the result " + found +
                          " is not a finite number");
+}
+
+void CheckFinite(const nlohmann::json& document, const std::string& what, const Problem& problem) {
+  std::string found;
+  double x = NAN;
+  FindNonFinite(document, "", NAN, &found, &x);
+  if (found.empty()) return;
+  std::string where;
+  if (std::isfinite(x)) {
+    // The input that made it: the section holding the station.
+    const UnitInfo length = SystemUnit(problem.units, QK::kLength);
+    const double x_m = x * length.to_si;
+    double start = 0.0;
+    for (std::size_t k = 0; k < problem.sections.size(); ++k) {
+      const Section& s = problem.sections[k];
+      if (x_m <= start + s.length_m * (1 + 1e-12) || k + 1 == problem.sections.size()) {
+        where = fmt::format(" (at x = {:.6g} {}: /sting/sections/{}, {}, r {:.6g} to {:.6g} {}, hole {:.6g} {})", x,
+                            length.label, k, s.material.name, s.r_start_m / length.to_si,
+                            s.r_end_m / length.to_si, length.label, s.r_hole_m / length.to_si, length.label);
+        break;
+      }
+      start += s.length_m;
+    }
+  }
+  throw NumericalError(fmt::format("{}: the result {} is not a finite number{}", what, found, where));
 }
 
 nlohmann::json UnitsJson(UnitSystem units) {

@@ -223,7 +223,7 @@ AnalysisOutcome Analyse(Analysis a, const Problem& problem, const nlohmann::json
       break;
     }
   }
-  if (out.failure.empty()) CheckFinite(out.json, ToString(a));
+  if (out.failure.empty()) CheckFinite(out.json, ToString(a), problem);
   return out;
 }
 
