@@ -90,6 +90,9 @@ int RunStudyCommand(const StudyCommandOptions& options) {
     const long expected = static_cast<long>(study.cases.size());
     std::error_code ec;
     fs::create_directories(out, ec);
+    if (ec || !fs::is_directory(out)) throw OutputError(fmt::format("{}: cannot create the output folder", out));
+    const FolderLock lock(out);
+    if (!lock.warning().empty()) fmt::print(stderr, "warning: {}\n", lock.warning());
     WriteResults(study, records, expected, out, "merged", options.plot);
     if (!options.quiet) fmt::print("{}", StudyTable(study, records, expected));
     const long missing = expected - static_cast<long>(records.size());
@@ -100,14 +103,6 @@ int RunStudyCommand(const StudyCommandOptions& options) {
     return 0;
   }
 
-  // Before any case: every response resolved in the base problem's results,
-  // and each level read alone into the base.
-  for (const std::string& note : CheckResponsesOnBase(study)) fmt::print(stderr, "note: {}\n", note);
-  const std::vector<std::string> warnings = CheckLevelsOnBase(study);
-  for (std::size_t i = 0; i < std::min<std::size_t>(warnings.size(), 10); ++i)
-    fmt::print(stderr, "warning: {}\n", warnings[i]);
-  if (warnings.size() > 10) fmt::print(stderr, "warning: ... and {} more levels\n", warnings.size() - 10);
-
   StudyRunOptions run;
   run.out_dir = out;
   run.jobs = options.jobs;
@@ -117,11 +112,31 @@ int RunStudyCommand(const StudyCommandOptions& options) {
   run.progress = !options.quiet;
   std::vector<CaseRecord> records;
   StudyRunSummary summary;
-  {
-    // Ctrl-C or SIGTERM: no more cases are handed out; the finished ones stay.
-    const InterruptScope interrupt;
-    summary = RunStudy(study, run, &records);
+  // Ctrl-C or SIGTERM: no more cases are handed out; the finished ones stay.
+  const InterruptScope interrupt;
+  // A folder that exists is locked and checked first (another run in it, a
+  // different study, --resume missing); a new one is made only once the
+  // study has passed the checks below, so a refused study writes nothing.
+  std::unique_ptr<StudyFolder> folder;
+  if (fs::exists(out)) folder = std::make_unique<StudyFolder>(study, run);
+  // Before any case: every response resolved in the base problem's results,
+  // and each level read alone into the base (not again on a resume that
+  // has cases).
+  if (!folder || folder->records().empty()) {
+    try {
+      for (const std::string& note : CheckResponsesOnBase(study)) fmt::print(stderr, "note: {}\n", note);
+    } catch (const InterruptedError&) {
+      throw NumericalError("interrupted before any case ran: nothing written");
+    }
+    const std::vector<std::string> warnings = CheckLevelsOnBase(study);
+    for (std::size_t i = 0; i < std::min<std::size_t>(warnings.size(), 10); ++i)
+      fmt::print(stderr, "warning: {}\n", warnings[i]);
+    if (warnings.size() > 10) fmt::print(stderr, "warning: ... and {} more levels\n", warnings.size() - 10);
   }
+  if (!folder) folder = std::make_unique<StudyFolder>(study, run);
+  if (!folder->warning().empty()) fmt::print(stderr, "warning: {}\n", folder->warning());
+  summary = RunStudy(study, run, *folder, &records);
+  // The tables are written while the folder is still locked.
   WriteResults(study, records, summary.in_shard, out, fmt::format("{}/{}", shard, shards), options.plot);
   if (!options.quiet) fmt::print("{}", StudyTable(study, records, summary.in_shard));
   if (summary.failed > 0)

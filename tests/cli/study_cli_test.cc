@@ -149,6 +149,39 @@ TEST(StudyCli, GridOfTwelveEqualsTheSingleCommands) {
   EXPECT_EQ(summary["best"]["static.tip.rotation_deg"]["min"]["case"].get<long>() % 4, 3);
 }
 
+// An optimisation per case: the sizing study under three weight budgets
+// gives what `sting optimize` gives for each (the study runs each case's
+// candidates on one thread, the command on the problem's threads).
+TEST(StudyCli, AnOptimizationPerCaseEqualsTheCommand) {
+  ScratchDir dir;
+  const json study = {{"base", SourcePath("problems/hirt_sizing.json")},
+                      {"factors", {{{"pointer", "/optimize/constraints/max_weight"}, {"values", {800, 1000, 1200}}}}},
+                      {"responses", {"optimize.objective", "optimize.responses.mass", "optimize.feasible",
+                                     "optimize.materials[0]", "optimize.responses.tip_rotation"}}};
+  WriteText(dir.path() / "o.json", study.dump());
+  const CliResult r = RunSting("study o.json --out out --quiet", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Table t = ReadCsv(dir.path() / "out/results.csv");
+  ASSERT_EQ(t.rows.size(), 3u);
+  json base = json::parse(ReadText(SourcePath("problems/hirt_sizing.json")));
+  for (std::size_t i = 0; i < 3; ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_EQ(t.Cell(i, "status"), "ok");
+    base["optimize"]["constraints"]["max_weight"] = std::stod(t.Cell(i, "/optimize/constraints/max_weight"));
+    WriteText(dir.path() / "case.json", base.dump());
+    const CliResult one = RunSting("optimize case.json --json opt.json", dir.path());
+    ASSERT_TRUE(one.exit_code == 0 || one.exit_code == 1) << one.err;
+    const json o = json::parse(ReadText(dir.path() / "opt.json"));
+    EXPECT_EQ(std::stod(t.Cell(i, "optimize.objective")), o["objective"].get<double>());
+    EXPECT_EQ(std::stod(t.Cell(i, "optimize.responses.mass")), o["responses"]["mass"].get<double>());
+    EXPECT_EQ(t.Cell(i, "optimize.feasible"), o["feasible"].get<bool>() ? "true" : "false");
+    EXPECT_EQ(t.Cell(i, "optimize.materials[0]"), o["materials"][0].get<std::string>());
+  }
+  // A looser weight budget never gives a worse tip rotation.
+  EXPECT_LE(std::stod(t.Cell(2, "optimize.responses.tip_rotation")),
+            std::stod(t.Cell(0, "optimize.responses.tip_rotation")) * (1 + 1e-9));
+}
+
 json SmallStudy(int weights) {
   return {{"base", SourcePath("problems/hirt_steel.json")},
           {"factors",
@@ -344,7 +377,7 @@ TEST(StudyCli, BadStudyFilesAreRejectedBeforeAnyCaseRuns) {
       {"invalid base", [](json& s) { s["set"] = {{"/masses/0/weight", -1}}; }, "/set/~1masses~10~1weight", "positive"},
       {"huge grid", [](json& s) { s["factors"][0]["range"]["count"] = 1000000; s["factors"][1]["values"] = {"steel", "carbide", "aluminum"}; }, "/factors/1/values", "limit"},
       {"misspelt deep key", [](json& s) { s["responses"][0] = "static.tip.rotation_degg"; s.erase("constraints"); }, "/responses/0", "has no 'rotation_degg'"},
-      {"index past the modes", [](json& s) { s["responses"][1] = "modes.lumped.frequencies_hz[3]"; }, "/responses/1", "no element [3]"},
+      {"an array", [](json& s) { s["responses"][1] = "modes.lumped.frequencies_hz"; }, "/responses/1", "an array, not a single value"},
       {"an object", [](json& s) { s["responses"][0] = "static.rayleigh"; s.erase("constraints"); }, "/responses/0", "not a single value"},
       {"analysis the base lacks", [](json& s) { s["base"] = SourcePath("problems/uniform_steel.json"); s["factors"][0]["pointer"] = "/load_cases/0/forces/0/fz"; s["factors"][0].erase("unit"); s["responses"][1] = "divergence.margin"; }, "/responses/1", "aerodynamics"},
       {"bad unit", [](json& s) { s["factors"][0]["unit"] = "furlong"; }, "/factors/0/unit", "furlong"},
@@ -372,6 +405,65 @@ TEST(StudyCli, BadStudyFilesAreRejectedBeforeAnyCaseRuns) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("trunc.json"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "out"));
+  // An index past the base's results is not refused (a factor may make it
+  // exist: more lumps, more modes): a note, and the cases say what is
+  // missing.
+  {
+    json s = good;
+    s["responses"][1] = "modes.lumped.frequencies_hz[3]";
+    WriteText(dir.path() / "index.json", s.dump());
+    const CliResult ri = RunSting("study index.json --out index --quiet", dir.path());
+    EXPECT_EQ(ri.exit_code, 0) << ri.err;
+    EXPECT_NE(ri.err.find("note: response 'modes.lumped.frequencies_hz[3]': modes.lumped.frequencies_hz has no "
+                          "element [3] (it has 1) in the base problem's results: checked case by case"),
+              std::string::npos)
+        << ri.err;
+    const Table t = ReadCsv(dir.path() / "index/results.csv");
+    ASSERT_EQ(t.rows.size(), 6u);
+    EXPECT_NE(t.Cell(0, "status").find("has no element [3]"), std::string::npos);
+  }
+  // An inline base's errors are named under /base of the study file.
+  {
+    json s = good;
+    s["base"] = json::parse(ReadText(SourcePath("problems/hirt_steel.json")));
+    s["base"]["sting"]["sections"][0]["r_hole"] = 3.0;
+    WriteText(dir.path() / "inline.json", s.dump());
+    const CliResult rb = RunSting("study inline.json --out inline", dir.path());
+    EXPECT_EQ(rb.exit_code, 2);
+    EXPECT_NE(rb.err.find("inline.json: /base/sting/sections/0/r_hole: "), std::string::npos) << rb.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.path() / "inline"));
+  }
+  // A `set` that makes another value invalid is named at /set.
+  {
+    json s = good;
+    s["set"] = {{"/sting/sections/0/r_start", 0.4}};
+    WriteText(dir.path() / "set.json", s.dump());
+    const CliResult rs = RunSting("study set.json --out set", dir.path());
+    EXPECT_EQ(rs.exit_code, 2);
+    EXPECT_NE(rs.err.find("set.json: /set: the values set make the base problem invalid: /sting/sections/0/r_hole"),
+              std::string::npos)
+        << rs.err;
+  }
+  // A second run into a folder in use is refused, the first unharmed.
+  {
+    json s = good;
+    s["factors"][0]["range"]["count"] = 100;
+    s["modes"] = {{"count", 6}, {"tolerance", 1e-6}};
+    s["responses"] = {"modes.reference.frequencies_hz[0]"};
+    s.erase("constraints");
+    WriteText(dir.path() / "busy.json", s.dump());
+    const std::string command = "cd '" + dir.path().string() + "' && ('" STING_BINARY
+                                "' study busy.json --out busy --jobs 1 --quiet > /dev/null 2>&1 & echo $! > pid)";
+    ASSERT_EQ(std::system(command.c_str()), 0);
+    for (int i = 0; i < 200 && !std::filesystem::exists(dir.path() / "busy/cases.jsonl"); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    const CliResult second = RunSting("study busy.json --out busy --resume --quiet", dir.path());
+    EXPECT_EQ(second.exit_code, 2);
+    EXPECT_NE(second.err.find("another `sting study` is running into this folder"), std::string::npos) << second.err;
+    const pid_t pid = std::stoi(ReadText(dir.path() / "pid"));
+    for (int i = 0; i < 2400 && ::kill(pid, 0) == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    ExpectExactlyOnce(dir.path() / "busy", 200);
+  }
   WriteText(dir.path() / "good.json", good.dump());
   for (const char* option : {"--shard 0/3", "--shard 4/3", "--shard 1-3", "--merge a --resume"}) {
     const CliResult o = RunSting(std::string("study good.json --out out ") + option, dir.path());

@@ -149,6 +149,9 @@ TEST(History, BadTablesAreRejected) {
   EXPECT_THROW(TimeHistory::Table({0, 1, 2, 6}, {1e300, -1e300, 1e308, 5}, Interpolation::kMonotoneCubic),
                std::invalid_argument);
   EXPECT_THROW(TimeHistory::Table({0, 1e-300}, {0, 1e10}, Interpolation::kLinear), std::invalid_argument);
+  // Very uneven spacing: the end slope is finite (its product form was not).
+  const TimeHistory uneven = TimeHistory::Table({0, 1e-8, 1000}, {0, 1e299, 1e299}, Interpolation::kMonotoneCubic);
+  for (double t : {5e-9, 1.0, 999.0}) EXPECT_TRUE(std::isfinite(uneven.At(t).value)) << t;
   const TimeHistory big = TimeHistory::Table({0, 1, 2, 6}, {1e300, -1e300, 1e300, 5}, Interpolation::kMonotoneCubic);
   for (double t : {0.5, 1.5, 3.0, 5.9}) EXPECT_TRUE(std::isfinite(big.At(t).value)) << t;
   EXPECT_THROW(TimeHistory::Fourier(0, {1}, {}, 1.0), std::invalid_argument);

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <numeric>
+#include <unordered_map>
 
 #include "sting/beam/fem.h"
 #include "sting/io/json_reader.h"
@@ -172,9 +173,11 @@ Study ReadStudy(const nlohmann::json& json, const std::string& file) {
   } else if (base.value().is_object()) {
     study.base_file = file;
     study.base = base.value();
+    study.base_inline = true;
   } else {
     base.Fail("expected the path of a problem file or an inline problem object");
   }
+  const nlohmann::json unset = study.base;
   if (auto set = root.Find("set")) {
     if (!set->value().is_object()) set->Fail("expected an object of JSON pointer: value");
     for (const auto& [key, value] : set->value().items()) {
@@ -200,11 +203,25 @@ Study ReadStudy(const nlohmann::json& json, const std::string& file) {
   try {
     (void)ReadProblem(study.base, study.base_file);
   } catch (const InputError& e) {
-    if (auto set = root.Find("set"))
-      for (const auto& [key, value] : set->value().items())
-        if (e.file() == study.base_file && IsPrefix(key, e.pointer()))
-          throw InputError(file, set->pointer() + "/" + EscapePointerToken(key),
-                           fmt::format("the base problem's {}: {}", e.pointer(), e.message()));
+    if (auto set = root.Find("set")) {
+      if (e.file() == study.base_file)
+        for (const auto& [key, value] : set->value().items())
+          if (IsPrefix(key, e.pointer()))
+            throw InputError(file, set->pointer() + "/" + EscapePointerToken(key),
+                             fmt::format("the base problem's {}: {}", e.pointer(), e.message()));
+      // A base that reads without `set` was made invalid by it.
+      bool clean = true;
+      try {
+        (void)ReadProblem(unset, study.base_file);
+      } catch (const InputError&) {
+        clean = false;
+      }
+      if (clean)
+        throw InputError(file, set->pointer(),
+                         fmt::format("the values set make the base problem invalid: {}{}: {}",
+                                     study.base_inline ? "/base" : "", e.pointer(), e.message()));
+    }
+    if (study.base_inline && e.file() == file) throw InputError(file, "/base" + e.pointer(), e.message());
     throw;
   }
   study.units = UnitSystemFromString(study.base.at("units").get<std::string>());
@@ -303,12 +320,13 @@ Study ReadStudy(const nlohmann::json& json, const std::string& file) {
       const auto elements = values->Elements(false);
       if (elements.empty()) values->Fail("empty list of values: a factor needs at least one");
       plan(*values, static_cast<double>(elements.size()));
+      std::unordered_map<std::string, std::size_t> seen;  // by value: numbers compare as numbers
       for (std::size_t i = 0; i < elements.size(); ++i) {
         const nlohmann::json& v = elements[i].value();
         if (v.is_number_float() && !std::isfinite(v.get<double>())) elements[i].Fail("not a finite number");
-        for (std::size_t j = 0; j < i; ++j)
-          if (SameLevel(factor, elements[j].value(), v, study.units))
-            elements[i].Fail(fmt::format("{} is given twice (also at index {})", v.dump(), j));
+        const std::string key = v.is_number() ? fmt::format("#{}", v.get<double>()) : v.dump();
+        if (const auto [at, fresh] = seen.emplace(key, i); !fresh)
+          elements[i].Fail(fmt::format("{} is given twice (also at index {})", v.dump(), at->second));
         factor.levels.push_back(v);
       }
     } else {

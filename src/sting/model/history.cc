@@ -43,7 +43,9 @@ std::vector<double> MonotoneSlopes(const std::vector<double>& t,
     m[k] = (w1 + w2) / (w1 / d[k - 1] + w2 / d[k]);
   }
   auto end_slope = [](double h0, double h1, double d0, double d1) {
-    double s = ((2.0 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
+    // ((2 h0 + h1) d0 - h0 d1) / (h0 + h1), written so that an uneven
+    // spacing cannot overflow the product.
+    double s = d0 + h0 * (d0 - d1) / (h0 + h1);
     if (s == 0.0 || d0 == 0.0 || std::signbit(s) != std::signbit(d0)) return 0.0;
     if (std::signbit(d0) != std::signbit(d1) && std::abs(s) > 3.0 * std::abs(d0))
       s = 3.0 * d0;
@@ -124,8 +126,12 @@ TimeHistory TimeHistory::Table(std::vector<double> t, std::vector<double> value,
   h.interpolation_ = interpolation;
   h.t_ = std::move(t);
   h.v_ = std::move(value);
-  if (interpolation == Interpolation::kMonotoneCubic)
+  if (interpolation == Interpolation::kMonotoneCubic) {
     h.slope_ = MonotoneSlopes(h.t_, h.v_);
+    for (std::size_t i = 0; i < h.slope_.size(); ++i)
+      if (!std::isfinite(h.slope_[i]))
+        throw std::invalid_argument("the interpolation slope at point " + std::to_string(i) + " overflows");
+  }
   return h;
 }
 

@@ -57,6 +57,7 @@ struct StudyCase {
 struct Study {
   std::string file;       // the study file (messages, relative paths)
   std::string base_file;  // anchors the base problem's relative paths
+  bool base_inline = false;  // the base is an object in the study file
   nlohmann::json base;    // the base problem after `set`
   UnitSystem units = UnitSystem::kSI;  // the base problem's
   std::vector<StudyFactor> factors;

@@ -9,7 +9,9 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cerrno>
 #include <condition_variable>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -93,8 +95,14 @@ nlohmann::json CaseProblem(const Study& study, const StudyCase& c) {
   return doc;
 }
 
+InputError InStudyFile(const Study& study, const InputError& e) {
+  if (study.base_inline && e.file() == study.file) return InputError(study.file, "/base" + e.pointer(), e.message());
+  return e;
+}
+
 nlohmann::json ResolveResponse(const StudyResponse& r, const nlohmann::json& analysis,
-                               std::string* error) {
+                               std::string* error, bool* missing_index) {
+  if (missing_index) *missing_index = false;
   // Where a key not at the top is looked up next.
   const nlohmann::json* inner = nullptr;
   auto member = [&](const char* key) -> const nlohmann::json* {
@@ -123,6 +131,7 @@ nlohmann::json ResolveResponse(const StudyResponse& r, const nlohmann::json& ana
       walked += "." + token.key;
     } else {
       if (!at->is_array() || token.index >= static_cast<long>(at->size())) {
+        if (missing_index) *missing_index = at->is_array();
         *error = fmt::format("response '{}': {} has no element [{}]{}", r.name, walked, token.index,
                              at->is_array() ? fmt::format(" (it has {})", at->size()) : "");
         return nullptr;
@@ -172,6 +181,12 @@ void EvaluateConstraints(const Study& study, CaseRecord* record) {
   }
 }
 
+bool IsPointerPrefix(const std::string& prefix, const std::string& pointer) {
+  return pointer == prefix ||
+         (pointer.size() > prefix.size() && pointer.compare(0, prefix.size(), prefix) == 0 &&
+          pointer[prefix.size()] == '/');
+}
+
 CaseRecord RunCase(const Study& study, const StudyCase& c) {
   CaseRecord rec;
   rec.index = c.index;
@@ -210,14 +225,13 @@ CaseRecord RunCase(const Study& study, const StudyCase& c) {
       std::vector<std::string> pointers = study.factors[k].with;
       pointers.insert(pointers.begin(), study.factors[k].pointer);
       for (const auto& p : pointers) {
-        const std::string& q = e.pointer();
-        if (q == p || (q.size() > p.size() && q.compare(0, p.size(), p) == 0 && q[p.size()] == '/')) {
+        if (IsPointerPrefix(p, e.pointer())) {
           factor = fmt::format(" (factor {} = {})", study.factors[k].pointer, DumpJson(c.values[k], -1));
           break;
         }
       }
     }
-    rec.status = fmt::format("failed: bad input{}: {}", factor, e.what());
+    rec.status = fmt::format("failed: bad input{}: {}", factor, InStudyFile(study, e).what());
   } catch (const std::exception& e) {
     rec.status = fmt::format("failed: {}", e.what());
   }
@@ -239,9 +253,24 @@ std::vector<std::string> CheckResponsesOnBase(const Study& study) {
     try {
       o = RunAnalysis(a, base, study.base, study.settings);
     } catch (const InputError& e) {
-      throw InputError(study.file, where,
-                       fmt::format("'{}' needs {} of the base problem: {}", study.responses[first].name,
-                                   ToString(a), e.what()));
+      // Refused unless a factor sets a value where the error lies.
+      bool factor_related = false;
+      for (const auto& f : study.factors) {
+        std::vector<std::string> pointers = f.with;
+        pointers.push_back(f.pointer);
+        for (const auto& p : pointers) factor_related |= IsPointerPrefix(p, e.pointer()) || IsPointerPrefix(e.pointer(), p);
+      }
+      const std::string text = fmt::format("'{}' needs {} of the base problem: {}", study.responses[first].name,
+                                           ToString(a), InStudyFile(study, e).what());
+      if (!factor_related) throw InputError(study.file, where, text);
+      notes.push_back(text + "; checked case by case");
+      continue;
+    } catch (const InterruptedError&) {
+      throw;
+    } catch (const std::exception& e) {
+      notes.push_back(fmt::format("the base problem's {} fails ({}): its responses are checked case by case",
+                                  ToString(a), e.what()));
+      continue;
     }
     if (!o.failure.empty()) {
       if (InterruptRequested()) throw InterruptedError();
@@ -252,8 +281,11 @@ std::vector<std::string> CheckResponsesOnBase(const Study& study) {
     for (std::size_t i = 0; i < study.responses.size(); ++i) {
       if (study.responses[i].analysis != a) continue;
       std::string error;
-      ResolveResponse(study.responses[i], o.json, &error);
-      if (!error.empty())
+      bool missing_index = false;
+      ResolveResponse(study.responses[i], o.json, &error, &missing_index);
+      if (!error.empty() && missing_index)
+        notes.push_back(error + " in the base problem's results: checked case by case");
+      else if (!error.empty())
         throw InputError(study.file, fmt::format("/responses/{}", i), error + " (in the base problem's results)");
     }
   }
@@ -277,7 +309,7 @@ std::vector<std::string> CheckLevelsOnBase(const Study& study, std::size_t limit
                 : fmt::format("/factors/{}/{}", k, f.kind == StudyFactor::Kind::kLogRange ? "log_range" : "range");
         warnings.push_back(fmt::format("{}: {}: {} set alone into the base problem: {}; its cases fail "
                                        "unless another factor makes it valid",
-                                       study.file, where, DumpJson(f.levels[j], -1), e.what()));
+                                       study.file, where, DumpJson(f.levels[j], -1), InStudyFile(study, e).what()));
       }
     }
   }
@@ -306,26 +338,6 @@ bool CheckSameStudy(const Study& study, const std::string& dir, const char* advi
   return true;
 }
 
-// An exclusive lock on DIR for the whole run: two runs appending to one
-// cases.jsonl would lose records.
-class FolderLock {
- public:
-  explicit FolderLock(const std::string& dir) {
-    const std::string path = (fs::path(dir) / ".lock").string();
-    fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw OutputError(fmt::format("{}: cannot create the lock file", path));
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      ::close(fd_);
-      throw InputError(dir, "", "another `sting study` is running into this folder; give each run its own --out");
-    }
-  }
-  ~FolderLock() { ::close(fd_); }
-  FolderLock(const FolderLock&) = delete;
-  FolderLock& operator=(const FolderLock&) = delete;
-
- private:
-  int fd_ = -1;
-};
 
 std::string FormatDuration(double s) {
   if (!std::isfinite(s) || s < 0) return "--:--";
@@ -335,6 +347,55 @@ std::string FormatDuration(double s) {
 }
 
 }  // namespace
+
+FolderLock::FolderLock(const std::string& dir) {
+  const std::string path = (fs::path(dir) / ".lock").string();
+  fd_ = ::open(path.c_str(), O_RDONLY | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) {
+    warning_ = fmt::format("{}: cannot open the lock file ({}): do not run two studies into this folder at once",
+                           path, std::strerror(errno));
+    return;
+  }
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int error = errno;
+    if (error == EWOULDBLOCK) {
+      ::close(fd_);
+      fd_ = -1;
+      throw InputError(dir, "", "another `sting study` is running into this folder; give each run its own --out");
+    }
+    // A file system without locks (Lustre without -o flock, some NFS).
+    warning_ = fmt::format("{}: the folder cannot be locked ({}): do not run two studies into it at once", dir,
+                           std::strerror(error));
+  }
+}
+
+FolderLock::~FolderLock() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+StudyFolder::StudyFolder(const Study& study, const StudyRunOptions& options) : dir_(options.out_dir) {
+  std::error_code ec;
+  fs::create_directories(dir_, ec);
+  if (ec || !fs::is_directory(dir_))
+    throw OutputError(fmt::format("{}: cannot create the output folder", dir_));
+  lock_ = std::make_unique<FolderLock>(dir_);
+  const std::string cases_path = CasesPath(dir_);
+  const bool have = CheckSameStudy(study, dir_, "; use another --out");
+  const bool cases_exist = fs::exists(cases_path) && fs::file_size(cases_path, ec) > 0;
+  if (!options.resume) {
+    if (cases_exist)
+      throw InputError(cases_path, "",
+                       "holds the cases of an earlier run: --resume runs only what is missing, "
+                       "or choose another --out");
+  } else if (have) {
+    records_ = ReadStudyRecords(study, dir_, "; use another --out");
+  } else if (cases_exist) {
+    throw InputError(StudyJsonPath(dir_), "",
+                     "is missing beside cases.jsonl: the cases cannot be shown to be this study's");
+  }
+}
+
+StudyFolder::~StudyFolder() = default;
 
 std::vector<CaseRecord> ReadStudyRecords(const Study& study, const std::string& dir) {
   return ReadStudyRecords(study, dir, ": it is not a part of this study");
@@ -369,28 +430,16 @@ std::vector<CaseRecord> ReadStudyRecords(const Study& study, const std::string& 
 
 StudyRunSummary RunStudy(const Study& study, const StudyRunOptions& options,
                          std::vector<CaseRecord>* records) {
+  StudyFolder folder(study, options);
+  return RunStudy(study, options, folder, records);
+}
+
+StudyRunSummary RunStudy(const Study& study, const StudyRunOptions& options, StudyFolder& folder,
+                         std::vector<CaseRecord>* records) {
   const auto start = std::chrono::steady_clock::now();
   StudyRunSummary summary;
-  std::error_code ec;
-  fs::create_directories(options.out_dir, ec);
-  if (ec || !fs::is_directory(options.out_dir))
-    throw OutputError(fmt::format("{}: cannot create the output folder", options.out_dir));
-  const FolderLock folder_lock(options.out_dir);
   const std::string cases_path = CasesPath(options.out_dir);
-  const bool have = CheckSameStudy(study, options.out_dir, "; use another --out");
-  const bool cases_exist = fs::exists(cases_path) && fs::file_size(cases_path, ec) > 0;
-  records->clear();
-  if (!options.resume) {
-    if (cases_exist)
-      throw InputError(cases_path, "",
-                       "holds the cases of an earlier run: --resume runs only what is missing, "
-                       "or choose another --out");
-  } else if (have) {
-    *records = ReadStudyRecords(study, options.out_dir, "; use another --out");
-  } else if (cases_exist) {
-    throw InputError(StudyJsonPath(options.out_dir), "",
-                     "is missing beside cases.jsonl: the cases cannot be shown to be this study's");
-  }
+  *records = folder.records();
   // cases.jsonl starts clean (a cut-short last line dropped), then grows.
   std::string kept;
   for (const auto& r : *records) kept += DumpJson(r.ToJson(), -1) + "\n";

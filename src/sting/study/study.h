@@ -8,6 +8,7 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -30,22 +31,32 @@ struct CaseRecord {
   static CaseRecord FromJson(const nlohmann::json& j, const Study& study);
 };
 
+// Whether `prefix` is `pointer` or one of its parents (JSON pointers).
+bool IsPointerPrefix(const std::string& prefix, const std::string& pointer);
+
 // The problem document of one case.
 nlohmann::json CaseProblem(const Study& study, const StudyCase& c);
 
 // Runs one case; never throws for a failing case (InterruptedError passes).
 CaseRecord RunCase(const Study& study, const StudyCase& c);
 
-// A response's value in its analysis's JSON, or an error message.
+// A response's value in its analysis's JSON, or an error message (and
+// `missing_index` set when what is missing is an array element, which a
+// factor may make exist).
 nlohmann::json ResolveResponse(const StudyResponse& r, const nlohmann::json& analysis,
-                               std::string* error);
+                               std::string* error, bool* missing_index = nullptr);
+
+// An input error in a case's or the base's problem as the study file shows
+// it: for an inline base, the pointer under /base of the study file.
+InputError InStudyFile(const Study& study, const InputError& e);
 
 // Runs each analysis the responses need on the base problem and resolves
-// every response there, before any case: a name its results do not hold
-// (a misspelt key, an index past the modes computed, an object) or an
-// analysis the base cannot have (no aerodynamics block) is an InputError
-// naming /responses/i. Where the base's analysis fails numerically its
-// responses cannot be checked: the returned notes say so.
+// every response there, before any case: a key its results do not hold (a
+// misspelt key), an object or array, or an analysis the base cannot have
+// (no aerodynamics block, where no factor sets a value under it) is an
+// InputError naming /responses/i. What a factor can change is a note
+// instead, checked case by case: an array element past the base's (more
+// lumps, more modes), a base whose analysis fails numerically.
 std::vector<std::string> CheckResponsesOnBase(const Study& study);
 
 // Each factor level set alone into the base problem and read: the levels
@@ -77,9 +88,44 @@ struct StudyRunSummary {
 // The cases of shard K of N: those with index % N == K - 1.
 bool InShard(long index, int shard, int shards);
 
-// Runs the study into options.out_dir (created), appending to cases.jsonl,
-// and returns every record of the shard, sorted by case. Throws InputError
-// when DIR already holds another study (or any study without --resume).
+// An exclusive lock on DIR/.lock: two runs appending to one cases.jsonl
+// would lose records. Another run holding it is an InputError; a file
+// system without locks gives a warning instead.
+class FolderLock {
+ public:
+  explicit FolderLock(const std::string& dir);
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+  const std::string& warning() const { return warning_; }
+
+ private:
+  int fd_ = -1;
+  std::string warning_;
+};
+
+// The output folder of a run, created and locked for as long as the object
+// lives: InputError when it holds another study, holds cases without
+// --resume, or holds cases.jsonl without study.json. On --resume it holds
+// the records found (of every shard).
+class StudyFolder {
+ public:
+  StudyFolder(const Study& study, const StudyRunOptions& options);
+  ~StudyFolder();
+  const std::vector<CaseRecord>& records() const { return records_; }
+  const std::string& warning() const { return lock_->warning(); }
+
+ private:
+  std::string dir_;
+  std::unique_ptr<FolderLock> lock_;
+  std::vector<CaseRecord> records_;
+};
+
+// Runs the study into options.out_dir, appending to cases.jsonl, and
+// returns every record of the shard, sorted by case.
+StudyRunSummary RunStudy(const Study& study, const StudyRunOptions& options, StudyFolder& folder,
+                         std::vector<CaseRecord>* records);
+// The same with a folder opened for the run.
 StudyRunSummary RunStudy(const Study& study, const StudyRunOptions& options,
                          std::vector<CaseRecord>* records);
 
