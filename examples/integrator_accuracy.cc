@@ -3,7 +3,9 @@
 // carbide-steel sting under the Ludwieg-tube q(t) rise (smooth) and the
 // Tunnel-F-like case with the Eq. 34 stick-slip damping. The error of a run
 // is the largest |theta_1 - theta_1,ref| over the 10 kHz outputs, relative
-// to the largest |theta_1,ref|; the reference is Dormand-Prince at 1e-11.
+// to the largest |theta_1,ref|; the reference is Dormand-Prince at 1e-11
+// (1e-13 on the smooth n = 1 case, whose finest RK4 step reaches 1e-11: a
+// reference only as good would hide the fourth order there).
 // The table gives, per run, the error, the steps and the right-hand-side
 // evaluations (the cost that the benchmarks time). Exit status 0 when each
 // solution converges to the reference: Dormand-Prince's error falls as the
@@ -43,14 +45,15 @@ Run Measure(const Problem& p, const BeamModel& model, SimulationSettings s,
   return run;
 }
 
-bool Study(const char* file, double t_end, const double (&rk4_steps_us)[4], bool check_order) {
+bool Study(const char* file, double t_end, const double (&rk4_steps_us)[4], bool check_order,
+           double reference_tolerance) {
   const Problem p = ReadProblemFile(std::string(STING_SOURCE_DIR) + "/problems/" + file);
   const BeamModel model(p);
   SimulationSettings base = *p.simulation;
   base.t_end_s = t_end;
   SimulationSettings ref_settings = base;
   ref_settings.integrator = SimulationSettings::Integrator::kDopri5;
-  ref_settings.tolerance = 1e-11;
+  ref_settings.tolerance = reference_tolerance;
   const TransientResult ref = TransientModel(p, model, ref_settings).Simulate();
   std::printf("%s, %.2f s, %zu outputs, reference: %ld steps\n", file, t_end, ref.q.size(),
               ref.steps);
@@ -82,8 +85,8 @@ bool Study(const char* file, double t_end, const double (&rk4_steps_us)[4], bool
 }  // namespace
 
 int main() {
-  bool ok = Study("hirt_composite_n1.json", 0.3, {400.0, 200.0, 100.0, 50.0}, true);
-  ok = Study("hirt_composite.json", 0.4, {8.0, 7.0, 6.0, 4.0}, false) && ok;
-  ok = Study("tunnel_f.json", 0.2, {100.0, 50.0, 25.0, 12.5}, false) && ok;
+  bool ok = Study("hirt_composite_n1.json", 0.3, {400.0, 200.0, 100.0, 50.0}, true, 1e-13);
+  ok = Study("hirt_composite.json", 0.4, {8.0, 7.0, 6.0, 4.0}, false, 1e-11) && ok;
+  ok = Study("tunnel_f.json", 0.2, {100.0, 50.0, 25.0, 12.5}, false, 1e-11) && ok;
   return ok ? 0 : 1;
 }
