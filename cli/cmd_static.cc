@@ -40,8 +40,7 @@ int RunStatic(const StaticCommandOptions& options) {
                                      model.length() / SystemUnit(problem.units, QuantityKind::kLength).to_si,
                                      SystemUnit(problem.units, QuantityKind::kLength).label));
   }
-  std::vector<LoadCase> cases = problem.load_cases;
-  if (cases.empty()) cases.push_back(LoadCase{"self weight", true, {}, {}});
+  std::vector<LoadCase> cases = LoadCasesOrSelfWeight(problem);
   if (!options.cases.empty()) {
     std::vector<LoadCase> chosen;
     for (std::size_t i = 0; i < options.cases.size(); ++i)

@@ -29,8 +29,9 @@ struct StudyCommandOptions {
   std::vector<std::string> merge;
 };
 
-void WriteResults(const Study& study, const std::vector<CaseRecord>& records, long expected,
-                  const std::string& out, const std::string& shard, bool plot) {
+// Writes results.csv, results.json and the plots; returns the summary.
+nlohmann::json WriteResults(const Study& study, const std::vector<CaseRecord>& records, long expected,
+                            const std::string& out, const std::string& shard, bool plot) {
   nlohmann::json json = StudyJson(study, records, expected);
   json["shard"] = shard;
   namespace fs = std::filesystem;
@@ -42,6 +43,7 @@ void WriteResults(const Study& study, const std::vector<CaseRecord>& records, lo
         fmt::print(stderr, "note: {}\n", p.message);
         break;
       }
+  return json;
 }
 
 int RunStudyCommand(const StudyCommandOptions& options) {
@@ -93,8 +95,8 @@ int RunStudyCommand(const StudyCommandOptions& options) {
     if (ec || !fs::is_directory(out)) throw OutputError(fmt::format("{}: cannot create the output folder", out));
     const FolderLock lock(out);
     if (!lock.warning().empty()) fmt::print(stderr, "warning: {}\n", lock.warning());
-    WriteResults(study, records, expected, out, "merged", options.plot);
-    if (!options.quiet) fmt::print("{}", StudyTable(study, records, expected));
+    const nlohmann::json summary = WriteResults(study, records, expected, out, "merged", options.plot);
+    if (!options.quiet) fmt::print("{}", StudyTable(study, summary));
     const long missing = expected - static_cast<long>(records.size());
     if (missing > 0) {
       fmt::print(stderr, "check failed: {} of {} cases are in none of the merged folders\n", missing, expected);
@@ -137,8 +139,9 @@ int RunStudyCommand(const StudyCommandOptions& options) {
   if (!folder->warning().empty()) fmt::print(stderr, "warning: {}\n", folder->warning());
   summary = RunStudy(study, run, *folder, &records);
   // The tables are written while the folder is still locked.
-  WriteResults(study, records, summary.in_shard, out, fmt::format("{}/{}", shard, shards), options.plot);
-  if (!options.quiet) fmt::print("{}", StudyTable(study, records, summary.in_shard));
+  const nlohmann::json results =
+      WriteResults(study, records, summary.in_shard, out, fmt::format("{}/{}", shard, shards), options.plot);
+  if (!options.quiet) fmt::print("{}", StudyTable(study, results));
   if (summary.failed > 0)
     fmt::print(stderr, "note: {} case(s) failed; their reasons are in {}/results.csv\n", summary.failed, out);
   if (summary.interrupted) {

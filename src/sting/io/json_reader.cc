@@ -142,6 +142,11 @@ nlohmann::json ReadJsonFile(const std::string& path) {
   return ParseJsonText(buffer.str(), path);
 }
 
+bool IsPointerPrefix(std::string_view prefix, std::string_view pointer) {
+  return pointer.substr(0, prefix.size()) == prefix &&
+         (pointer.size() == prefix.size() || pointer[prefix.size()] == '/');
+}
+
 std::string EscapePointerToken(std::string_view key) {
   std::string out;
   for (char c : key) {

@@ -22,6 +22,9 @@ nlohmann::json ReadJsonFile(const std::string& path);
 
 // Escapes a key for a JSON pointer (RFC 6901).
 std::string EscapePointerToken(std::string_view key);
+// Whether `prefix` is `pointer` or one of its parents ("/a" of "/a/b", not
+// of "/ab").
+bool IsPointerPrefix(std::string_view prefix, std::string_view pointer);
 
 class JsonNode {
  public:

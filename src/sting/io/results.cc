@@ -42,15 +42,6 @@ nlohmann::json NumberOrNull(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
-void CheckFinite(const nlohmann::json& document, const std::string& what) {
-  std::string found;
-  double x = NAN;
-  FindNonFinite(document, "", NAN, &found, &x);
-  if (!found.empty())
-    throw NumericalError(what + ": the result " + found +
-                         " is not a finite number");
-}
-
 void CheckFinite(const nlohmann::json& document, const std::string& what, const Problem& problem) {
   std::string found;
   double x = NAN;

@@ -69,9 +69,8 @@ nlohmann::json StressExtremeJson(UnitSystem units, const BeamModel& model,
 
 // Throws NumericalError naming the first non-finite number in a result
 // document (a JSON null produced from NaN or infinity where a number was due).
-void CheckFinite(const nlohmann::json& document, const std::string& what);
-// The same, naming the input that made it where the number belongs to a
-// station (an object with an "x"): the section holding the station, with
+// Where the number belongs to a station (an object with an "x") the message
+// also names the input that made it: the section holding the station, with
 // its material and radii.
 void CheckFinite(const nlohmann::json& document, const std::string& what, const Problem& problem);
 

@@ -61,12 +61,6 @@ std::string MissingPart(const nlohmann::json& doc, const nlohmann::json::json_po
   return prefix.empty() ? std::string("the top level") : "'" + prefix.to_string() + "'";
 }
 
-bool IsPrefix(const std::string& prefix, const std::string& pointer) {
-  return pointer == prefix ||
-         (pointer.size() > prefix.size() && pointer.compare(0, prefix.size(), prefix) == 0 &&
-          pointer[prefix.size()] == '/');
-}
-
 // The kind of quantity a unit measures (the first kind of its dimension).
 std::optional<QuantityKind> KindOfDimension(const Dimension& d) {
   for (int k = static_cast<int>(QuantityKind::kDimensionless); k <= static_cast<int>(QuantityKind::kPerAngle); ++k)
@@ -206,7 +200,7 @@ Study ReadStudy(const nlohmann::json& json, const std::string& file) {
     if (auto set = root.Find("set")) {
       if (e.file() == study.base_file)
         for (const auto& [key, value] : set->value().items())
-          if (IsPrefix(key, e.pointer()))
+          if (IsPointerPrefix(key, e.pointer()))
             throw InputError(file, set->pointer() + "/" + EscapePointerToken(key),
                              fmt::format("the base problem's {}: {}", e.pointer(), e.message()));
       // A base that reads without `set` was made invalid by it.
@@ -287,11 +281,7 @@ Study ReadStudy(const nlohmann::json& json, const std::string& file) {
                               ptr.to_string(), MissingPart(study.base, ptr)));
       const std::string text = ptr.to_string();
       for (const std::string& other : used_pointers) {
-        const bool nested = (text.size() > other.size() && text.compare(0, other.size(), other) == 0 &&
-                             text[other.size()] == '/') ||
-                            (other.size() > text.size() && other.compare(0, text.size(), text) == 0 &&
-                             other[text.size()] == '/');
-        if (text == other || nested)
+        if (IsPointerPrefix(text, other) || IsPointerPrefix(other, text))
           node.Fail(fmt::format("'{}' is {} '{}', set by another factor", text,
                                 text == other ? "the same as" : "nested with", other));
       }

@@ -216,11 +216,9 @@ nlohmann::json StudyJson(const Study& study, const std::vector<CaseRecord>& reco
   return j;
 }
 
-std::string StudyTable(const Study& study, const std::vector<CaseRecord>& records,
-                       long expected_cases) {
-  const nlohmann::json j = StudyJson(study, records, expected_cases);
+std::string StudyTable(const Study& study, const nlohmann::json& j) {
   std::string out = fmt::format("Study {} ({} design): {} of {} cases, {} failed, {} feasible\n",
-                                study.file, study.design, records.size(), expected_cases,
+                                study.file, study.design, j["completed"].get<long>(), j["cases"].get<long>(),
                                 j["failed"].get<long>(), j["feasible"].get<long>());
   std::size_t width = 8;
   for (const auto& r : study.responses) width = std::max(width, r.name.size());

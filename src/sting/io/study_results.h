@@ -29,8 +29,8 @@ std::vector<long> ParetoFront(const Study& study, const std::vector<CaseRecord>&
 
 nlohmann::json StudyJson(const Study& study, const std::vector<CaseRecord>& records,
                          long expected_cases);
-std::string StudyTable(const Study& study, const std::vector<CaseRecord>& records,
-                       long expected_cases);
+// The readable summary of a StudyJson document.
+std::string StudyTable(const Study& study, const nlohmann::json& summary);
 
 // Each numeric response against each factor, and the Pareto front.
 std::vector<PlotOutcome> PlotStudy(const std::string& directory, const Study& study,

@@ -24,6 +24,13 @@ struct StudyFactor {
   double unit_to_si = 1.0;             // of `unit`
   std::optional<QuantityKind> unit_kind;  // the kind with `unit`'s dimension
   nlohmann::json base;                 // the value in the base problem
+
+  // `pointer` and the `with` pointers: every value the factor sets.
+  std::vector<std::string> Pointers() const {
+    std::vector<std::string> all{pointer};
+    all.insert(all.end(), with.begin(), with.end());
+    return all;
+  }
 };
 
 // A path into an analysis's JSON: keys and array indices.

@@ -36,6 +36,11 @@ std::unique_ptr<AeroContext> BuildAeroContext(Problem problem, const std::string
   return c;
 }
 
+std::vector<LoadCase> LoadCasesOrSelfWeight(const Problem& problem) {
+  if (!problem.load_cases.empty()) return problem.load_cases;
+  return {LoadCase{"self weight", true, {}, {}}};
+}
+
 ModesReport ComputeModes(const Problem& problem, const BeamModel& model,
                          const ModesSettings& settings) {
   ModesReport report;
@@ -168,10 +173,8 @@ AnalysisOutcome Analyse(Analysis a, const Problem& problem, const nlohmann::json
   switch (a) {
     case Analysis::kStatic: {
       const BeamModel model(problem);
-      std::vector<LoadCase> cases = problem.load_cases;
-      if (cases.empty()) cases.push_back(LoadCase{"self weight", true, {}, {}});
       std::vector<StaticResult> results;
-      for (const auto& c : cases) results.push_back(SolveLoadCase(problem, model, c));
+      for (const auto& c : LoadCasesOrSelfWeight(problem)) results.push_back(SolveLoadCase(problem, model, c));
       out.json = StaticJson(problem, model, results, RayleighFrequency(problem, model));
       break;
     }

@@ -1,9 +1,10 @@
 // The analyses of the single commands, each from a validated Problem to the
 // JSON that the command writes with --json, with the command's default
-// options. `sting static`, `modes`, `divergence`, `trim`, `simulate` and
-// `optimize` call these, and so does `sting study` for every case, so a
-// study's response equals what the single command prints for the same
-// problem.
+// options (RunAnalysis, for `sting study`'s cases), and the pieces the
+// commands share with it: the aeroelastic context, the modes report, the
+// trim with its divergence, the optimisation with its re-check, the load
+// cases of `static`. A study's response is therefore what the single
+// command prints for the same problem (tests/cli/study_cli_test.cc).
 #pragma once
 
 #include <Eigen/Dense>
@@ -37,6 +38,9 @@ struct AeroContext {
 // Builds the system; a problem without an `aerodynamics` block with a body
 // is bad input for `command`.
 std::unique_ptr<AeroContext> BuildAeroContext(Problem problem, const std::string& command);
+
+// The problem's load cases, or its self-weight alone when it has none.
+std::vector<LoadCase> LoadCasesOrSelfWeight(const Problem& problem);
 
 // `sting modes` options.
 struct ModesSettings {

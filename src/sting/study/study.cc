@@ -88,9 +88,7 @@ std::optional<double> FactorNumber(const StudyFactor& f, const nlohmann::json& v
 nlohmann::json CaseProblem(const Study& study, const StudyCase& c) {
   nlohmann::json doc = study.base;
   for (std::size_t k = 0; k < study.factors.size(); ++k) {
-    const StudyFactor& f = study.factors[k];
-    doc[nlohmann::json::json_pointer(f.pointer)] = c.values[k];
-    for (const auto& w : f.with) doc[nlohmann::json::json_pointer(w)] = c.values[k];
+    for (const auto& p : study.factors[k].Pointers()) doc[nlohmann::json::json_pointer(p)] = c.values[k];
   }
   return doc;
 }
@@ -181,12 +179,6 @@ void EvaluateConstraints(const Study& study, CaseRecord* record) {
   }
 }
 
-bool IsPointerPrefix(const std::string& prefix, const std::string& pointer) {
-  return pointer == prefix ||
-         (pointer.size() > prefix.size() && pointer.compare(0, prefix.size(), prefix) == 0 &&
-          pointer[prefix.size()] == '/');
-}
-
 CaseRecord RunCase(const Study& study, const StudyCase& c) {
   CaseRecord rec;
   rec.index = c.index;
@@ -222,9 +214,7 @@ CaseRecord RunCase(const Study& study, const StudyCase& c) {
     // Named by the factor that set the offending value, where one did.
     std::string factor;
     for (std::size_t k = 0; k < study.factors.size() && factor.empty(); ++k) {
-      std::vector<std::string> pointers = study.factors[k].with;
-      pointers.insert(pointers.begin(), study.factors[k].pointer);
-      for (const auto& p : pointers) {
+      for (const auto& p : study.factors[k].Pointers()) {
         if (IsPointerPrefix(p, e.pointer())) {
           factor = fmt::format(" (factor {} = {})", study.factors[k].pointer, DumpJson(c.values[k], -1));
           break;
@@ -256,9 +246,8 @@ std::vector<std::string> CheckResponsesOnBase(const Study& study) {
       // Refused unless a factor sets a value where the error lies.
       bool factor_related = false;
       for (const auto& f : study.factors) {
-        std::vector<std::string> pointers = f.with;
-        pointers.push_back(f.pointer);
-        for (const auto& p : pointers) factor_related |= IsPointerPrefix(p, e.pointer()) || IsPointerPrefix(e.pointer(), p);
+        for (const auto& p : f.Pointers())
+          factor_related |= IsPointerPrefix(p, e.pointer()) || IsPointerPrefix(e.pointer(), p);
       }
       const std::string text = fmt::format("'{}' needs {} of the base problem: {}", study.responses[first].name,
                                            ToString(a), InStudyFile(study, e).what());
@@ -298,8 +287,7 @@ std::vector<std::string> CheckLevelsOnBase(const Study& study, std::size_t limit
     const StudyFactor& f = study.factors[k];
     for (std::size_t j = 0; j < std::min(f.levels.size(), limit); ++j) {
       nlohmann::json doc = study.base;
-      doc[nlohmann::json::json_pointer(f.pointer)] = f.levels[j];
-      for (const auto& w : f.with) doc[nlohmann::json::json_pointer(w)] = f.levels[j];
+      for (const auto& p : f.Pointers()) doc[nlohmann::json::json_pointer(p)] = f.levels[j];
       try {
         (void)ReadProblem(doc, study.base_file);
       } catch (const InputError& e) {
@@ -396,10 +384,6 @@ StudyFolder::StudyFolder(const Study& study, const StudyRunOptions& options) : d
 }
 
 StudyFolder::~StudyFolder() = default;
-
-std::vector<CaseRecord> ReadStudyRecords(const Study& study, const std::string& dir) {
-  return ReadStudyRecords(study, dir, ": it is not a part of this study");
-}
 
 std::vector<CaseRecord> ReadStudyRecords(const Study& study, const std::string& dir, const char* advice) {
   if (!CheckSameStudy(study, dir, advice))

@@ -31,9 +31,6 @@ struct CaseRecord {
   static CaseRecord FromJson(const nlohmann::json& j, const Study& study);
 };
 
-// Whether `prefix` is `pointer` or one of its parents (JSON pointers).
-bool IsPointerPrefix(const std::string& prefix, const std::string& pointer);
-
 // The problem document of one case.
 nlohmann::json CaseProblem(const Study& study, const StudyCase& c);
 
@@ -131,8 +128,7 @@ StudyRunSummary RunStudy(const Study& study, const StudyRunOptions& options,
 
 // The records of a study output folder (its study.json must define the same
 // study). A truncated last line (a killed run) is dropped.
-std::vector<CaseRecord> ReadStudyRecords(const Study& study, const std::string& dir);
-// The same, `advice` ending the message for a folder of another study.
+// `advice` ends the message for a folder of another study.
 std::vector<CaseRecord> ReadStudyRecords(const Study& study, const std::string& dir, const char* advice);
 
 // JSON text that never throws on bytes that are not UTF-8 (replaced).
