@@ -114,9 +114,10 @@ std::map<std::string, Material> ReadMaterials(const JsonNode& root,
     }
     library = ReadMaterialLibrary(json, path.string());
   } else {
-    library = ReadMaterialLibrary(
-        ParseJsonText(StandardMaterialsText(), kStandardMaterialsName),
-        kStandardMaterialsName);
+    // Parsed once: a study or an optimiser reads many problems.
+    static const std::vector<Material> standard = ReadMaterialLibrary(
+        ParseJsonText(StandardMaterialsText(), kStandardMaterialsName), kStandardMaterialsName);
+    library = standard;
   }
   std::map<std::string, Material> materials;
   for (auto& m : library) materials[m.name] = m;
