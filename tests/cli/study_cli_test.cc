@@ -223,6 +223,29 @@ TEST(StudyCli, ShardsMergedEqualTheUnshardedTable) {
   EXPECT_NE(other.err.find("different study"), std::string::npos) << other.err;
 }
 
+// Starts `sting <args>` in `dir` without waiting for it (stdout to out.txt,
+// stderr to err.txt) and gives its process id.
+pid_t StartSting(const std::string& args, const std::filesystem::path& dir) {
+  const std::string command = "cd '" + dir.string() + "' && ('" STING_BINARY "' " + args +
+                              " > out.txt 2> err.txt & echo $! > pid)";
+  EXPECT_EQ(std::system(command.c_str()), 0);
+  return std::stoi(ReadText(dir / "pid"));
+}
+
+// Waits up to `seconds` for `file` to hold at least `lines` lines.
+void WaitForLines(const std::filesystem::path& file, std::size_t lines, double seconds) {
+  for (double t = 0; t < seconds; t += 0.025) {
+    if (std::filesystem::exists(file) && Lines(file).size() >= lines) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  }
+}
+
+// Waits up to `seconds` for the process to end.
+void WaitForExit(pid_t pid, double seconds) {
+  for (double t = 0; t < seconds && ::kill(pid, 0) == 0; t += 0.025)
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+}
+
 // Every case of the study exactly once in cases.jsonl, and the table equal
 // to an uninterrupted run's.
 void ExpectExactlyOnce(const std::filesystem::path& dir, std::size_t cases) {
@@ -240,18 +263,9 @@ TEST(StudyCli, KilledStudyResumesWithEveryCaseOnce) {
   study["responses"] = {"static.tip.rotation_deg", "modes.reference.frequencies_hz[0]"};
   WriteText(dir.path() / "s.json", study.dump());
   ASSERT_EQ(RunSting("study s.json --out ref --jobs 2 --quiet", dir.path()).exit_code, 0);
-  const std::string command = "cd '" + dir.path().string() + "' && ('" STING_BINARY
-                              "' study s.json --out run --jobs 2 --quiet > /dev/null 2>&1 & echo $! > pid)";
-  ASSERT_EQ(std::system(command.c_str()), 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  const pid_t pid = std::stoi(ReadText(dir.path() / "pid"));
+  const pid_t pid = StartSting("study s.json --out run --jobs 2 --quiet", dir.path());
   // Wait for some cases, then kill without warning.
-  for (int i = 0; i < 200; ++i) {
-    if (std::filesystem::exists(dir.path() / "run/cases.jsonl") &&
-        Lines(dir.path() / "run/cases.jsonl").size() >= 20)
-      break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(25));
-  }
+  WaitForLines(dir.path() / "run/cases.jsonl", 20, 5.0);
   ASSERT_EQ(::kill(pid, SIGKILL), 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const std::size_t before = Lines(dir.path() / "run/cases.jsonl").size();
@@ -283,19 +297,10 @@ TEST(StudyCli, CtrlCKeepsTheFinishedCases) {
   study["responses"] = {"modes.reference.frequencies_hz[0]"};
   study.erase("constraints");
   WriteText(dir.path() / "s.json", study.dump());
-  const std::string command = "cd '" + dir.path().string() + "' && ('" STING_BINARY
-                              "' study s.json --out run --jobs 1 --quiet > out.txt 2> err.txt & echo $! > pid)";
-  ASSERT_EQ(std::system(command.c_str()), 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  const pid_t pid = std::stoi(ReadText(dir.path() / "pid"));
-  for (int i = 0; i < 200; ++i) {
-    if (std::filesystem::exists(dir.path() / "run/cases.jsonl") &&
-        Lines(dir.path() / "run/cases.jsonl").size() >= 5)
-      break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(25));
-  }
+  const pid_t pid = StartSting("study s.json --out run --jobs 1 --quiet", dir.path());
+  WaitForLines(dir.path() / "run/cases.jsonl", 5, 5.0);
   ASSERT_EQ(::kill(pid, SIGINT), 0);
-  for (int i = 0; i < 400 && ::kill(pid, 0) == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  WaitForExit(pid, 10.0);
   const std::string err = ReadText(dir.path() / "err.txt");
   EXPECT_NE(err.find("interrupted:"), std::string::npos) << err;
   // The table of what finished is written.
@@ -452,16 +457,12 @@ TEST(StudyCli, BadStudyFilesAreRejectedBeforeAnyCaseRuns) {
     s["responses"] = {"modes.reference.frequencies_hz[0]"};
     s.erase("constraints");
     WriteText(dir.path() / "busy.json", s.dump());
-    const std::string command = "cd '" + dir.path().string() + "' && ('" STING_BINARY
-                                "' study busy.json --out busy --jobs 1 --quiet > /dev/null 2>&1 & echo $! > pid)";
-    ASSERT_EQ(std::system(command.c_str()), 0);
-    for (int i = 0; i < 200 && !std::filesystem::exists(dir.path() / "busy/cases.jsonl"); ++i)
-      std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    const pid_t pid = StartSting("study busy.json --out busy --jobs 1 --quiet", dir.path());
+    WaitForLines(dir.path() / "busy/cases.jsonl", 0, 5.0);
     const CliResult second = RunSting("study busy.json --out busy --resume --quiet", dir.path());
     EXPECT_EQ(second.exit_code, 2);
     EXPECT_NE(second.err.find("another `sting study` is running into this folder"), std::string::npos) << second.err;
-    const pid_t pid = std::stoi(ReadText(dir.path() / "pid"));
-    for (int i = 0; i < 2400 && ::kill(pid, 0) == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    WaitForExit(pid, 60.0);
     ExpectExactlyOnce(dir.path() / "busy", 200);
   }
   WriteText(dir.path() / "good.json", good.dump());

@@ -3,7 +3,6 @@
 // InputError naming the file; a valid block's residuals at the starting
 // values must be computed (finite) or refused as a failed simulation, never
 // anything else.
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdint>
@@ -17,6 +16,7 @@
 #include "sting/io/json_reader.h"
 #include "sting/io/problem_reader.h"
 #include "sting/model/errors.h"
+#include "scratch_folder.h"
 
 namespace {
 
@@ -33,23 +33,6 @@ const char* kDefaultBlock = R"({"runs": [{"file": "trace.csv",
     "signals": [{"quantity": "theta_1", "column": "2"}]}],
   "parameters": [{"parameter": "fcof", "min": 0, "max": 0.2}]})";
 
-// A scratch folder for the trace, removed at exit.
-struct Scratch {
-  std::filesystem::path dir;
-  Scratch() {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "sting-fuzz-XXXXXX").string();
-    dir = ::mkdtemp(tmpl.data());
-  }
-  ~Scratch() {
-    std::error_code ec;
-    std::filesystem::remove_all(dir, ec);
-  }
-};
-
-const std::filesystem::path& Folder() {
-  static const Scratch scratch;
-  return scratch.dir;
-}
 
 }  // namespace
 
@@ -61,8 +44,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     block = text.substr(0, cut);
     text = text.substr(cut + 4);
   }
-  const std::filesystem::path problem_file = Folder() / "fuzz.json";
-  std::ofstream(Folder() / "trace.csv", std::ios::binary) << text;
+  const std::filesystem::path problem_file = fuzz::ScratchFolder() / "fuzz.json";
+  std::ofstream(fuzz::ScratchFolder() / "trace.csv", std::ios::binary) << text;
   Problem problem;
   try {
     problem = ReadProblem(ParseJsonText(std::string(kProblem) + block + "}", problem_file.string()),

@@ -4,7 +4,6 @@
 // a valid study's cases must be generated within the size limit, and its
 // first cases run (static and modes only, to keep each input fast) must be
 // recorded as ok or failed, never throw.
-#include <unistd.h>
 
 #include <cstdint>
 #include <filesystem>
@@ -13,6 +12,7 @@
 #include "sting/io/json_reader.h"
 #include "sting/io/study_reader.h"
 #include "sting/model/errors.h"
+#include "scratch_folder.h"
 #include "sting/study/study.h"
 
 namespace {
@@ -24,28 +24,12 @@ const char* kBase = R"({"units": "SI",
   "load_cases": [{"name": "tip", "forces": [{"x": 0, "fz": 1000}]}],
   "lumping": {"segments": 4}})";
 
-struct Scratch {
-  std::filesystem::path dir;
-  Scratch() {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "sting-fuzz-XXXXXX").string();
-    dir = ::mkdtemp(tmpl.data());
-  }
-  ~Scratch() {
-    std::error_code ec;
-    std::filesystem::remove_all(dir, ec);
-  }
-};
-
-const std::filesystem::path& Folder() {
-  static const Scratch scratch;
-  return scratch.dir;
-}
 
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace sting;
-  const std::string file = (Folder() / "study.json").string();
+  const std::string file = (fuzz::ScratchFolder() / "study.json").string();
   const std::string text(reinterpret_cast<const char*>(data), size);
   Study study;
   try {
