@@ -52,7 +52,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/materials/standard.json)
 
 add_library(sting_core
-  src/sting/model/errors.cc
+  src/sting/core/errors.cc
   src/sting/model/units.cc
   src/sting/model/history.cc
   src/sting/beam/quadrature.cc

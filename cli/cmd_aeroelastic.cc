@@ -15,7 +15,7 @@
 #include "sting/dynamics/aeroelastic.h"
 #include "sting/io/aeroelastic_results.h"
 #include "sting/io/results.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 namespace sting::cli {
 namespace {

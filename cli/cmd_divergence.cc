@@ -14,7 +14,7 @@
 #include "sting/aero/static_aeroelastic.h"
 #include "sting/io/aero_results.h"
 #include "sting/io/results.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 namespace sting::cli {
 namespace {

@@ -15,7 +15,7 @@
 #include "sting/io/json_reader.h"
 #include "sting/io/problem_reader.h"
 #include "sting/io/results.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 namespace sting::cli {
 namespace {

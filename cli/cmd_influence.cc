@@ -10,7 +10,7 @@
 #include "sting/beam/lumping.h"
 #include "sting/io/problem_reader.h"
 #include "sting/io/results.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 namespace sting::cli {
 namespace {

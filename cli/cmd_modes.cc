@@ -12,7 +12,7 @@
 #include "sting/io/modes_results.h"
 #include "sting/io/problem_reader.h"
 #include "sting/io/results.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 namespace sting::cli {
 namespace {

@@ -16,7 +16,7 @@
 #include "sting/io/optimize_results.h"
 #include "sting/io/results.h"
 #include "sting/io/problem_reader.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 #include "sting/optimize/optimizer.h"
 
 namespace sting::cli {

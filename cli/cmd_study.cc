@@ -15,7 +15,7 @@
 #include "sting/io/optimize_results.h"
 #include "sting/io/study_reader.h"
 #include "sting/io/study_results.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 #include "sting/study/study.h"
 
 namespace sting::cli {

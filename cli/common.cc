@@ -15,7 +15,7 @@
 #include "sting/io/json_reader.h"
 #include "sting/io/optimize_results.h"
 #include "sting/io/problem_reader.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 #include "sting/model/units.h"
 
 namespace sting::cli {

@@ -9,7 +9,7 @@
 #include <exception>
 
 #include "common.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 namespace {
 

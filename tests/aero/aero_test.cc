@@ -11,7 +11,7 @@
 #include "sting/aero/static_aeroelastic.h"
 #include "sting/beam/influence.h"
 #include "sting/beam/lumping.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 #include "test_support.h"
 
 namespace sting {

@@ -8,7 +8,7 @@
 
 #include "sting/beam/lumping.h"
 #include "sting/beam/statics.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 #include "test_support.h"
 
 namespace sting {

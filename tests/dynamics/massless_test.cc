@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "sting/dynamics/transient.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 #include "test_support.h"
 
 namespace sting {

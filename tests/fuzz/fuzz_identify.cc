@@ -15,7 +15,7 @@
 #include "sting/identify/identify.h"
 #include "sting/io/json_reader.h"
 #include "sting/io/problem_reader.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 #include "scratch_folder.h"
 
 namespace {

@@ -15,7 +15,7 @@
 #include "sting/beam/statics.h"
 #include "sting/io/json_reader.h"
 #include "sting/io/problem_reader.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 #include "sting/optimize/evaluator.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -11,7 +11,7 @@
 
 #include "sting/io/json_reader.h"
 #include "sting/io/study_reader.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 #include "scratch_folder.h"
 #include "sting/study/study.h"
 

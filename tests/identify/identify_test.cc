@@ -17,7 +17,7 @@
 #include "sting/io/identify_reader.h"
 #include "sting/io/identify_results.h"
 #include "sting/io/problem_reader.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 #include "synthetic.h"
 
 namespace sting {

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 namespace sting {
 namespace {

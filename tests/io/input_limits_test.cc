@@ -13,7 +13,7 @@
 #include "sting/io/input_file.h"
 #include "sting/io/json_reader.h"
 #include "sting/io/study_reader.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 namespace sting {
 namespace {

@@ -15,7 +15,7 @@
 #include "sting/io/json_reader.h"
 #include "sting/io/optimize_reader.h"
 #include "sting/io/results.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 #include "test_support.h"
 
 namespace sting {

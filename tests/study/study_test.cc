@@ -12,7 +12,7 @@
 #include "sting/io/problem_reader.h"
 #include "sting/io/study_reader.h"
 #include "sting/io/study_results.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 #include "sting/study/analyses.h"
 #include "sting/study/study.h"
 

@@ -8,7 +8,7 @@
 
 #include "sting/beam/influence.h"
 #include "sting/beam/quadrature.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 namespace sting {
 namespace {

@@ -46,7 +46,7 @@
 
 #include "sting/beam/beam_model.h"
 #include "sting/beam/lumping.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 #include "sting/model/problem.h"
 
 namespace sting {

@@ -9,7 +9,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 namespace sting {
 namespace {

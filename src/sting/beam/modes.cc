@@ -5,7 +5,7 @@
 #include <numbers>
 
 #include "sting/beam/influence.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 namespace sting {
 namespace {

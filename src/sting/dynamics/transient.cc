@@ -11,7 +11,7 @@
 #include "sting/aero/static_aeroelastic.h"
 #include "sting/beam/influence.h"
 #include "sting/beam/modes.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 namespace sting {
 namespace {

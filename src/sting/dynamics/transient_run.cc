@@ -14,7 +14,7 @@
 
 #include "sting/aero/static_aeroelastic.h"
 #include "sting/dynamics/transient.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 namespace sting {
 namespace {

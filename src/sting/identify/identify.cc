@@ -19,7 +19,7 @@
 #include "sting/beam/statics.h"
 #include "sting/dynamics/transient.h"
 #include "sting/io/identify_reader.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 #include "sting/optimize/optimizer.h"
 
 namespace sting {

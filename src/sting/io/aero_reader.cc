@@ -10,7 +10,7 @@
 #include <set>
 
 #include "sting/io/csv_reader.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 namespace sting {
 namespace {

@@ -13,7 +13,7 @@
 #include <iostream>
 #include <string>
 
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 namespace sting {
 

@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "sting/io/input_file.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 namespace sting {
 namespace {

@@ -13,7 +13,7 @@
 #include "sting/beam/modes.h"
 #include "sting/io/aero_reader.h"
 #include "sting/io/csv_reader.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 namespace sting {
 namespace {

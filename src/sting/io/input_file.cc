@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 namespace sting {
 

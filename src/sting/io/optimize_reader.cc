@@ -7,7 +7,7 @@
 #include <set>
 #include <utility>
 
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 namespace sting {
 namespace {

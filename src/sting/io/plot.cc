@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "sting/io/atomic_file.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 namespace sting {
 namespace {

@@ -13,7 +13,7 @@
 #include "sting/io/identify_reader.h"
 #include "sting/io/optimize_reader.h"
 #include "sting/io/simulation_reader.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 #include "sting_embedded_materials.h"
 
 namespace sting {

@@ -6,7 +6,7 @@
 #include <numbers>
 
 #include "sting/aero/aero_system.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 namespace sting {
 namespace {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 namespace sting {
 namespace {

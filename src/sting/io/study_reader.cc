@@ -13,7 +13,7 @@
 #include "sting/beam/fem.h"
 #include "sting/io/json_reader.h"
 #include "sting/io/problem_reader.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 namespace sting {
 namespace {

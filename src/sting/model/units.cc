@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 namespace sting {
 namespace {

@@ -17,7 +17,7 @@
 #include "sting/beam/modes.h"
 #include "sting/beam/statics.h"
 #include "sting/dynamics/transient.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 namespace sting {
 namespace {

@@ -17,7 +17,7 @@
 #include <thread>
 #include <functional>
 
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 namespace sting {
 namespace {

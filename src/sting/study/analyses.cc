@@ -13,7 +13,7 @@
 #include "sting/io/problem_reader.h"
 #include "sting/io/results.h"
 #include "sting/io/transient_results.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 #include "sting/model/units.h"
 #include "sting/optimize/evaluator.h"
 

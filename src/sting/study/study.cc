@@ -23,7 +23,7 @@
 #include "sting/io/atomic_file.h"
 #include "sting/io/json_reader.h"
 #include "sting/io/problem_reader.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 #include "sting/model/units.h"
 
 namespace sting {

@@ -1,4 +1,4 @@
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 #include <fmt/format.h>
 
