@@ -79,8 +79,8 @@ add_library(sting_core
   src/sting/io/identify_results.cc
   src/sting/io/study_reader.cc
   src/sting/io/study_results.cc
-  src/sting/study/analyses.cc
-  src/sting/study/study.cc
+  src/sting/app/analyses.cc
+  src/sting/app/study.cc
   src/sting/identify/identify.cc
   src/sting/io/atomic_file.cc
   src/sting/io/results.cc

@@ -16,7 +16,7 @@
 #include "sting/io/study_reader.h"
 #include "sting/io/study_results.h"
 #include "sting/core/errors.h"
-#include "sting/study/study.h"
+#include "sting/app/study.h"
 
 namespace sting::cli {
 namespace {

@@ -15,7 +15,7 @@
 #include "sting/beam/influence.h"
 #include "sting/beam/lumping.h"
 #include "sting/model/problem.h"
-#include "sting/study/analyses.h"
+#include "sting/app/analyses.h"
 
 namespace sting::cli {
 

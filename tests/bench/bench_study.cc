@@ -14,7 +14,7 @@
 #include <filesystem>
 
 #include "sting/io/study_reader.h"
-#include "sting/study/study.h"
+#include "sting/app/study.h"
 
 namespace sting {
 namespace {

@@ -17,7 +17,7 @@
 #include "sting/aero/aero_system.h"
 #include "sting/dynamics/aeroelastic.h"
 #include "sting/dynamics/transient.h"
-#include "sting/study/analyses.h"
+#include "sting/app/analyses.h"
 #include "test_support.h"
 
 namespace sting {

@@ -13,7 +13,7 @@
 #include "sting/io/study_reader.h"
 #include "sting/core/errors.h"
 #include "scratch_folder.h"
-#include "sting/study/study.h"
+#include "sting/app/study.h"
 
 namespace {
 

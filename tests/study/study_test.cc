@@ -13,8 +13,8 @@
 #include "sting/io/study_reader.h"
 #include "sting/io/study_results.h"
 #include "sting/core/errors.h"
-#include "sting/study/analyses.h"
-#include "sting/study/study.h"
+#include "sting/app/analyses.h"
+#include "sting/app/study.h"
 
 namespace sting::test {
 namespace {

@@ -10,7 +10,7 @@
 
 #include "sting/io/plot.h"
 #include "sting/model/study.h"
-#include "sting/study/study.h"
+#include "sting/app/study.h"
 
 namespace sting {
 

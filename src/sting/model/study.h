@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "sting/model/units.h"
-#include "sting/study/analyses.h"
+#include "sting/app/analyses.h"
 
 namespace sting {
 

@@ -1,4 +1,4 @@
-#include "sting/study/analyses.h"
+#include "sting/app/analyses.h"
 
 #include <fmt/format.h>
 

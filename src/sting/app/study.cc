@@ -1,4 +1,4 @@
-#include "sting/study/study.h"
+#include "sting/app/study.h"
 
 #include <fcntl.h>
 #include <sys/file.h>
