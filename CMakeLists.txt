@@ -10,20 +10,28 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(STING_BUILD_TESTS "Build the unit and command-line tests" ON)
-option(STING_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(STING_BUILD_EXAMPLES "Build the example programs (each also a test)" ON)
+option(STING_BUILD_BENCHMARKS "Build the Google Benchmark programs" OFF)
 option(STING_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(STING_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(STING_FUZZ "Build the libFuzzer targets (clang)" OFF)
+option(STING_CHECK_LAYERS "Fail the build on an include that goes up the layers (needs Python 3)" ON)
 
 find_package(Eigen3 3.4 CONFIG REQUIRED)
 find_package(nlohmann_json 3.11 CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt CONFIG REQUIRED)
 find_package(Threads REQUIRED)
-# The optimisers (sting optimize).
+# Header-only: Boost.Odeint integrates the transient; the tests use
+# Boost.Math's quadrature as an independent reference.
+find_package(Boost 1.74 REQUIRED)
+# The optimisers (sting optimize, sting identify).
 find_package(NLopt CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+if(STING_CHECK_LAYERS OR STING_BUILD_TESTS)
+  find_package(Python3 COMPONENTS Interpreter REQUIRED)
+endif()
 
 add_library(sting_warnings INTERFACE)
 target_compile_options(sting_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
@@ -51,10 +59,40 @@ configure_file(src/sting/io/embedded_materials.h.in
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/materials/standard.json)
 
-add_library(sting_core
+# The library, one static target per layer (README.md, "Development"), lowest
+# first; each links the one below it, so a layer sees its own headers and
+# those below. tests/tools/check_layers.py fails the build on an include that
+# goes up.
+function(sting_layer layer below)
+  add_library(sting_${layer} STATIC ${ARGN})
+  add_library(sting::${layer} ALIAS sting_${layer})
+  target_compile_features(sting_${layer} PUBLIC cxx_std_20)
+  if(below)
+    target_link_libraries(sting_${layer} PUBLIC sting::${below})
+  endif()
+  target_link_libraries(sting_${layer} PRIVATE sting_warnings)
+endfunction()
+
+sting_layer(core ""
   src/sting/core/errors.cc
+  src/sting/core/parallel.cc
+)
+target_include_directories(sting_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
+target_link_libraries(sting_core PUBLIC fmt::fmt Threads::Threads)
+
+sting_layer(model core
+  src/sting/model/analysis.cc
+  src/sting/model/identify.cc
+  src/sting/model/optimize.cc
+  src/sting/model/study.cc
   src/sting/model/units.cc
   src/sting/model/history.cc
+)
+target_compile_definitions(sting_model PUBLIC JSON_DIAGNOSTICS=1)
+# Eigen: the least-squares Fourier fit of a sampled time history.
+target_link_libraries(sting_model PUBLIC nlohmann_json::nlohmann_json PRIVATE Eigen3::Eigen)
+
+sting_layer(beam model
   src/sting/beam/quadrature.cc
   src/sting/beam/beam_model.cc
   src/sting/beam/statics.cc
@@ -63,11 +101,41 @@ add_library(sting_core
   src/sting/beam/influence.cc
   src/sting/beam/modes.cc
   src/sting/beam/fem.cc
+)
+target_link_libraries(sting_beam PUBLIC Eigen3::Eigen)
+
+sting_layer(aero beam
   src/sting/aero/aero_system.cc
   src/sting/aero/static_aeroelastic.cc
+)
+
+sting_layer(dynamics aero
   src/sting/dynamics/transient.cc
   src/sting/dynamics/transient_run.cc
   src/sting/dynamics/aeroelastic.cc
+)
+target_link_libraries(sting_dynamics PRIVATE Boost::headers)
+
+sting_layer(optimize dynamics
+  src/sting/optimize/evaluator.cc
+  src/sting/optimize/optimizer.cc
+  src/sting/optimize/sensitivities.cc
+)
+target_link_libraries(sting_optimize PRIVATE NLopt::nlopt PkgConfig::IPOPT)
+
+sting_layer(identify optimize
+  src/sting/identify/identify.cc
+)
+target_link_libraries(sting_identify PRIVATE NLopt::nlopt)
+
+sting_layer(study identify
+  src/sting/study/design.cc
+  src/sting/study/records.cc
+  src/sting/study/sensitivity.cc
+  src/sting/study/pareto.cc
+)
+
+sting_layer(io study
   src/sting/io/json_reader.cc
   src/sting/io/input_file.cc
   src/sting/io/problem_reader.cc
@@ -79,9 +147,6 @@ add_library(sting_core
   src/sting/io/identify_results.cc
   src/sting/io/study_reader.cc
   src/sting/io/study_results.cc
-  src/sting/app/analyses.cc
-  src/sting/app/study.cc
-  src/sting/identify/identify.cc
   src/sting/io/atomic_file.cc
   src/sting/io/results.cc
   src/sting/io/plot.cc
@@ -90,17 +155,24 @@ add_library(sting_core
   src/sting/io/aeroelastic_results.cc
   src/sting/io/transient_results.cc
   src/sting/io/optimize_results.cc
-  src/sting/optimize/evaluator.cc
-  src/sting/optimize/optimizer.cc
-  src/sting/optimize/sensitivities.cc
 )
-add_library(sting::core ALIAS sting_core)
-target_include_directories(sting_core PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
-  PRIVATE ${PROJECT_BINARY_DIR}/generated)
-target_compile_definitions(sting_core PUBLIC JSON_DIAGNOSTICS=1)
-target_link_libraries(sting_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt
-  PRIVATE NLopt::nlopt PkgConfig::IPOPT Threads::Threads sting_warnings)
+target_include_directories(sting_io PRIVATE ${PROJECT_BINARY_DIR}/generated)
+
+sting_layer(app io
+  src/sting/app/analyses.cc
+  src/sting/app/study.cc
+)
+
+# The whole library, as the command line, the tests and the examples use it.
+add_library(sting::sting ALIAS sting_app)
+
+if(STING_CHECK_LAYERS)
+  add_custom_target(sting_layers ALL
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/tools/check_layers.py ${PROJECT_SOURCE_DIR}
+    COMMENT "Checking that no include goes up the layers"
+    VERBATIM)
+  add_dependencies(sting_core sting_layers)
+endif()
 
 add_executable(sting_cli
   cli/main.cc
@@ -119,11 +191,14 @@ add_executable(sting_cli
 )
 set_target_properties(sting_cli PROPERTIES OUTPUT_NAME sting
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_link_libraries(sting_cli PRIVATE sting::core CLI11::CLI11 sting_warnings)
+target_link_libraries(sting_cli PRIVATE sting::app CLI11::CLI11 sting_warnings)
 
 if(STING_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(STING_BUILD_EXAMPLES)
+  enable_testing()
   add_subdirectory(examples)
 endif()
 if(STING_FUZZ)

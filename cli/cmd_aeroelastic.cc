@@ -12,10 +12,10 @@
 
 #include "common.h"
 #include "sting/aero/static_aeroelastic.h"
+#include "sting/core/errors.h"
 #include "sting/dynamics/aeroelastic.h"
 #include "sting/io/aeroelastic_results.h"
 #include "sting/io/results.h"
-#include "sting/core/errors.h"
 
 namespace sting::cli {
 namespace {

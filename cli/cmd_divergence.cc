@@ -12,9 +12,9 @@
 
 #include "common.h"
 #include "sting/aero/static_aeroelastic.h"
+#include "sting/core/errors.h"
 #include "sting/io/aero_results.h"
 #include "sting/io/results.h"
-#include "sting/core/errors.h"
 
 namespace sting::cli {
 namespace {

@@ -10,12 +10,12 @@
 #include <memory>
 
 #include "common.h"
+#include "sting/core/errors.h"
 #include "sting/identify/identify.h"
 #include "sting/io/identify_results.h"
 #include "sting/io/json_reader.h"
 #include "sting/io/problem_reader.h"
 #include "sting/io/results.h"
-#include "sting/core/errors.h"
 
 namespace sting::cli {
 namespace {

@@ -9,10 +9,10 @@
 #include "common.h"
 #include "sting/beam/beam_model.h"
 #include "sting/beam/lumping.h"
+#include "sting/core/errors.h"
 #include "sting/io/modes_results.h"
 #include "sting/io/problem_reader.h"
 #include "sting/io/results.h"
-#include "sting/core/errors.h"
 
 namespace sting::cli {
 namespace {

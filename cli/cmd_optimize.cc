@@ -11,12 +11,12 @@
 #include <memory>
 
 #include "common.h"
+#include "sting/core/errors.h"
 #include "sting/io/json_reader.h"
 #include "sting/io/optimize_reader.h"
 #include "sting/io/optimize_results.h"
-#include "sting/io/results.h"
 #include "sting/io/problem_reader.h"
-#include "sting/core/errors.h"
+#include "sting/io/results.h"
 #include "sting/optimize/optimizer.h"
 
 namespace sting::cli {

@@ -9,11 +9,11 @@
 #include <memory>
 
 #include "common.h"
+#include "sting/core/errors.h"
 #include "sting/dynamics/transient.h"
 #include "sting/io/problem_reader.h"
 #include "sting/io/results.h"
 #include "sting/io/transient_results.h"
-#include "sting/core/errors.h"
 
 namespace sting::cli {
 namespace {

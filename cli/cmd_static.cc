@@ -8,9 +8,9 @@
 #include "sting/beam/beam_model.h"
 #include "sting/beam/rayleigh.h"
 #include "sting/beam/statics.h"
+#include "sting/core/errors.h"
 #include "sting/io/problem_reader.h"
 #include "sting/io/results.h"
-#include "sting/core/errors.h"
 
 namespace sting::cli {
 namespace {

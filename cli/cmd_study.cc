@@ -12,11 +12,11 @@
 #include <memory>
 
 #include "common.h"
+#include "sting/app/study.h"
+#include "sting/core/errors.h"
 #include "sting/io/optimize_results.h"
 #include "sting/io/study_reader.h"
 #include "sting/io/study_results.h"
-#include "sting/core/errors.h"
-#include "sting/app/study.h"
 
 namespace sting::cli {
 namespace {

@@ -11,11 +11,11 @@
 #include <filesystem>
 #include <sstream>
 
+#include "sting/core/errors.h"
 #include "sting/io/atomic_file.h"
 #include "sting/io/json_reader.h"
 #include "sting/io/optimize_results.h"
 #include "sting/io/problem_reader.h"
-#include "sting/core/errors.h"
 #include "sting/model/units.h"
 
 namespace sting::cli {

@@ -11,11 +11,11 @@
 #include <memory>
 
 #include "sting/aero/aero_system.h"
+#include "sting/app/analyses.h"
 #include "sting/beam/beam_model.h"
 #include "sting/beam/influence.h"
 #include "sting/beam/lumping.h"
 #include "sting/model/problem.h"
-#include "sting/app/analyses.h"
 
 namespace sting::cli {
 

@@ -3,7 +3,7 @@ include(GoogleTest)
 
 function(sting_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE sting::core GTest::gtest GTest::gtest_main sting_warnings)
+  target_link_libraries(${name} PRIVATE sting::sting Boost::headers GTest::gtest GTest::gtest_main sting_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     STING_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -37,7 +37,17 @@ add_dependencies(cli_test sting_cli)
 # The fuzz corpora replayed as ordinary tests (tests/fuzz/run.sh fuzzes).
 foreach(target problem_reader units csv identify study)
   add_executable(replay_${target} fuzz/fuzz_${target}.cc fuzz/replay_main.cc)
-  target_link_libraries(replay_${target} PRIVATE sting::core sting_warnings)
+  target_link_libraries(replay_${target} PRIVATE sting::sting sting_warnings)
   add_test(NAME fuzz_corpus_${target}
            COMMAND replay_${target} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target})
 endforeach()
+
+# The architecture: no include goes up the layers (the build runs the same
+# check), and no function in src/ is longer than 120 lines, except those in
+# tests/tools/long_functions.txt, which may not grow.
+add_test(NAME layers
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR})
+add_test(NAME function_lengths
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/function_lengths.py --max 120
+                 --allow ${CMAKE_CURRENT_SOURCE_DIR}/tools/long_functions.txt src
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -13,8 +13,8 @@
 
 #include <filesystem>
 
-#include "sting/io/study_reader.h"
 #include "sting/app/study.h"
+#include "sting/io/study_reader.h"
 
 namespace sting {
 namespace {

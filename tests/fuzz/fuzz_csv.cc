@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "sting/io/csv_reader.h"
 #include "sting/core/errors.h"
+#include "sting/io/csv_reader.h"
 #include "sting/model/history.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -13,9 +13,9 @@
 #include "sting/beam/modes.h"
 #include "sting/beam/rayleigh.h"
 #include "sting/beam/statics.h"
+#include "sting/core/errors.h"
 #include "sting/io/json_reader.h"
 #include "sting/io/problem_reader.h"
-#include "sting/core/errors.h"
 #include "sting/optimize/evaluator.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

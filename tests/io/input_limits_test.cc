@@ -10,10 +10,10 @@
 #include <fstream>
 #include <string>
 
+#include "sting/core/errors.h"
 #include "sting/io/input_file.h"
 #include "sting/io/json_reader.h"
 #include "sting/io/study_reader.h"
-#include "sting/core/errors.h"
 
 namespace sting {
 namespace {

@@ -9,12 +9,14 @@
 #include <set>
 
 #include "../cli/cli_support.h"
+#include "sting/app/analyses.h"
+#include "sting/app/study.h"
+#include "sting/core/errors.h"
 #include "sting/io/problem_reader.h"
 #include "sting/io/study_reader.h"
 #include "sting/io/study_results.h"
-#include "sting/core/errors.h"
-#include "sting/app/analyses.h"
-#include "sting/app/study.h"
+#include "sting/study/pareto.h"
+#include "sting/study/sensitivity.h"
 
 namespace sting::test {
 namespace {

@@ -9,8 +9,14 @@ opening brace to the line of the closing one. Lambdas and local classes
 count toward the function that holds them. Comments, strings and character
 literals are skipped.
 
-usage: function_lengths.py [--max N] [--top K] DIR...
+usage: function_lengths.py [--max N] [--top K] [--allow FILE] DIR...
 Exit status 1 when a function is longer than N lines (default 120).
+
+With --allow FILE, a ratchet: FILE lists functions that may stay longer than
+N, one a line as "LENGTH PATH NAME" (the path as found under DIR, '#' starts
+a comment). A listed function fails only when it grows beyond LENGTH; one
+that shrank, or is gone, is reported so that its entry can be lowered or
+removed.
 """
 import argparse
 import os
@@ -109,12 +115,29 @@ def functions(path):
     return results
 
 
+def read_allowed(path):
+    """{(path, name): length} from an allow-list file."""
+    allowed = {}
+    with open(path, encoding="utf-8") as f:
+        for number, line in enumerate(f, 1):
+            line = line.split("#", 1)[0].strip()
+            if not line:
+                continue
+            parts = line.split()
+            if len(parts) != 3 or not parts[0].isdigit():
+                sys.exit(f"{path}:{number}: expected LENGTH PATH NAME")
+            allowed[(parts[1], parts[2])] = int(parts[0])
+    return allowed
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--max", type=int, default=120)
     ap.add_argument("--top", type=int, default=0)
+    ap.add_argument("--allow", help="file of functions allowed over --max, with their length")
     ap.add_argument("dirs", nargs="+")
     a = ap.parse_args()
+    allowed = read_allowed(a.allow) if a.allow else {}
     found = []
     for d in a.dirs:
         for root, _, files in os.walk(d):
@@ -126,10 +149,31 @@ def main():
     found.sort(reverse=True)
     for length, p, begin, name in found[: a.top]:
         print(f"{length:5d}  {p}:{begin}  {name}")
-    long = [f for f in found if f[0] > a.max]
-    for length, p, begin, name in long:
-        print(f"{p}:{begin}: {name} is {length} lines, more than {a.max}", file=sys.stderr)
-    return 1 if long else 0
+    longest = {}  # (path, name): the longest such function (overloads share a name)
+    for length, p, begin, name in found:
+        key = (p.replace(os.sep, "/"), name)
+        if key not in longest or length > longest[key][0]:
+            longest[key] = (length, begin)
+    bad = 0
+    for length, p, begin, name in found:
+        if length <= a.max:
+            continue
+        limit = allowed.get((p.replace(os.sep, "/"), name))
+        if limit is None:
+            print(f"{p}:{begin}: {name} is {length} lines, more than {a.max}", file=sys.stderr)
+            bad += 1
+        elif length > limit:
+            print(f"{p}:{begin}: {name} is {length} lines, more than the {limit} it is allowed "
+                  f"({a.allow})", file=sys.stderr)
+            bad += 1
+    for (p, name), limit in sorted(allowed.items()):
+        now = longest.get((p, name))
+        if now is None:
+            print(f"note: {p}: {name} is listed in {a.allow} but not found: remove its entry")
+        elif now[0] < limit:
+            print(f"note: {p}:{now[1]}: {name} is {now[0]} lines, listed at {limit}: lower its entry"
+                  + (" (or remove it)" if now[0] <= a.max else ""))
+    return 1 if bad else 0
 
 
 if __name__ == "__main__":

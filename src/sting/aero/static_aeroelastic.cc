@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "sting/core/errors.h"
+#include "sting/core/station.h"
 
 namespace sting {
 namespace {
@@ -260,7 +261,7 @@ double AxialPhase(const AeroSystem& s, const BeamModel& model, double q) {
   for (const Piece& p : d.pieces) {
     double af = 0.0;
     for (const BodyOnLump& on : s.bodies)
-      if (std::max(on.x_b, 0.0) <= p.a + 1e-12 * model.length())
+      if (std::max(on.x_b, 0.0) <= p.a + StationTolerance(model.length()))
         af += q * s.aero->bodies[static_cast<std::size_t>(on.body)].area_m2 *
               s.aero->bodies[static_cast<std::size_t>(on.body)].CA;
     if (!(af > 0.0)) continue;

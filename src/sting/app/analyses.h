@@ -21,6 +21,7 @@
 #include "sting/beam/lumping.h"
 #include "sting/io/modes_results.h"
 #include "sting/io/optimize_results.h"
+#include "sting/model/analysis.h"
 #include "sting/model/problem.h"
 #include "sting/optimize/optimizer.h"
 
@@ -42,15 +43,6 @@ std::unique_ptr<AeroContext> BuildAeroContext(Problem problem, const std::string
 // The problem's load cases, or its self-weight alone when it has none.
 std::vector<LoadCase> LoadCasesOrSelfWeight(const Problem& problem);
 
-// `sting modes` options.
-struct ModesSettings {
-  int count = 6;
-  double tolerance = 1e-6;
-  BeamTheory theory = BeamTheory::kRayleigh;
-  // The Timoshenko estimate beside a reference without shear deformation
-  // (reference.shear); a study computes it only when a response asks.
-  bool shear = true;
-};
 ModesReport ComputeModes(const Problem& problem, const BeamModel& model,
                          const ModesSettings& settings);
 
@@ -78,24 +70,6 @@ struct OptimizeOutcome {
 };
 OptimizeOutcome RunOptimization(const nlohmann::json& source, const Problem& problem,
                                 const std::string& target_file);
-
-// The analyses a study can ask for, by the name that starts a response.
-enum class Analysis { kStatic, kModes, kDivergence, kTrim, kSimulate, kOptimize };
-inline constexpr const char* kAnalysisNames[] = {"static", "modes", "divergence",
-                                                 "trim", "simulate", "optimize"};
-std::optional<Analysis> AnalysisFromName(const std::string& name);
-const char* ToString(Analysis a);
-
-// The keys a response may start with after the analysis name: the command's
-// top-level JSON keys and, where a response is resolved inside one object
-// first, that object's keys (static: the first load case; divergence:
-// "divergence"; trim: "trim"; simulate: "summary").
-const std::vector<std::string>& ResponseKeys(Analysis a);
-
-struct AnalysisSettings {
-  ModesSettings modes;
-  int optimize_threads = 1;  // a study runs its cases in parallel instead
-};
 
 // One analysis of a problem with the command's default options: the JSON of
 // the command, or the reason it fails (what the command reports with exit 1:

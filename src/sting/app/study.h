@@ -13,35 +13,14 @@
 #include <string>
 #include <vector>
 
+#include "sting/core/errors.h"
 #include "sting/model/study.h"
+#include "sting/study/records.h"
 
 namespace sting {
 
-struct CaseRecord {
-  long index = 0;
-  std::vector<nlohmann::json> factors;    // the values set
-  std::vector<nlohmann::json> responses;  // number, bool, string or null
-  bool ok = false;
-  bool feasible = false;
-  std::string binding;  // the constraint with the least margin
-  std::string status;   // "ok" or "failed: <reason>"
-
-  nlohmann::json ToJson() const;
-  // Throws std::runtime_error for a record that does not match the study.
-  static CaseRecord FromJson(const nlohmann::json& j, const Study& study);
-};
-
-// The problem document of one case.
-nlohmann::json CaseProblem(const Study& study, const StudyCase& c);
-
 // Runs one case; never throws for a failing case (InterruptedError passes).
 CaseRecord RunCase(const Study& study, const StudyCase& c);
-
-// A response's value in its analysis's JSON, or an error message (and
-// `missing_index` set when what is missing is an array element, which a
-// factor may make exist).
-nlohmann::json ResolveResponse(const StudyResponse& r, const nlohmann::json& analysis,
-                               std::string* error, bool* missing_index = nullptr);
 
 // An input error in a case's or the base's problem as the study file shows
 // it: for an inline base, the pointer under /base of the study file.
@@ -62,9 +41,6 @@ std::vector<std::string> CheckResponsesOnBase(const Study& study);
 // refused). At most `limit` levels per factor are read.
 std::vector<std::string> CheckLevelsOnBase(const Study& study, std::size_t limit = 200);
 
-// The feasibility and binding constraint of a record's responses.
-void EvaluateConstraints(const Study& study, CaseRecord* record);
-
 struct StudyRunOptions {
   std::string out_dir;
   int jobs = 0;  // 0: every core
@@ -81,9 +57,6 @@ struct StudyRunSummary {
   bool interrupted = false;
   double seconds = 0.0;
 };
-
-// The cases of shard K of N: those with index % N == K - 1.
-bool InShard(long index, int shard, int shards);
 
 // An exclusive lock on DIR/.lock: two runs appending to one cases.jsonl
 // would lose records. Another run holding it is an InputError; a file
@@ -139,8 +112,5 @@ bool CheckSameStudy(const Study& study, const std::string& dir, const char* advi
 // The text of DIR/study.json: the study's definition, its case count and
 // the shard ("K/N", or "merged").
 std::string StudyHeader(const Study& study, const std::string& shard);
-
-// JSON text that never throws on bytes that are not UTF-8 (replaced).
-std::string DumpJson(const nlohmann::json& j, int indent);
 
 }  // namespace sting

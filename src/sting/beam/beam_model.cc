@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "sting/beam/quadrature.h"
+#include "sting/core/station.h"
 
 namespace sting {
 namespace {
@@ -62,7 +63,7 @@ double BeamModel::AllowableStress(int k) const {
 
 const Joint* BeamModel::JointAt(double x) const {
   // joints_ is sorted by x, and two joints are further apart than tol.
-  const double tol = 1e-12 * length_;
+  const double tol = StationTolerance(length_);
   const auto it = std::lower_bound(joints_.begin(), joints_.end(), x - tol,
                                    [](const Joint& j, double v) { return j.x_m < v; });
   if (it != joints_.end() && std::fabs(it->x_m - x) <= tol) return &*it;
@@ -78,7 +79,7 @@ bool BeamModel::RootIsElastic() const {
 Discretization Discretize(const BeamModel& model,
                           const std::vector<double>& points, int order) {
   const double L = model.length();
-  const double tol = 1e-12 * L;
+  const double tol = StationTolerance(L);
   // (x, rank): section ends (0) win over joints (1) and other points (2)
   // when points closer than tol merge, so a load at a section end lands on
   // the section end itself.
@@ -181,7 +182,7 @@ double SnapToBreakpoint(const Discretization& d, double x, double length) {
 }
 
 int FindBreakpoint(const Discretization& d, double x, double length) {
-  const double tol = 1e-12 * length;
+  const double tol = StationTolerance(length);
   const auto it = std::lower_bound(d.breakpoints.begin(), d.breakpoints.end(),
                                    x - tol);
   if (it != d.breakpoints.end() && std::fabs(*it - x) <= tol)

@@ -10,6 +10,7 @@
 
 #include "sting/beam/quadrature.h"
 #include "sting/core/errors.h"
+#include "sting/core/station.h"
 
 namespace sting {
 namespace {
@@ -43,7 +44,7 @@ bool EffectivelyRigid(const BeamModel& model, const Joint& joint, bool rotationa
 
 Mesh BuildMesh(const Problem& problem, const BeamModel& model, double h) {
   const double L = model.length();
-  const double tol = 1e-12 * L;
+  const double tol = StationTolerance(L);
   std::vector<double> points;
   for (int k = 0; k <= model.section_count(); ++k) points.push_back(model.section_start(k));
   for (const auto& m : problem.masses)
@@ -275,23 +276,6 @@ void Subspace(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<do
 
 }  // namespace
 
-std::string ToString(BeamTheory theory) {
-  switch (theory) {
-    case BeamTheory::kEulerBernoulli: return "euler-bernoulli";
-    case BeamTheory::kRayleigh: return "rayleigh";
-    case BeamTheory::kTimoshenko: return "timoshenko";
-  }
-  return "rayleigh";
-}
-
-BeamTheory BeamTheoryFromString(const std::string& text) {
-  if (text == "euler-bernoulli") return BeamTheory::kEulerBernoulli;
-  if (text == "rayleigh") return BeamTheory::kRayleigh;
-  if (text == "timoshenko") return BeamTheory::kTimoshenko;
-  throw std::invalid_argument("unknown beam theory '" + text +
-                              "' (valid: euler-bernoulli, rayleigh, timoshenko)");
-}
-
 double CowperShearCoefficient(double nu, double m) {
   const double m2 = m * m, q = (1.0 + m2) * (1.0 + m2);
   return 6.0 * (1.0 + nu) * q / ((7.0 + 6.0 * nu) * q + (20.0 + 12.0 * nu) * m2);
@@ -327,7 +311,7 @@ FiniteElementSolution SolveFiniteElement(const Problem& problem, const BeamModel
     double dx = m.cg_dx_m;
     if (m.x_m > 0.0) {
       node = static_cast<std::size_t>(
-          std::lower_bound(mesh.x.begin(), mesh.x.end(), m.x_m - 1e-12 * model.length()) - mesh.x.begin());
+          std::lower_bound(mesh.x.begin(), mesh.x.end(), m.x_m - StationTolerance(model.length())) - mesh.x.begin());
     } else {
       dx = m.x_m + m.cg_dx_m;
     }

@@ -54,18 +54,10 @@
 #include <vector>
 
 #include "sting/beam/beam_model.h"
+#include "sting/model/analysis.h"
 #include "sting/model/problem.h"
 
 namespace sting {
-
-enum class BeamTheory {
-  kEulerBernoulli,  // bending only, no cross-section rotary inertia
-  kRayleigh,        // bending with the cross-sections' rotary inertia rho I
-  kTimoshenko,      // rotary inertia and shear deformation
-};
-std::string ToString(BeamTheory theory);
-// Throws std::invalid_argument listing the valid spellings.
-BeamTheory BeamTheoryFromString(const std::string& text);
 
 // Cowper's shear coefficient of a hollow circle (hole ratio m = r_hole / r).
 double CowperShearCoefficient(double poisson_ratio, double hole_ratio);

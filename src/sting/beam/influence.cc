@@ -6,13 +6,14 @@
 #include <string>
 
 #include "sting/core/errors.h"
+#include "sting/core/station.h"
 
 namespace sting {
 
 void CheckInfluenceStations(const BeamModel& model,
                             const std::vector<double>& stations) {
   const double L = model.length();
-  const double tol = 1e-12 * L;
+  const double tol = StationTolerance(L);
   if (stations.empty()) throw std::invalid_argument("no stations");
   int on_extension = 0;
   for (std::size_t i = 0; i < stations.size(); ++i) {
@@ -67,7 +68,7 @@ Eigen::MatrixXd WeightedFlexibility(
     mu1[p] = s1;
     mu2[p] = s2;
   }
-  const double tol = 1e-12 * model.length();
+  const double tol = StationTolerance(model.length());
   Eigen::MatrixXd C(2 * n, 2 * n);
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
@@ -130,7 +131,7 @@ Eigen::MatrixXd RotationInfluence(const BeamModel& model,
     return static_cast<std::size_t>(k);
   };
   const int n = static_cast<int>(a.size());
-  const double tol = 1e-12 * L;
+  const double tol = StationTolerance(L);
   Eigen::MatrixXd R(static_cast<Eigen::Index>(points.size()), 2 * n);
   for (std::size_t p = 0; p < points.size(); ++p) {
     const double x = std::max(points[p], 0.0);

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "sting/beam/quadrature.h"
+#include "sting/core/station.h"
 
 namespace sting {
 namespace {
@@ -369,7 +370,7 @@ StaticResult SolveStatic(const BeamModel& model, const Loads& loads,
   std::sort(xs.begin(), xs.end());
   xs.erase(std::unique(xs.begin(), xs.end(),
                        [&](double a, double b) {
-                         return std::fabs(a - b) <= 1e-12 * L;
+                         return SameStation(a, b, L);
                        }),
            xs.end());
   const MomentField moments(model, field.loads);

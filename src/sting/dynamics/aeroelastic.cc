@@ -9,8 +9,8 @@
 #include <numbers>
 
 #include "sting/aero/static_aeroelastic.h"
-#include "sting/dynamics/transient.h"
 #include "sting/core/errors.h"
+#include "sting/dynamics/transient.h"
 
 namespace sting {
 namespace {

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <boost/numeric/odeint.hpp>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -12,6 +11,7 @@
 #include "sting/beam/influence.h"
 #include "sting/beam/modes.h"
 #include "sting/core/errors.h"
+#include "sting/core/station.h"
 
 namespace sting {
 namespace {
@@ -198,7 +198,7 @@ TransientModel::TransientModel(const Problem& problem, const BeamModel& model,
     if (a > 0.0 && a < length_) breaks.push_back(a);
   std::sort(breaks.begin(), breaks.end());
   breaks.erase(std::unique(breaks.begin(), breaks.end(),
-                           [&](double u, double w) { return w - u <= 1e-12 * length_; }),
+                           [&](double u, double w) { return SameStation(u, w, length_); }),
                breaks.end());
   auto add = [&](double x, int section) {
     const SectionProperties sp = model.PropertiesAt(section, x);
@@ -214,7 +214,7 @@ TransientModel::TransientModel(const Problem& problem, const BeamModel& model,
     const double x = breaks[i];
     const int k = model.SectionAt(x);
     add(x, k);
-    if (k > 0 && std::fabs(model.section_start(k) - x) <= 1e-12 * length_) add(x, k - 1);
+    if (k > 0 && SameStation(model.section_start(k), x, length_)) add(x, k - 1);
     if (i + 1 < breaks.size())
       for (int j = 1; j <= 3; ++j) {
         const double xi = x + (breaks[i + 1] - x) * j / 4.0;
@@ -226,7 +226,7 @@ TransientModel::TransientModel(const Problem& problem, const BeamModel& model,
   for (std::size_t s = 0; s < samples_.size(); ++s) {
     for (int j = 0; j < n_; ++j) {
       const double a = stations[static_cast<std::size_t>(j)];
-      if (a > samples_[s].x + 1e-12 * length_) continue;
+      if (a > samples_[s].x + StationTolerance(length_)) continue;
       S(static_cast<Eigen::Index>(s), j) = samples_[s].x - a;
       S(static_cast<Eigen::Index>(s), n_ + j) = 1.0;
     }

@@ -17,9 +17,9 @@
 #include "sting/beam/lumping.h"
 #include "sting/beam/modes.h"
 #include "sting/beam/statics.h"
-#include "sting/dynamics/transient.h"
-#include "sting/io/identify_reader.h"
 #include "sting/core/errors.h"
+#include "sting/core/parallel.h"
+#include "sting/dynamics/transient.h"
 #include "sting/optimize/optimizer.h"
 
 namespace sting {

@@ -9,8 +9,8 @@
 #include <numbers>
 #include <set>
 
-#include "sting/io/csv_reader.h"
 #include "sting/core/errors.h"
+#include "sting/io/csv_reader.h"
 
 namespace sting {
 namespace {

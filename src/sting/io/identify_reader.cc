@@ -11,9 +11,9 @@
 #include "sting/beam/beam_model.h"
 #include "sting/beam/lumping.h"
 #include "sting/beam/modes.h"
+#include "sting/core/errors.h"
 #include "sting/io/aero_reader.h"
 #include "sting/io/csv_reader.h"
-#include "sting/core/errors.h"
 
 namespace sting {
 namespace {
@@ -22,23 +22,24 @@ using QK = QuantityKind;
 
 struct KindInfo {
   IdentifyKind kind;
-  const char* name;
   QK quantity;
 };
 
+// The parameters by kind (named by ToString(IdentifyKind)), with the kind
+// of quantity of their values.
 constexpr KindInfo kKinds[] = {
-    {IdentifyKind::kFcof, "fcof", QK::kDimensionless},
-    {IdentifyKind::kFcom, "fcom", QK::kDimensionless},
-    {IdentifyKind::kCoulombForce, "coulomb_force", QK::kForce},
-    {IdentifyKind::kCoulombMoment, "coulomb_moment", QK::kMoment},
-    {IdentifyKind::kViscousRatio, "viscous_ratio", QK::kDimensionless},
-    {IdentifyKind::kRayleighMass, "rayleigh_mass", QK::kFrequency},
-    {IdentifyKind::kRayleighStiffness, "rayleigh_stiffness", QK::kTime},
-    {IdentifyKind::kStiffnessScale, "stiffness_scale", QK::kDimensionless},
-    {IdentifyKind::kJointKTheta, "joint_k_theta", QK::kRotationalStiffness},
-    {IdentifyKind::kJointKz, "joint_k_z", QK::kTranslationalStiffness},
-    {IdentifyKind::kTimeShift, "time_shift", QK::kTime},
-    {IdentifyKind::kOffset, "offset", QK::kDimensionless},  // the signal's kind
+    {IdentifyKind::kFcof, QK::kDimensionless},
+    {IdentifyKind::kFcom, QK::kDimensionless},
+    {IdentifyKind::kCoulombForce, QK::kForce},
+    {IdentifyKind::kCoulombMoment, QK::kMoment},
+    {IdentifyKind::kViscousRatio, QK::kDimensionless},
+    {IdentifyKind::kRayleighMass, QK::kFrequency},
+    {IdentifyKind::kRayleighStiffness, QK::kTime},
+    {IdentifyKind::kStiffnessScale, QK::kDimensionless},
+    {IdentifyKind::kJointKTheta, QK::kRotationalStiffness},
+    {IdentifyKind::kJointKz, QK::kTranslationalStiffness},
+    {IdentifyKind::kTimeShift, QK::kTime},
+    {IdentifyKind::kOffset, QK::kDimensionless},  // the signal's kind
 };
 
 QK SignalKind(TraceQuantity q) { return q == TraceQuantity::kTheta1 ? QK::kAngle : QK::kLength; }
@@ -160,10 +161,10 @@ IdentifyParameter ReadParameter(const JsonNode& node, const IdentifySettings& s,
   const std::string kind = kn.String();
   const KindInfo* info = nullptr;
   for (const KindInfo& k : kKinds)
-    if (kind == k.name) info = &k;
+    if (kind == ToString(k.kind)) info = &k;
   if (!info) {
     std::string valid;
-    for (const KindInfo& k : kKinds) valid += fmt::format("{}\"{}\"", valid.empty() ? "" : ", ", k.name);
+    for (const KindInfo& k : kKinds) valid += fmt::format("{}\"{}\"", valid.empty() ? "" : ", ", ToString(k.kind));
     kn.Fail(fmt::format("unknown parameter '{}' (valid: {})", EchoInput(kind), valid));
   }
   p.kind = info->kind;
@@ -281,49 +282,6 @@ IdentifyParameter ReadParameter(const JsonNode& node, const IdentifySettings& s,
 
 }  // namespace
 
-bool IsDamping(IdentifyKind kind) {
-  switch (kind) {
-    case IdentifyKind::kFcof:
-    case IdentifyKind::kFcom:
-    case IdentifyKind::kCoulombForce:
-    case IdentifyKind::kCoulombMoment:
-    case IdentifyKind::kViscousRatio:
-    case IdentifyKind::kRayleighMass:
-    case IdentifyKind::kRayleighStiffness:
-      return true;
-    default:
-      return false;
-  }
-}
-
-bool IsStiffness(IdentifyKind kind) {
-  return kind == IdentifyKind::kStiffnessScale || kind == IdentifyKind::kJointKTheta ||
-         kind == IdentifyKind::kJointKz;
-}
-
-std::string ToString(TraceQuantity quantity) {
-  switch (quantity) {
-    case TraceQuantity::kTheta1: return "theta_1";
-    case TraceQuantity::kZ1: return "z_1";
-    case TraceQuantity::kZNose: return "z_nose";
-  }
-  return "?";
-}
-
-std::string ToString(IdentifyKind kind) {
-  for (const KindInfo& k : kKinds)
-    if (k.kind == kind) return k.name;
-  return "?";
-}
-
-std::string ToString(DampingLaw law) {
-  switch (law) {
-    case DampingLaw::kCoulombLike: return "coulomb_like";
-    case DampingLaw::kCoulomb: return "coulomb";
-    case DampingLaw::kViscous: return "viscous";
-  }
-  return "?";
-}
 
 IdentifySettings ReadIdentify(const JsonNode& node, const Problem& problem) {
   node.ExpectObject({"runs", "calibration", "frequencies", "parameters", "fit", "compare_laws"});

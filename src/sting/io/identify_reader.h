@@ -37,9 +37,4 @@ inline constexpr const char* kIdentifyAlgorithms[] = {"LN_BOBYQA", "LN_NELDERMEA
 // `node` is /identify of a problem whose other blocks are read.
 IdentifySettings ReadIdentify(const JsonNode& node, const Problem& problem);
 
-// "theta_1", "z_1", "z_nose".
-std::string ToString(TraceQuantity quantity);
-std::string ToString(IdentifyKind kind);
-std::string ToString(DampingLaw law);
-
 }  // namespace sting

@@ -8,8 +8,8 @@
 #include <set>
 #include <stdexcept>
 
-#include "sting/io/input_file.h"
 #include "sting/core/errors.h"
+#include "sting/io/input_file.h"
 
 namespace sting {
 namespace {

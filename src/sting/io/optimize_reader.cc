@@ -17,13 +17,6 @@ using QK = QuantityKind;
 // As for the sections: no wind-tunnel sting is longer or wider than 1000 m.
 constexpr double kMaxDimension_m = 1000.0;
 
-constexpr std::pair<const char*, DesignField> kFields[] = {
-    {"r_start", DesignField::kRStart},
-    {"r_end", DesignField::kREnd},
-    {"r_hole", DesignField::kRHole},
-    {"length", DesignField::kLength},
-};
-
 struct ObjectiveInfo {
   const char* name;
   ObjectiveKind kind;
@@ -49,7 +42,7 @@ std::string QuotedList(const Range& names) {
 
 std::string FieldList() {
   std::vector<std::string> names;
-  for (const auto& [name, field] : kFields) names.emplace_back(name);
+  for (const auto& [name, field] : kDesignFields) names.emplace_back(name);
   return QuotedList(names);
 }
 
@@ -545,18 +538,6 @@ class Reader {
 };
 
 }  // namespace
-
-std::string ToString(DesignField field) {
-  for (const auto& [name, f] : kFields)
-    if (f == field) return name;
-  return "unknown";
-}
-
-std::optional<DesignField> DesignFieldFromString(std::string_view text) {
-  for (const auto& [name, f] : kFields)
-    if (text == name) return f;
-  return std::nullopt;
-}
 
 OptimizeSettings ReadOptimize(const JsonNode& node, const Problem& problem,
                               const std::map<std::string, Material>& materials,

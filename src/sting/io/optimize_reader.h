@@ -99,7 +99,4 @@ OptimizeSettings ReadOptimize(const JsonNode& node, const Problem& problem,
                               const std::map<std::string, Material>& materials,
                               const std::vector<std::string>& section_names);
 
-// "r_start", "r_end", "r_hole", "length"; nullopt for anything else.
-std::optional<DesignField> DesignFieldFromString(std::string_view text);
-
 }  // namespace sting

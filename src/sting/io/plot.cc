@@ -9,8 +9,8 @@
 #include <filesystem>
 #include <sstream>
 
-#include "sting/io/atomic_file.h"
 #include "sting/core/errors.h"
+#include "sting/io/atomic_file.h"
 
 namespace sting {
 namespace {

@@ -10,27 +10,13 @@
 #include <numeric>
 #include <unordered_map>
 
-#include "sting/beam/fem.h"
+#include "sting/core/errors.h"
 #include "sting/io/json_reader.h"
 #include "sting/io/problem_reader.h"
-#include "sting/core/errors.h"
+#include "sting/study/design.h"
 
 namespace sting {
 namespace {
-
-// splitmix64: a small, fully specified generator, so a seeded Latin
-// hypercube is the same on every machine and every shard.
-struct SplitMix64 {
-  std::uint64_t state;
-  std::uint64_t Next() {
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31);
-  }
-  double Uniform() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }  // [0, 1)
-  std::size_t Below(std::size_t n) { return static_cast<std::size_t>(Uniform() * static_cast<double>(n)); }
-};
 
 nlohmann::json::json_pointer ParsePointer(const JsonNode& node) {
   const std::string text = node.String();
@@ -66,21 +52,6 @@ std::optional<QuantityKind> KindOfDimension(const Dimension& d) {
   for (int k = static_cast<int>(QuantityKind::kDimensionless); k <= static_cast<int>(QuantityKind::kPerAngle); ++k)
     if (DimensionOf(static_cast<QuantityKind>(k)) == d) return static_cast<QuantityKind>(k);
   return std::nullopt;
-}
-
-// A range value, with the factor's unit when it has one.
-nlohmann::json RangeValue(double v, const std::string& unit) {
-  if (unit.empty()) return v;
-  return fmt::format("{} {}", v, unit);
-}
-
-bool SameLevel(const StudyFactor& f, const nlohmann::json& a, const nlohmann::json& b, UnitSystem units) {
-  if (a.is_number() && b.is_number()) return a.get<double>() == b.get<double>();
-  if (!f.unit.empty()) {
-    const auto x = FactorNumber(f, a, units), y = FactorNumber(f, b, units);
-    if (x && y) return std::fabs(*x - *y) <= 1e-12 * std::max(std::fabs(*x), std::fabs(*y));
-  }
-  return a == b;
 }
 
 std::vector<std::string> SplitName(const std::string& name) {
@@ -134,12 +105,6 @@ StudyResponse ParseResponseName(const std::string& name, const std::string& file
     fail(fmt::format("'{}' is not a result of {} (known: {})", EchoInput(r.path[0].key), EchoInput(parts[0]),
                      fmt::join(keys, ", ")));
   return r;
-}
-
-std::string StudyConstraint::Describe(const std::string& name) const {
-  if (min && max) return fmt::format("{} <= {} <= {}", *min, name, *max);
-  if (min) return fmt::format("{} >= {}", name, *min);
-  return fmt::format("{} <= {}", name, *max);
 }
 
 Study ReadStudyFile(const std::string& path) { return ReadStudy(ReadJsonFile(path), path); }
@@ -355,19 +320,11 @@ Study ReadStudy(const nlohmann::json& json, const std::string& file) {
       if (lhs && factor.from == factor.to)
         range.Fail(fmt::format("empty range: from = to = {}", factor.from));
       if (!lhs) plan(range, static_cast<double>(count));
-      for (long i = 0; i < count; ++i) {
-        const double steps = static_cast<double>(std::max(count - 1, 1L));
-        double v = log ? factor.from * std::pow(factor.to / factor.from, static_cast<double>(i) / steps)
-                       : factor.from + (factor.to - factor.from) * static_cast<double>(i) / steps;
-        // Levels as an engineer writes them: 0.1, not 0.09999999999999999.
-        const double rounded = std::strtod(fmt::format("{:.12g}", v).c_str(), nullptr);
-        if (std::isfinite(rounded)) v = rounded;
-        if (i == count - 1 && count > 1) v = factor.to;
-        if (!factor.levels.empty() && SameLevel(factor, factor.levels.back(), RangeValue(v, factor.unit), study.units))
-          range.Fail(fmt::format("the range from {} to {} is too narrow for {} distinct levels", factor.from,
-                                 factor.to, count));
-        factor.levels.push_back(RangeValue(v, factor.unit));
-      }
+      auto levels = RangeLevels(factor, count, study.units);
+      if (!levels)
+        range.Fail(fmt::format("the range from {} to {} is too narrow for {} distinct levels", factor.from,
+                               factor.to, count));
+      factor.levels = std::move(*levels);
     }
     study.factors.push_back(std::move(factor));
   }
@@ -448,58 +405,18 @@ Study ReadStudy(const nlohmann::json& json, const std::string& file) {
     study.cases.push_back(std::move(c));
   };
   if (design == "grid") {
-    double total = 1.0;
-    for (const auto& f : study.factors) total *= static_cast<double>(f.levels.size());
-    const auto n = static_cast<std::size_t>(total);
-    for (std::size_t i = 0; i < n; ++i) {
-      std::vector<nlohmann::json> values(nf);
-      std::size_t rest = i;
-      for (std::size_t k = nf; k-- > 0;) {  // the last factor varies fastest
-        const std::size_t L = study.factors[k].levels.size();
-        values[k] = study.factors[k].levels[rest % L];
-        rest /= L;
-      }
-      add_case(std::move(values));
-    }
+    for (auto& values : GridCases(study.factors)) add_case(std::move(values));
   } else if (design == "one_at_a_time") {
-    std::vector<nlohmann::json> nominal;
-    for (const auto& f : study.factors) nominal.push_back(f.base);
-    add_case(nominal);
-    for (std::size_t k = 0; k < nf; ++k)
-      for (const auto& level : study.factors[k].levels) {
-        if (SameLevel(study.factors[k], level, study.factors[k].base, study.units)) continue;
-        std::vector<nlohmann::json> values = nominal;
-        values[k] = level;
-        add_case(std::move(values));
-        if (study.cases.size() > static_cast<std::size_t>(kMaxStudyCases))
-          factors.Fail(fmt::format("more than the limit of {} cases", kMaxStudyCases));
-      }
+    for (auto& values : OneAtATimeCases(study.factors, study.units)) add_case(std::move(values));
+    if (study.cases.size() > static_cast<std::size_t>(kMaxStudyCases))
+      factors.Fail(fmt::format("more than the limit of {} cases", kMaxStudyCases));
   } else if (design == "lhs") {
     const long samples = design_node->At("samples").Integer(1, kMaxStudyCases);
-    SplitMix64 rng{design_node->Has("seed")
-                       ? static_cast<std::uint64_t>(design_node->At("seed").Integer(0, 4294967295L))
-                       : 1u};
-    const auto n = static_cast<std::size_t>(samples);
-    std::vector<std::vector<nlohmann::json>> values(n, std::vector<nlohmann::json>(nf));
-    for (std::size_t k = 0; k < nf; ++k) {
-      const StudyFactor& f = study.factors[k];
-      std::vector<std::size_t> perm(n);
-      std::iota(perm.begin(), perm.end(), 0);
-      for (std::size_t i = n; i > 1; --i) std::swap(perm[i - 1], perm[rng.Below(i)]);
-      for (std::size_t i = 0; i < n; ++i) {
-        const double u = (static_cast<double>(perm[i]) + rng.Uniform()) / static_cast<double>(n);
-        if (f.kind == StudyFactor::Kind::kValues) {
-          values[i][k] = f.levels[std::min(f.levels.size() - 1,
-                                           static_cast<std::size_t>(u * static_cast<double>(f.levels.size())))];
-        } else {
-          const double v = f.kind == StudyFactor::Kind::kLogRange
-                               ? f.from * std::pow(f.to / f.from, u)
-                               : f.from + (f.to - f.from) * u;
-          values[i][k] = RangeValue(v, f.unit);
-        }
-      }
-    }
-    for (auto& v : values) add_case(std::move(v));
+    const std::uint64_t seed = design_node->Has("seed")
+                                   ? static_cast<std::uint64_t>(design_node->At("seed").Integer(0, 4294967295L))
+                                   : 1u;
+    for (auto& values : LatinHypercubeCases(study.factors, static_cast<std::size_t>(samples), seed))
+      add_case(std::move(values));
   } else {  // list
     if (!design_node->value().is_object()) design_node->Fail("a list design is {\"type\": \"list\", \"cases\": [...]}");
     const JsonNode cases = design_node->At("cases");

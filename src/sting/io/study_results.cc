@@ -9,6 +9,9 @@
 #include <map>
 #include <sstream>
 
+#include "sting/study/pareto.h"
+#include "sting/study/sensitivity.h"
+
 namespace sting {
 namespace {
 
@@ -31,18 +34,6 @@ std::string CsvValue(const nlohmann::json& v) {
   if (v.is_number()) return fmt::format("{}", v.get<double>());
   if (v.is_string()) return CsvField(v.get<std::string>());
   return CsvField(v.dump());
-}
-
-std::optional<double> Number(const nlohmann::json& v) {
-  if (v.is_number()) return v.get<double>();
-  if (v.is_boolean()) return v.get<bool>() ? 1.0 : 0.0;
-  return std::nullopt;
-}
-
-bool AtNominal(const Study& study, const CaseRecord& r, std::size_t except) {
-  for (std::size_t k = 0; k < study.factors.size(); ++k)
-    if (k != except && r.factors[k] != study.factors[k].base) return false;
-  return true;
 }
 
 std::string LevelText(const nlohmann::json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
@@ -70,98 +61,6 @@ std::string StudyCsv(const Study& study, const std::vector<CaseRecord>& records)
   return out;
 }
 
-nlohmann::json StudySensitivity(const Study& study, const std::vector<CaseRecord>& records) {
-  nlohmann::json out = nlohmann::json::object();
-  const bool oat = study.design == "one_at_a_time";
-  for (std::size_t i = 0; i < study.responses.size(); ++i) {
-    nlohmann::json per = nlohmann::json::object();
-    for (std::size_t k = 0; k < study.factors.size(); ++k) {
-      const StudyFactor& f = study.factors[k];
-      std::vector<double> xs, ys;
-      bool numeric = true;
-      std::map<std::string, std::pair<double, int>> levels;
-      for (const auto& rec : records) {
-        if (!rec.ok) continue;
-        if (oat && !AtNominal(study, rec, k)) continue;
-        const auto y = Number(rec.responses[i]);
-        if (!y || !std::isfinite(*y)) continue;
-        const auto x = FactorNumber(f, rec.factors[k], study.units);
-        if (x) xs.push_back(*x);
-        else numeric = false;
-        ys.push_back(*y);
-        auto& level = levels[LevelText(rec.factors[k])];
-        level.first += *y;
-        level.second += 1;
-      }
-      nlohmann::json s = {{"slope", nullptr}, {"standardized", nullptr}, {"main_effect", nullptr}};
-      if (numeric && xs.size() >= 2) {
-        const double n = static_cast<double>(xs.size());
-        double mx = 0, my = 0;
-        for (std::size_t j = 0; j < xs.size(); ++j) mx += xs[j] / n, my += ys[j] / n;
-        double sxx = 0, sxy = 0, syy = 0;
-        for (std::size_t j = 0; j < xs.size(); ++j) {
-          sxx += (xs[j] - mx) * (xs[j] - mx);
-          sxy += (xs[j] - mx) * (ys[j] - my);
-          syy += (ys[j] - my) * (ys[j] - my);
-        }
-        if (sxx > 0) {
-          const double slope = sxy / sxx;
-          s["slope"] = slope;
-          s["standardized"] = syy > 0 ? slope * std::sqrt(sxx / syy) : 0.0;
-        }
-      }
-      const bool repeated = levels.size() < ys.size();
-      if (levels.size() >= 2 && (repeated || oat)) {
-        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-        nlohmann::json means = nlohmann::json::object();
-        for (const auto& [name, sum] : levels) {
-          const double m = sum.first / sum.second;
-          lo = std::min(lo, m);
-          hi = std::max(hi, m);
-          means[name] = m;
-        }
-        s["main_effect"] = hi - lo;
-        if (levels.size() <= 32) s["level_means"] = means;
-      }
-      per[f.pointer] = s;
-    }
-    out[study.responses[i].name] = per;
-  }
-  return out;
-}
-
-std::vector<long> ParetoFront(const Study& study, const std::vector<CaseRecord>& records) {
-  std::vector<std::pair<long, std::vector<double>>> points;
-  for (const auto& rec : records) {
-    if (!rec.ok || !rec.feasible) continue;
-    std::vector<double> p;
-    for (const auto& t : study.pareto) {
-      const auto v = Number(rec.responses[t.response]);
-      if (!v || !std::isfinite(*v)) break;
-      p.push_back(t.maximize ? -*v : *v);  // every goal as a minimum
-    }
-    if (p.size() == study.pareto.size()) points.emplace_back(rec.index, std::move(p));
-  }
-  std::vector<long> front;
-  for (const auto& a : points) {
-    bool dominated = false;
-    for (const auto& b : points) {
-      if (&a == &b) continue;
-      bool no_worse = true, better = false;
-      for (std::size_t j = 0; j < a.second.size(); ++j) {
-        if (b.second[j] > a.second[j]) no_worse = false;
-        if (b.second[j] < a.second[j]) better = true;
-      }
-      if (no_worse && better) {
-        dominated = true;
-        break;
-      }
-    }
-    if (!dominated) front.push_back(a.first);
-  }
-  return front;
-}
-
 nlohmann::json StudyJson(const Study& study, const std::vector<CaseRecord>& records,
                          long expected_cases) {
   nlohmann::json j;
@@ -185,7 +84,7 @@ nlohmann::json StudyJson(const Study& study, const std::vector<CaseRecord>& reco
     double vlo = 0, vhi = 0;
     for (const auto& rec : records) {
       if (!rec.feasible) continue;
-      const auto v = Number(rec.responses[i]);
+      const auto v = ResponseNumber(rec.responses[i]);
       if (!v || !std::isfinite(*v)) continue;
       if (!lo || *v < vlo) lo = &rec, vlo = *v;
       if (!hi || *v > vhi) hi = &rec, vhi = *v;
@@ -280,7 +179,7 @@ std::vector<PlotOutcome> PlotStudy(const std::string& directory, const Study& st
       std::map<std::string, std::vector<std::pair<double, double>>> series;
       for (const auto& rec : records) {
         if (!rec.ok) continue;
-        const auto y = Number(rec.responses[i]);
+        const auto y = ResponseNumber(rec.responses[i]);
         if (!y || !std::isfinite(*y)) continue;
         const std::string name =
             group ? fmt::format("{} = {}", study.factors[*group].pointer, LevelText(rec.factors[*group])) : "cases";
@@ -315,8 +214,8 @@ std::vector<PlotOutcome> PlotStudy(const std::string& directory, const Study& st
     std::vector<std::pair<double, double>> fp;
     for (const auto& rec : records) {
       if (!rec.feasible) continue;
-      const auto x = Number(rec.responses[a]);
-      const auto y = Number(rec.responses[b]);
+      const auto x = ResponseNumber(rec.responses[a]);
+      const auto y = ResponseNumber(rec.responses[b]);
       if (!x || !y) continue;
       all.x.push_back(*x), all.y.push_back(*y);
       if (std::find(ids.begin(), ids.end(), rec.index) != ids.end()) fp.emplace_back(*x, *y);

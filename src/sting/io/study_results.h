@@ -10,22 +10,11 @@
 
 #include "sting/io/plot.h"
 #include "sting/model/study.h"
-#include "sting/app/study.h"
+#include "sting/study/records.h"
 
 namespace sting {
 
 std::string StudyCsv(const Study& study, const std::vector<CaseRecord>& records);
-
-// The sensitivity of each response to each factor over the cases that
-// completed: for a numeric factor the least-squares slope and its
-// standardised form (slope * sd(factor) / sd(response)); for every factor
-// with repeated levels the main effect (the spread of the response's mean
-// over the factor's levels). One-at-a-time designs use, for each factor, the
-// nominal case and that factor's own cases only.
-nlohmann::json StudySensitivity(const Study& study, const std::vector<CaseRecord>& records);
-
-// The non-dominated feasible cases under the study's Pareto goals.
-std::vector<long> ParetoFront(const Study& study, const std::vector<CaseRecord>& records);
 
 nlohmann::json StudyJson(const Study& study, const std::vector<CaseRecord>& records,
                          long expected_cases);

@@ -97,6 +97,12 @@ struct IdentifyParameter {
 // The damping laws compared by their residuals.
 enum class DampingLaw { kCoulombLike, kCoulomb, kViscous };
 
+// The names the problem file gives them: "theta_1", "z_1", "z_nose"; "fcof",
+// "fcom", ...; "coulomb_like", "coulomb", "viscous".
+std::string ToString(TraceQuantity quantity);
+std::string ToString(IdentifyKind kind);
+std::string ToString(DampingLaw law);
+
 struct IdentifySettings {
   std::vector<IdentifyRun> runs;
   std::vector<CalibrationPoint> calibration;

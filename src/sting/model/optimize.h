@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -13,6 +14,13 @@
 namespace sting {
 
 enum class DesignField { kRStart, kREnd, kRHole, kLength };
+// The fields by the names the problem file gives them.
+inline constexpr std::pair<const char*, DesignField> kDesignFields[] = {
+    {"r_start", DesignField::kRStart},
+    {"r_end", DesignField::kREnd},
+    {"r_hole", DesignField::kRHole},
+    {"length", DesignField::kLength},
+};
 
 // A section's field, free between bounds (SI: metres).
 struct DesignVariable {
@@ -114,5 +122,7 @@ struct OptimizeSettings {
 };
 
 std::string ToString(DesignField field);
+// "r_start", "r_end", "r_hole", "length"; nullopt for anything else.
+std::optional<DesignField> DesignFieldFromString(std::string_view text);
 
 }  // namespace sting

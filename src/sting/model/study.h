@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "sting/model/analysis.h"
 #include "sting/model/units.h"
-#include "sting/app/analyses.h"
 
 namespace sting {
 

@@ -16,8 +16,8 @@
 #include "sting/beam/lumping.h"
 #include "sting/beam/modes.h"
 #include "sting/beam/statics.h"
-#include "sting/dynamics/transient.h"
 #include "sting/core/errors.h"
+#include "sting/dynamics/transient.h"
 
 namespace sting {
 namespace {

@@ -74,11 +74,6 @@ struct OptimizeResult {
 // run.
 OptimizeResult Optimize(const Problem& problem);
 
-// Runs job(0) .. job(count - 1) on `threads` threads (0: every core). An
-// InterruptedError ends a job quietly; any other exception is rethrown
-// after all threads have joined.
-void RunParallel(std::size_t count, int threads, const std::function<void(std::size_t)>& job);
-
 // "NLOPT_XTOL_REACHED" for an nlopt::result.
 std::string NloptStatus(int result);
 

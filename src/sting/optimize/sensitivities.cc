@@ -47,6 +47,7 @@
 #include "sting/beam/lumping.h"
 #include "sting/beam/modes.h"
 #include "sting/beam/statics.h"
+#include "sting/core/station.h"
 #include "sting/optimize/evaluator.h"
 
 namespace sting {
@@ -96,7 +97,7 @@ const LoadCase* FindLoadCase(const Problem& p, const std::string& name) {
 bool TipLoads(const Problem& p, const LoadCase& lc, std::vector<double>* stations,
               Eigen::VectorXd* loads) {
   if (lc.self_weight) return false;
-  const double L = p.Length(), tol = 1e-12 * L;
+  const double L = p.Length(), tol = StationTolerance(L);
   stations->assign(1, 0.0);
   auto index = [&](double x) {
     for (std::size_t i = 0; i < stations->size(); ++i)

@@ -1,0 +1,68 @@
+#include "sting/model/identify.h"
+
+#include <utility>
+
+namespace sting {
+namespace {
+
+constexpr std::pair<IdentifyKind, const char*> kIdentifyKindNames[] = {
+    {IdentifyKind::kFcof, "fcof"},
+    {IdentifyKind::kFcom, "fcom"},
+    {IdentifyKind::kCoulombForce, "coulomb_force"},
+    {IdentifyKind::kCoulombMoment, "coulomb_moment"},
+    {IdentifyKind::kViscousRatio, "viscous_ratio"},
+    {IdentifyKind::kRayleighMass, "rayleigh_mass"},
+    {IdentifyKind::kRayleighStiffness, "rayleigh_stiffness"},
+    {IdentifyKind::kStiffnessScale, "stiffness_scale"},
+    {IdentifyKind::kJointKTheta, "joint_k_theta"},
+    {IdentifyKind::kJointKz, "joint_k_z"},
+    {IdentifyKind::kTimeShift, "time_shift"},
+    {IdentifyKind::kOffset, "offset"},
+};
+}  // namespace
+
+bool IsDamping(IdentifyKind kind) {
+  switch (kind) {
+    case IdentifyKind::kFcof:
+    case IdentifyKind::kFcom:
+    case IdentifyKind::kCoulombForce:
+    case IdentifyKind::kCoulombMoment:
+    case IdentifyKind::kViscousRatio:
+    case IdentifyKind::kRayleighMass:
+    case IdentifyKind::kRayleighStiffness:
+      return true;
+    default:
+      return false;
+  }
+}
+
+bool IsStiffness(IdentifyKind kind) {
+  return kind == IdentifyKind::kStiffnessScale || kind == IdentifyKind::kJointKTheta ||
+         kind == IdentifyKind::kJointKz;
+}
+
+std::string ToString(TraceQuantity quantity) {
+  switch (quantity) {
+    case TraceQuantity::kTheta1: return "theta_1";
+    case TraceQuantity::kZ1: return "z_1";
+    case TraceQuantity::kZNose: return "z_nose";
+  }
+  return "?";
+}
+
+std::string ToString(IdentifyKind kind) {
+  for (const auto& [k, name] : kIdentifyKindNames)
+    if (k == kind) return name;
+  return "?";
+}
+
+std::string ToString(DampingLaw law) {
+  switch (law) {
+    case DampingLaw::kCoulombLike: return "coulomb_like";
+    case DampingLaw::kCoulomb: return "coulomb";
+    case DampingLaw::kViscous: return "viscous";
+  }
+  return "?";
+}
+
+}  // namespace sting
