@@ -58,6 +58,7 @@ add_library(sting_core
   src/sting/beam/quadrature.cc
   src/sting/beam/beam_model.cc
   src/sting/beam/statics.cc
+  src/sting/beam/weibull.cc
   src/sting/beam/rayleigh.cc
   src/sting/beam/lumping.cc
   src/sting/beam/influence.cc
@@ -67,6 +68,7 @@ add_library(sting_core
   src/sting/aero/static_aeroelastic.cc
   src/sting/dynamics/transient.cc
   src/sting/dynamics/transient_run.cc
+  src/sting/dynamics/transient_failure.cc
   src/sting/dynamics/aeroelastic.cc
   src/sting/io/json_reader.cc
   src/sting/io/problem_reader.cc
@@ -74,6 +76,9 @@ add_library(sting_core
   src/sting/io/aero_reader.cc
   src/sting/io/simulation_reader.cc
   src/sting/io/optimize_reader.cc
+  src/sting/io/weibull_reader.cc
+  src/sting/io/weibull_results.cc
+  src/sting/strength/weibull_estimate.cc
   src/sting/io/identify_reader.cc
   src/sting/io/identify_results.cc
   src/sting/io/study_reader.cc
@@ -92,6 +97,7 @@ add_library(sting_core
   src/sting/optimize/evaluator.cc
   src/sting/optimize/optimizer.cc
   src/sting/optimize/sensitivities.cc
+  src/sting/optimize/failure_constraint.cc
 )
 add_library(sting::core ALIAS sting_core)
 target_include_directories(sting_core PUBLIC
@@ -115,6 +121,7 @@ add_executable(sting_cli
   cli/cmd_optimize.cc
   cli/cmd_identify.cc
   cli/cmd_study.cc
+  cli/cmd_weibull.cc
 )
 set_target_properties(sting_cli PROPERTIES OUTPUT_NAME sting
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -34,6 +34,7 @@ void SetupOptimize(CLI::App& app, Runner* runner);
 void SetupIdentify(CLI::App& app, Runner* runner);
 
 void SetupStudy(CLI::App& app, Runner* runner);
+void SetupWeibull(CLI::App& app, Runner* runner);
 
 // A value given on the command line: a number in the file's unit of the kind
 // (degrees for angles) or a string with its own unit. Throws InputError

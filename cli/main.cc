@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   sting::cli::SetupOptimize(app, &runner);
   sting::cli::SetupIdentify(app, &runner);
   sting::cli::SetupStudy(app, &runner);
+  sting::cli::SetupWeibull(app, &runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <stdexcept>
 
@@ -356,7 +357,34 @@ StaticResult SolveStatic(const BeamModel& model, const Loads& loads,
     result.stations.push_back(s);
   }
   FindStressExtremes(model, field.loads, d, &result);
+  if (HasWeibullSections(model)) {
+    std::vector<WeibullNode> nodes;
+    AppendWeibullNodes(model, d,
+                       [&](double x, bool root_side) {
+                         double m, v;
+                         moments.At(x, root_side, &m, &v);
+                         return m;
+                       },
+                       MomentPart::kMagnitude, &nodes);
+    std::vector<double> section_max;
+    for (const StressExtreme& e : result.section_max) section_max.push_back(e.stress_Pa);
+    result.failure_probability = EvaluateFailure(model, nodes, &section_max);
+  }
   return result;
+}
+
+MomentFunction MomentOf(const BeamModel& model, const Loads& loads) {
+  struct Held {
+    Loads loads;
+    MomentField field;
+    Held(const BeamModel& m, const Loads& l) : loads(l), field(m, loads) {}
+  };
+  const auto held = std::make_shared<const Held>(model, loads);
+  return [held](double x, bool root_side) {
+    double m, v;
+    held->field.At(x, root_side, &m, &v);
+    return m;
+  };
 }
 
 StaticResult SolveLoadCase(const Problem& problem, const BeamModel& model,

@@ -28,10 +28,12 @@
 #pragma once
 
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "sting/beam/beam_model.h"
+#include "sting/beam/weibull.h"
 #include "sting/model/problem.h"
 
 namespace sting {
@@ -93,6 +95,10 @@ struct StaticResult {
   // The largest stress of each section over its whole length (a section
   // without stress reports 0 at its start).
   std::vector<StressExtreme> section_max;
+  // The Weibull failure probability of the brittle sections (weibull.h),
+  // each section's reference stress its maximum above; empty when no
+  // section has a Weibull strength.
+  std::optional<FailureProbability> failure_probability;
 };
 
 struct StaticOptions {
@@ -111,6 +117,11 @@ StaticResult SolveStatic(const BeamModel& model, const Loads& loads,
 StaticResult SolveLoadCase(const Problem& problem, const BeamModel& model,
                            const LoadCase& load_case,
                            const StaticOptions& options = {});
+
+// M(x) of a load set, in the closed form of the statics (loads ahead of
+// x, the self-weight moment a polynomial per section), for the Weibull
+// integration. The function keeps its own copy of the loads.
+MomentFunction MomentOf(const BeamModel& model, const Loads& loads);
 
 // The deflection field on a discretisation, for Rayleigh's quotient and for
 // tests: values at every breakpoint and at every quadrature node.

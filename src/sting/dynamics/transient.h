@@ -111,6 +111,14 @@ class StateSeries {
   Eigen::Index count_ = 0;
 };
 
+// The Weibull failure probability over a run (transient_failure.cc): the
+// largest instantaneous value over the recorded samples, its time, and the
+// value of the pointwise stress envelope over the run (an upper bound, the
+// run's failure probability for a strength that does not depend on time).
+struct RunFailureProbability {
+  double value = 0.0, time = 0.0, envelope = 0.0;
+};
+
 struct TransientResult {
   int n = 0;
   std::vector<double> t;
@@ -132,6 +140,8 @@ struct TransientResult {
   bool diverged = false;
   std::string message;
   long steps = 0, rhs_evaluations = 0, friction_events = 0;
+  // Empty when no section has a Weibull strength.
+  std::optional<RunFailureProbability> failure_probability;
   // Back to the empty result, keeping the series' memory.
   void Reset();
 };
@@ -279,6 +289,15 @@ struct WindowFrequency {
   int crossings = 0;  // of the detrended signal
 };
 WindowFrequency EstimateFrequency(const std::vector<double>& t, const std::vector<double>& x);
+
+// The failure probability of recorded samples q (at times t) of the lumped
+// system with stiffness K at the lumps' stations; empty when no section has
+// a Weibull strength.
+std::optional<RunFailureProbability> RunFailure(const BeamModel& model,
+                                                const std::vector<Lump>& lumps,
+                                                const Eigen::MatrixXd& K,
+                                                const std::vector<double>& t,
+                                                const StateSeries& q);
 
 // Reads nothing: runs the problem's simulation block (which must exist).
 TransientResult Simulate(const Problem& problem, const BeamModel& model,

@@ -740,6 +740,7 @@ void TransientModel::Simulate(TransientResult* out) const {
   }
   res.z_1 = Summarise(res.t, z, res.window, z_amp);
   res.peak_stress_margin = model_.AllowableStress(res.peak_stress_section) / res.peak_stress - 1.0;
+  res.failure_probability = RunFailure(model_, lumps_, K_, res.t, res.q);
   if (!res.diverged) res.message = "completed";
 }
 

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "sting/io/results.h"
+#include "sting/io/weibull_results.h"
 
 namespace sting {
 namespace {
@@ -213,6 +214,8 @@ nlohmann::json TrimJson(const Problem& problem, const BeamModel& model,
       {"root_moment", o(t.structure.stations.back().moment_Nm, QK::kMoment)},
       {"max_stress", StressExtremeJson(problem.units, model, t.structure.max_stress, true)},
       {"min_margin", StressExtremeJson(problem.units, model, t.structure.min_margin, false)},
+      {"failure_probability",
+       FailureProbabilityJson(problem.units, model, t.structure.failure_probability)},
       {"stations", stations}};
   return {{"units", UnitsJson(problem.units)}, {"trim", trim}};
 }
@@ -253,6 +256,7 @@ std::string TrimTable(const Problem& problem, const BeamModel& model,
   const StressExtreme& mm = t.structure.min_margin;
   r += fmt::format("  min margin {:+.4f} at x = {:.6g} {} ({})\n", mm.margin,
                    o(mm.x_m, QK::kLength), L, model.section(mm.section).material.name);
+  r += FailureProbabilityTable(problem.units, model, t.structure.failure_probability);
   r += fmt::format("\n  {:>3} {:>10} {:>12} {:>11} {:>12} {:>12}  {}\n", "#", "x [" + L + "]",
                    "z [" + L + "]", "theta [deg]", "Q_z [" + F + "]", "Q_th [" + M + "]", "lump");
   for (int i = 0; i < s.n; ++i)

@@ -7,6 +7,7 @@
 #include <set>
 #include <utility>
 
+#include "sting/io/weibull_reader.h"
 #include "sting/model/errors.h"
 
 namespace sting {
@@ -83,6 +84,9 @@ class Reader {
     if (auto c = node.Find("constraints")) ReadConstraints(*c);
     if (auto m = node.Find("materials")) ReadMaterialChoices(*m);
     if (auto s = node.Find("solver")) ReadSolver(*s);
+    if (out_.constraints.max_failure_probability)
+      CheckFailureProbabilityMaterials(node.At("constraints").At("max_failure_probability"),
+                                       problem_, out_);
     return std::move(out_);
   }
 
@@ -399,7 +403,8 @@ class Reader {
   void ReadConstraints(const JsonNode& node) {
     node.ExpectObject({"stress", "brittle_safety_factor", "divergence_margin", "min_frequency",
                        "frequency_model", "max_mass", "max_weight", "envelope", "min_wall",
-                       "total_length", "settle_before_window", "transient_stress"});
+                       "total_length", "settle_before_window", "transient_stress",
+                       "max_failure_probability"});
     OptimizeConstraints& c = out_.constraints;
     if (auto s = node.Find("stress")) ReadStress(*s);
     if (auto b = node.Find("brittle_safety_factor")) {
@@ -452,6 +457,8 @@ class Reader {
       if (c.settle_before_window && !problem_.simulation->window_s)
         s->Fail("settling before the window needs the simulation's window (/simulation/window)");
     }
+    if (auto f = node.Find("max_failure_probability"))
+      ReadMaxFailureProbability(*f, problem_, &c);
     if (auto s = node.Find("transient_stress")) {
       c.transient_stress = s->Bool();
       if (c.transient_stress && !problem_.simulation)

@@ -21,7 +21,8 @@
 //       "min_wall": 0.5,
 //       "total_length": 127.5,
 //       "settle_before_window": true,
-//       "transient_stress": true
+//       "transient_stress": true,
+//       "max_failure_probability": 1e-4  // or {"value": 1e-4, "load_cases": ["c7"]}
 //     },
 //     "materials": [{"section": 0, "candidates": ["steel", "carbide"]}],
 //     "solver": {"library": "nlopt", "algorithm": "LD_SLSQP", "tolerance": 1e-8,
@@ -63,7 +64,9 @@
 //    r_max > 0; min_wall > 0; total_length > 0, needing a length variable and
 //    reachable within the bounds (links counted); settle_before_window and
 //    transient_stress booleans, true needing the simulation block (and
-//    settle_before_window its window).
+//    settle_before_window its window); max_failure_probability in (0, 1), a
+//    number (every load case) or {"value", "load_cases"} (as for stress),
+//    needing a Weibull strength on a section's material or a candidate.
 //  - materials: [{"section", "candidates"}], each section at most once,
 //    candidates a non-empty list of known material names without duplicates
 //    (resolved to the materials, with the file's overrides, in that order).

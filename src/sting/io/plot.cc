@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -63,7 +64,10 @@ PlotOutcome WritePlot(const std::string& directory, const PlotSpec& spec) {
     const PlotSeries& series = spec.series[s];
     for (std::size_t i = 0; i < series.x.size(); ++i) {
       csv += fmt::format("\"{}\",{:.10g},{:.10g}\n", series.title, series.x[i], series.y[i]);
-      dat += fmt::format("{:.10g} {:.10g}\n", series.x[i], series.y[i]);
+      // A point that is not a number breaks the line (a blank line).
+      dat += std::isfinite(series.x[i]) && std::isfinite(series.y[i])
+                 ? fmt::format("{:.10g} {:.10g}\n", series.x[i], series.y[i])
+                 : std::string("\n");
     }
     dat += "\n\n";
   }

@@ -11,7 +11,7 @@ namespace sting {
 
 struct PlotSeries {
   std::string title;
-  std::vector<double> x, y;
+  std::vector<double> x, y;  // a NaN point breaks the line
   bool points = false;  // markers only (lumped stations) instead of a line
 };
 

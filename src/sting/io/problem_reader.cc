@@ -13,6 +13,7 @@
 #include "sting/io/identify_reader.h"
 #include "sting/io/optimize_reader.h"
 #include "sting/io/simulation_reader.h"
+#include "sting/io/weibull_reader.h"
 #include "sting/model/errors.h"
 #include "sting_embedded_materials.h"
 
@@ -35,7 +36,8 @@ UnitSystem ReadUnits(const JsonNode& root) {
 // fields keep their values (an override of a library material).
 void ReadMaterialFields(const JsonNode& node, Material* m, bool partial) {
   node.ExpectObject({"name", "E", "specific_weight", "density", "yield_stress",
-                     "poisson_ratio", "brittle", "safety_factor", "source", "description"});
+                     "poisson_ratio", "brittle", "safety_factor", "weibull", "source",
+                     "description"});
   if (node.Has("specific_weight") && node.Has("density"))
     node.At("density").Fail("give either specific_weight or density, not both");
   if (auto v = node.Find("E"))
@@ -65,6 +67,12 @@ void ReadMaterialFields(const JsonNode& node, Material* m, bool partial) {
     if (!(sf > 0.0)) v->Fail(fmt::format("safety factor must be positive, found {}", sf));
     m->safety_factor = sf;
   }
+  if (auto v = node.Find("weibull")) m->weibull = ReadWeibullStrength(*v);
+  if (m->weibull && !m->brittle)
+    (node.Has("weibull") ? node.At("weibull") : node.At("brittle"))
+        .Fail(fmt::format("material '{}' has a Weibull strength but is not brittle: the "
+                          "failure probability is for brittle materials (\"brittle\": true)",
+                          m->name));
   if (auto v = node.Find("source")) m->source = v->String();
   if (auto v = node.Find("description")) v->String();
 }

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "sting/aero/aero_system.h"
+#include "sting/io/weibull_results.h"
 #include "sting/model/errors.h"
 
 namespace sting {
@@ -84,6 +85,7 @@ nlohmann::json UnitsJson(UnitSystem units) {
           {"strain", "1"},
           {"dynamic_pressure", o.label(QK::kStress)},
           {"area", o.label(QK::kArea)},
+          {"volume", o.label(QK::kVolume)},
           {"velocity", o.label(QK::kVelocity)},
           {"time", "s"},
           {"mass", o.label(QK::kMass)},
@@ -363,6 +365,7 @@ nlohmann::json StaticJson(const Problem& problem, const BeamModel& model,
                   {"rotation_deg", c.tip_rotation_rad * kRadToDeg}}},
          {"max_stress", ExtremeJson(o, model, c.max_stress, true)},
          {"min_margin", ExtremeJson(o, model, c.min_margin, false)},
+         {"failure_probability", FailureProbabilityJson(problem.units, model, c.failure_probability)},
          {"stations", stations}});
   }
   const double mass = IntegrateSegment(model, 0.0, model.length()).mass_kg;
@@ -401,6 +404,7 @@ std::string StaticTable(const Problem& problem, const BeamModel& model,
                      o(mm.x_m, QK::kLength), L, MaterialOf(model, mm.section));
     if (mm.margin < 0.0)
       t += "  WARNING: the stress exceeds the allowable (negative margin)\n";
+    t += FailureProbabilityTable(problem.units, model, c.failure_probability);
     t += fmt::format("  {:>11} {:>13} {:>12} {:>14} {:>12} {:>11} {:>9}  {}\n",
                      "x [" + L + "]", "z [" + L + "]", "theta [deg]",
                      "M [" + M + "]", "stress [" + S + "]", "strain", "margin",

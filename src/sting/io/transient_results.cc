@@ -60,6 +60,12 @@ nlohmann::json SimulateJson(const Problem& problem, const BeamModel& model,
                       {"x", o(r.min_margin_x, QK::kLength)},
                       {"material", model.section(r.min_margin_section).material.name}}},
       {"alpha_plunge_1_peak_deg", plunge * kRadToDeg},
+      {"failure_probability",
+       r.failure_probability
+           ? nlohmann::json{{"value", r.failure_probability->value},
+                            {"time", r.failure_probability->time},
+                            {"envelope", r.failure_probability->envelope}}
+           : nlohmann::json(nullptr)},
       {"diverged", r.diverged},
       {"message", r.message}};
   nlohmann::json sim = {
@@ -116,6 +122,11 @@ std::string SimulateTable(const Problem& problem, const BeamModel& model,
                    o(r.min_margin_x, QK::kLength), L,
                    model.section(r.min_margin_section).material.name, r.min_margin_time,
                    r.min_margin < 0 ? "  EXCEEDS THE ALLOWABLE" : "");
+  if (r.failure_probability)
+    t += fmt::format("  failure probability (Weibull) {:.4g} at t = {:.5g} s; of the stress "
+                     "envelope over the run {:.4g}\n",
+                     r.failure_probability->value, r.failure_probability->time,
+                     r.failure_probability->envelope);
   t += fmt::format("  {}\n", r.diverged ? "DIVERGED: " + r.message : r.message);
   return t;
 }

@@ -6,6 +6,21 @@
 
 namespace sting {
 
+// The two-parameter Weibull strength of a brittle material, from specimen
+// tests (`sting weibull`): specimens of effective volume (or, for surface
+// flaws, effective area) `effective_size` fail with probability 1 - 1/e when
+// their largest stress is `characteristic_strength_Pa`. The failure
+// probability of a sting section follows by the weakest link
+// (beam/weibull.h).
+struct WeibullStrength {
+  enum class Flaws { kVolume, kSurface };
+  double modulus = 0.0;  // m
+  double characteristic_strength_Pa = 0.0;  // sigma_theta of the specimens
+  Flaws flaws = Flaws::kVolume;
+  double effective_size = 0.0;  // m^3 (volume flaws) or m^2 (surface flaws)
+  std::string source;
+};
+
 struct Material {
   std::string name;
   double youngs_modulus_Pa = 0.0;
@@ -18,6 +33,9 @@ struct Material {
   // A material's own safety factor wins over the problem's (brittle carbide).
   std::optional<double> safety_factor;
   std::string source;  // where the figures come from
+  // A brittle material's Weibull strength: its sections then have a
+  // failure probability; without one they contribute none.
+  std::optional<WeibullStrength> weibull;
 };
 
 }  // namespace sting

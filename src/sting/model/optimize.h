@@ -78,6 +78,10 @@ struct OptimizeConstraints {
   // Run-time constraints from the transient (the simulation block).
   bool settle_before_window = false;  // theta_1 settles before the window opens
   bool transient_stress = false;      // transient peak stress <= allowable
+  // The Weibull failure probability of the whole sting (beam/weibull.h)
+  // under each of these load cases (all when empty) at most this.
+  std::optional<double> max_failure_probability;
+  std::vector<std::string> failure_probability_load_cases;
 };
 
 // Per-section material candidates, resolved from the library (with the

@@ -119,6 +119,7 @@ Dimension DimensionOf(QuantityKind kind) {
     case QuantityKind::kDimensionless: return Dim(0, 0, 0, 0);
     case QuantityKind::kLength: return Dim(0, 1, 0, 0);
     case QuantityKind::kArea: return Dim(0, 2, 0, 0);
+    case QuantityKind::kVolume: return Dim(0, 3, 0, 0);
     case QuantityKind::kForce: return Dim(1, 1, -2, 0);
     case QuantityKind::kMoment: return Dim(1, 2, -2, 0);
     case QuantityKind::kStress: return Dim(1, -1, -2, 0);
@@ -143,6 +144,7 @@ std::string KindName(QuantityKind kind) {
     case QuantityKind::kDimensionless: return "dimensionless number";
     case QuantityKind::kLength: return "length";
     case QuantityKind::kArea: return "area";
+    case QuantityKind::kVolume: return "volume";
     case QuantityKind::kForce: return "force";
     case QuantityKind::kMoment: return "moment";
     case QuantityKind::kStress: return "stress";
@@ -172,6 +174,7 @@ UnitInfo SystemUnit(UnitSystem system, QuantityKind kind) {
     case QuantityKind::kDimensionless: return {1.0, "1"};
     case QuantityKind::kLength: return {L, us ? "in" : "m"};
     case QuantityKind::kArea: return {L * L, us ? "in^2" : "m^2"};
+    case QuantityKind::kVolume: return {L * L * L, us ? "in^3" : "m^3"};
     case QuantityKind::kForce: return {F, us ? "lbf" : "N"};
     case QuantityKind::kMoment: return {F * L, us ? "lbf*in" : "N*m"};
     case QuantityKind::kStress: return {F / (L * L), us ? "psi" : "Pa"};

@@ -21,6 +21,7 @@ enum class QuantityKind {
   kDimensionless,
   kLength,
   kArea,
+  kVolume,
   kForce,
   kMoment,
   kStress,          // also modulus, pressure

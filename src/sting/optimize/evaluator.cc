@@ -18,6 +18,7 @@
 #include "sting/beam/statics.h"
 #include "sting/dynamics/transient.h"
 #include "sting/model/errors.h"
+#include "sting/optimize/failure_constraint.h"
 
 namespace sting {
 namespace {
@@ -347,6 +348,8 @@ Evaluation Evaluator::AnalyseProblem(Problem p) const {
           e.constraints.push_back(c);
         }
       }
+    for (FailureConstraintRow& row : FailureProbabilityConstraint(p, model, oc))
+      e.constraints.push_back(std::move(row.value));
     // Frequencies.
     bool need_lumped = oc.min_frequency_Hz && oc.frequency_model == FrequencyModel::kLumped;
     bool need_reference = oc.min_frequency_Hz && oc.frequency_model == FrequencyModel::kReference;

@@ -48,6 +48,7 @@
 #include "sting/beam/modes.h"
 #include "sting/beam/statics.h"
 #include "sting/optimize/evaluator.h"
+#include "sting/optimize/failure_constraint.h"
 
 namespace sting {
 namespace {
@@ -232,6 +233,12 @@ void Evaluator::AnalyticGradients(const Eigen::VectorXd& x, const Evaluation& e,
     }
   }
 
+  // The failure-probability rows, value and gradient together.
+  std::vector<std::vector<std::pair<int, DesignField>>> driven;
+  for (int i = 0; i < n; ++i) driven.push_back(space_.driven(i));
+  const std::vector<FailureConstraintRow> failure =
+      FailureProbabilityConstraint(p, model, oc, &driven);
+
   for (int i = 0; i < n; ++i) {
     const auto& fields = space_.driven(i);
     if (std::any_of(fields.begin(), fields.end(),
@@ -375,6 +382,12 @@ void Evaluator::AnalyticGradients(const Eigen::VectorXd& x, const Evaluation& e,
                  (fd.dr / sp.outer_radius_m - fd.dI / sp.second_moment_m4);
           }
         }
+      } else if (c.kind == "failure_probability") {
+        const auto row = std::find_if(failure.begin(), failure.end(), [&](const auto& r) {
+          return r.value.name == c.name;
+        });
+        ok = row != failure.end() && row->analytic[static_cast<std::size_t>(i)];
+        if (ok) v = row->gradient[static_cast<std::size_t>(i)];
       } else if (c.kind == "mass") {
         v = dmass / c.limit;
       } else if (c.kind == "divergence") {

@@ -141,8 +141,8 @@ const std::vector<std::string>& ResponseKeys(Analysis a) {
   // Kept equal to the builders' keys by tests/study/analyses_test.cc.
   static const std::vector<std::string> keys[] = {
       // static: top level, then the first load case
-      {"load_cases", "rayleigh", "sting", "units", "max_stress", "min_margin", "name",
-       "stations", "tip"},
+      {"load_cases", "rayleigh", "sting", "units", "failure_probability", "max_stress",
+       "min_margin", "name", "stations", "tip"},
       // modes
       {"count", "lumped", "lumped_translational", "reference", "rayleigh", "units"},
       // divergence: top level, then "divergence"
@@ -151,12 +151,12 @@ const std::vector<std::string>& ResponseKeys(Analysis a) {
        "q_nonconservative", "refinement", "residual", "shape"},
       // trim: top level, then "trim"
       {"trim", "units", "alpha_T_deg", "alpha_p_deg", "alpha_p_iterations", "bodies",
-       "complex_real_part", "iterations", "lambda", "lumps", "max_stress", "min_margin",
+       "complex_real_part", "failure_probability", "iterations", "lambda", "lumps", "max_stress", "min_margin",
        "model_lump", "q", "q_divergence", "residual", "root_moment", "stability",
        "stations", "sting_loads", "theta_1_deg", "z_1"},
       // simulate: top level, then "summary"
       {"lumps", "simulation", "summary", "units", "alpha_plunge_1_peak_deg", "diverged",
-       "max_stress", "message", "min_margin", "theta_1", "z_1"},
+       "failure_probability", "max_stress", "message", "min_margin", "theta_1", "z_1"},
       // optimize
       {"active_constraints", "candidates", "constraints", "design", "evaluations", "feasible",
        "history", "interrupted", "materials", "max_violation", "message", "method",
