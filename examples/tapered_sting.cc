@@ -25,7 +25,7 @@ int main() {
   s.r_start_m = r0;
   s.r_end_m = r1;
   s.r_hole_m = h;
-  s.material = Material{"steel", E, 7800.0, 1.7e9, 0.3, false, std::nullopt, "example"};
+  s.material = Material{"steel", E, 7800.0, 1.7e9, 0.3, false, std::nullopt, "example", std::nullopt};
   problem.sections = {s};
   for (int i = 0; i <= 6; ++i) problem.lump_boundaries_m.push_back(l * i / 6);
   const BeamModel model(problem);

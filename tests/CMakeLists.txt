@@ -26,13 +26,13 @@ sting_test(modes_test beam/modes_test.cc)
 sting_test(weibull_test beam/weibull_test.cc strength/weibull_estimate_test.cc)
 sting_test(problem_reader_test io/problem_reader_test.cc)
 sting_test(csv_reader_test io/csv_reader_test.cc)
-sting_test(optimize_test optimize/optimize_test.cc)
+sting_test(optimize_test optimize/optimize_test.cc optimize/failure_constraint_test.cc)
 sting_test(identify_test identify/identify_test.cc)
 sting_test(study_test study/study_test.cc)
 add_dependencies(identify_test sting_cli)
 sting_test(cli_test cli/cli_test.cc cli/validation_test.cc cli/problems_test.cc cli/modes_cli_test.cc
   cli/aero_cli_test.cc cli/simulate_cli_test.cc cli/transient_cli_test.cc cli/optimize_cli_test.cc
-  cli/identify_cli_test.cc cli/study_cli_test.cc cli/aeroelastic_cli_test.cc)
+  cli/identify_cli_test.cc cli/study_cli_test.cc cli/aeroelastic_cli_test.cc cli/weibull_cli_test.cc)
 add_dependencies(cli_test sting_cli)
 
 # The fuzz corpora replayed as ordinary tests (tests/fuzz/run.sh fuzzes).

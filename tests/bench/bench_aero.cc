@@ -16,7 +16,7 @@ namespace {
 // model's aerodynamics, a pitching moment and sting airloads on 12 segments.
 Problem HirtWithAero(double axial_coefficient) {
   const double in = 0.0254;
-  Material steel{"steel", 206.8e9, 7778.0, 1.72e9, 0.3, false, std::nullopt, ""};
+  Material steel{"steel", 206.8e9, 7778.0, 1.72e9, 0.3, false, std::nullopt, "", std::nullopt};
   auto section = [&](double l, double r0, double r1) {
     Section s;
     s.length_m = l * in;

@@ -16,8 +16,8 @@ namespace {
 
 // A 5-section carbide-steel sting: cylinder, two frustums, cylinder, frustum.
 Problem FiveSectionSting() {
-  Material steel{"steel", 206.8e9, 7778.0, 1.72e9, 0.3, false, std::nullopt, ""};
-  Material carbide{"carbide", 620.5e9, 14532.0, 0.855e9, 0.22, true, std::nullopt, ""};
+  Material steel{"steel", 206.8e9, 7778.0, 1.72e9, 0.3, false, std::nullopt, "", std::nullopt};
+  Material carbide{"carbide", 620.5e9, 14532.0, 0.855e9, 0.22, true, std::nullopt, "", std::nullopt};
   const double in = 0.0254;
   auto section = [&](double l, double r0, double r1, const Material& m) {
     Section s;

@@ -62,6 +62,15 @@ json Optimize(json change = json::object()) {
 json Constrain(json constraints) { return Optimize({{"constraints", constraints}}); }
 json Solver(json solver) { return Optimize({{"solver", solver}}); }
 
+// A carbide override with a Weibull block (define entry 1), merged with
+// `change` (RFC 7386: a null removes a key).
+json Weibull(json change) {
+  json block = {{"modulus", 10.3}, {"characteristic_strength", "290 ksi"},
+                {"effective_volume", "1.8e-4 in^3"}};
+  block.merge_patch(change);
+  return Op("add", "/materials/define/-", json{{"name", "carbide"}, {"weibull", block}});
+}
+
 // Further patch operations after `first`.
 json Then(json first, const json& more) {
   for (const auto& op : more) first.push_back(op);
@@ -405,6 +414,42 @@ const std::vector<Rule>& Rules() {
       {"transient stress not a boolean", Constrain({{"transient_stress", 1}}),
        "/optimize/constraints/transient_stress"},
       {"unknown constraint", Constrain({{"max_stress", 1}}), "/optimize/constraints/max_stress"},
+      // Weibull strength (a carbide override with a block, the define's
+      // entry 1) and the failure-probability constraint.
+      {"negative Weibull modulus", Weibull({{"modulus", -10}}), "/materials/define/1/weibull/modulus"},
+      {"Weibull modulus above 100", Weibull({{"modulus", 150}}), "/materials/define/1/weibull/modulus"},
+      {"missing effective volume", Weibull({{"effective_volume", nullptr}}), "/materials/define/1/weibull"},
+      {"zero characteristic strength", Weibull({{"characteristic_strength", 0}}),
+       "/materials/define/1/weibull/characteristic_strength"},
+      {"characteristic strength in a wrong unit", Weibull({{"characteristic_strength", "300 in"}}),
+       "/materials/define/1/weibull/characteristic_strength"},
+      {"effective volume in a wrong unit", Weibull({{"effective_volume", "2 in^2"}}),
+       "/materials/define/1/weibull/effective_volume"},
+      {"negative effective volume", Weibull({{"effective_volume", "-2 mm^3"}}),
+       "/materials/define/1/weibull/effective_volume"},
+      {"unknown flaw population", Weibull({{"flaws", "edge"}}), "/materials/define/1/weibull/flaws"},
+      {"surface flaws with an effective volume", Weibull({{"flaws", "surface"}}),
+       "/materials/define/1/weibull/effective_volume"},
+      {"surface flaws without an effective area",
+       Weibull({{"flaws", "surface"}, {"effective_volume", nullptr}}), "/materials/define/1/weibull"},
+      {"typo in a Weibull key", Weibull({{"modulsu", 10}}), "/materials/define/1/weibull/modulsu"},
+      {"Weibull strength on a ductile material",
+       Op("add", "/materials/define/0/weibull",
+          json{{"modulus", 10}, {"characteristic_strength", 3e5}, {"effective_volume", 1e-4}}),
+       "/materials/define/0/weibull"},
+      {"failure probability of 1", Then(Weibull({}), Constrain({{"max_failure_probability", 1.0}})),
+       "/optimize/constraints/max_failure_probability"},
+      {"negative failure probability",
+       Then(Weibull({}), Constrain({{"max_failure_probability", {{"value", -1e-3}}}})),
+       "/optimize/constraints/max_failure_probability/value"},
+      {"failure probability of an unknown load case",
+       Then(Weibull({}), Constrain({{"max_failure_probability", {{"value", 1e-3}, {"load_cases", {"c9"}}}}})),
+       "/optimize/constraints/max_failure_probability/load_cases/0"},
+      {"failure probability load case twice",
+       Then(Weibull({}), Constrain({{"max_failure_probability", {{"value", 1e-3}, {"load_cases", {"c7", "c7"}}}}})),
+       "/optimize/constraints/max_failure_probability/load_cases/1"},
+      {"failure probability without a Weibull material", Constrain({{"max_failure_probability", 1e-3}}),
+       "/optimize/constraints/max_failure_probability"},
       {"unknown candidate material", Optimize({{"materials", {{{"section", 1}, {"candidates", {"steel", "mithril"}}}}}}),
        "/optimize/materials/0/candidates/1"},
       {"candidate listed twice", Optimize({{"materials", {{{"section", 1}, {"candidates", {"ti", "ti"}}}}}}),
