@@ -13,3 +13,5 @@ target_link_libraries(bench_identify PRIVATE sting::core benchmark::benchmark st
 target_compile_definitions(bench_identify PRIVATE STING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(bench_study bench_study.cc)
 target_link_libraries(bench_study PRIVATE sting::core benchmark::benchmark sting_warnings)
+add_executable(bench_weibull bench_weibull.cc)
+target_link_libraries(bench_weibull PRIVATE sting::core benchmark::benchmark sting_warnings)

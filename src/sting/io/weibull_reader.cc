@@ -56,7 +56,11 @@ void ReadMaxFailureProbability(const JsonNode& node, const Problem& problem,
   if (node.value().is_object()) {
     node.ExpectObject({"value", "load_cases"});
     value = node.At("value");
-    for (const JsonNode& e : node.At("load_cases").Elements(true)) {
+    if (!node.Has("load_cases") && problem.load_cases.empty())
+      node.Fail("the failure probability holds under the load cases: the problem has none");
+    const std::vector<JsonNode> listed =
+        node.Has("load_cases") ? node.At("load_cases").Elements(true) : std::vector<JsonNode>{};
+    for (const JsonNode& e : listed) {
       const std::string name = e.String();
       if (std::none_of(problem.load_cases.begin(), problem.load_cases.end(),
                        [&](const LoadCase& lc) { return lc.name == name; })) {

@@ -27,7 +27,7 @@ WeibullStrength ReadWeibullStrength(const JsonNode& node);
 
 // The optimize constraint "max_failure_probability": a probability p, or
 // {"value": p, "load_cases": [names]} (non-empty, known, no duplicates;
-// absent: every load case, of which the problem needs one); 0 < p < 1.
+// absent: every load case, of which the problem then needs one); 0 < p < 1.
 void ReadMaxFailureProbability(const JsonNode& node, const Problem& problem,
                                OptimizeConstraints* constraints);
 // The constraint needs a Weibull strength on some section's material or
