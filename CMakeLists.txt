@@ -71,6 +71,7 @@ add_library(sting_core
   src/sting/dynamics/transient_failure.cc
   src/sting/dynamics/aeroelastic.cc
   src/sting/io/json_reader.cc
+  src/sting/io/input_file.cc
   src/sting/io/problem_reader.cc
   src/sting/io/csv_reader.cc
   src/sting/io/aero_reader.cc
@@ -78,7 +79,7 @@ add_library(sting_core
   src/sting/io/optimize_reader.cc
   src/sting/io/weibull_reader.cc
   src/sting/io/weibull_results.cc
-  src/sting/strength/weibull_estimate.cc
+  src/sting/identify/weibull_estimate.cc
   src/sting/io/identify_reader.cc
   src/sting/io/identify_results.cc
   src/sting/io/study_reader.cc

@@ -9,7 +9,7 @@
 
 #include "sting/beam/statics.h"
 #include "sting/beam/weibull.h"
-#include "sting/strength/weibull_estimate.h"
+#include "sting/identify/weibull_estimate.h"
 
 namespace sting {
 namespace {

@@ -95,7 +95,7 @@ std::vector<Material> ReadLibrary(const JsonNode& root) {
     Material m;
     m.name = MaterialName(entry);
     if (!names.insert(m.name).second)
-      entry.At("name").Fail(fmt::format("material '{}' is defined twice", m.name));
+      entry.At("name").Fail(fmt::format("material '{}' is defined twice", EchoInput(m.name)));
     ReadMaterialFields(entry, &m, false);
     out.push_back(m);
   }
@@ -117,7 +117,7 @@ std::map<std::string, Material> ReadMaterials(const JsonNode& root,
       json = ReadJsonFile(path.string());
     } catch (const InputError& e) {
       if (e.pointer().empty())
-        lib.Fail(fmt::format("material library '{}': {}", path.string(), e.message()));
+        lib.Fail(fmt::format("material library '{}': {}", EchoInput(path.string(), 200), e.message()));
       throw;
     }
     library = ReadMaterialLibrary(json, path.string());
@@ -134,7 +134,7 @@ std::map<std::string, Material> ReadMaterials(const JsonNode& root,
     for (const JsonNode& entry : block->At("define").Elements()) {
       const std::string name = MaterialName(entry);
       if (!defined.insert(name).second)
-        entry.At("name").Fail(fmt::format("material '{}' is defined twice", name));
+        entry.At("name").Fail(fmt::format("material '{}' is defined twice", EchoInput(name)));
       auto it = materials.find(name);
       if (it != materials.end()) {
         Material m = it->second;
@@ -212,7 +212,7 @@ Section ReadSection(const JsonNode& node,
   if (it == materials.end()) {
     std::string known;
     for (const auto& [k, v] : materials) known += (known.empty() ? "" : ", ") + k;
-    mat.Fail(fmt::format("unknown material '{}' (known: {})", name, known));
+    mat.Fail(fmt::format("unknown material '{}' (known: {})", EchoInput(name), EchoInput(known, 400)));
   }
   s.material = it->second;
   return s;
@@ -220,6 +220,7 @@ Section ReadSection(const JsonNode& node,
 
 std::vector<Joint> ReadJoints(const JsonNode& node, double length) {
   std::vector<Joint> joints;
+  std::set<double> stations;
   for (const JsonNode& e : node.Elements()) {
     e.ExpectObject({"x", "k_theta", "k_z", "name"});
     Joint j;
@@ -236,9 +237,14 @@ std::vector<Joint> ReadJoints(const JsonNode& node, double length) {
     if (!e.Has("k_theta") && !e.Has("k_z"))
       e.Fail("a joint needs k_theta, k_z or both (omit the joint for a rigid one)");
     if (auto n = e.Find("name")) n->String();
-    for (const auto& other : joints)
-      if (std::fabs(other.x_m - j.x_m) <= 1e-9 * length)
-        xn.Fail(fmt::format("two joints at {}", e.Describe(j.x_m, QK::kLength)));
+    // The nearest earlier joint at or above x - tol, by a search of the
+    // ordered set (a pass over every earlier joint would make 1e5 joints
+    // cost 1e10 comparisons).
+    const double tol = 1e-9 * length;
+    if (const auto near = stations.lower_bound(j.x_m - tol);
+        near != stations.end() && *near <= j.x_m + tol)
+      xn.Fail(fmt::format("two joints at {}", e.Describe(j.x_m, QK::kLength)));
+    stations.insert(j.x_m);
     joints.push_back(j);
   }
   return joints;
@@ -267,7 +273,7 @@ std::vector<Mass> ReadMasses(const JsonNode& node, double length) {
       m.name = i == 0 ? "model" : fmt::format("mass {}", i + 1);
     }
     if (!names.insert(m.name).second) {
-      if (e.Has("name")) e.At("name").Fail(fmt::format("two masses are named '{}'", m.name));
+      if (e.Has("name")) e.At("name").Fail(fmt::format("two masses are named '{}'", EchoInput(m.name)));
       e.Fail(fmt::format("the default name '{}' of this mass is already taken: give it a name",
                          m.name));
     }
@@ -324,7 +330,7 @@ std::vector<LoadCase> ReadLoadCases(const JsonNode& node, double length) {
       c.name = fmt::format("case {}", i + 1);
     }
     if (!names.insert(c.name).second) {
-      if (e.Has("name")) e.At("name").Fail(fmt::format("two load cases are named '{}'", c.name));
+      if (e.Has("name")) e.At("name").Fail(fmt::format("two load cases are named '{}'", EchoInput(c.name)));
       e.Fail(fmt::format("the default name '{}' of this load case is already taken: give it a name",
                          c.name));
     }

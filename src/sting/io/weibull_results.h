@@ -12,7 +12,7 @@
 #include "sting/io/plot.h"
 #include "sting/io/weibull_reader.h"
 #include "sting/model/units.h"
-#include "sting/strength/weibull_estimate.h"
+#include "sting/identify/weibull_estimate.h"
 
 namespace sting {
 

@@ -2,7 +2,7 @@
 // SciPy (tests/reference/weibull_mle.py, its outputs stored beside it), the
 // unbiasing and the coverage of the confidence bounds by Monte Carlo, and
 // the specimens' effective volumes and areas against numerical integration.
-#include "sting/strength/weibull_estimate.h"
+#include "sting/identify/weibull_estimate.h"
 
 #include <gtest/gtest.h>
 

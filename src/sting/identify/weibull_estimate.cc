@@ -1,4 +1,4 @@
-#include "sting/strength/weibull_estimate.h"
+#include "sting/identify/weibull_estimate.h"
 
 #include <algorithm>
 #include <cmath>
