@@ -97,9 +97,9 @@ PlotOutcome WritePlot(const std::string& directory, const PlotSpec& spec) {
     const std::string tmp = target + ".tmp";
     std::string script = fmt::format(
         "set terminal {}\nset output {}\nset title {}\nset xlabel {}\nset ylabel {}\n"
-        "set grid\nset key outside right\nset zeroaxis\n{}\nset output\n",
+        "set grid\nset key {}\nset zeroaxis\n{}\nset output\n",
         terminal, GnuplotString(tmp), GnuplotString(spec.title), GnuplotString(spec.x_label),
-        GnuplotString(spec.y_label), plot);
+        GnuplotString(spec.y_label), spec.key, plot);
     const std::string script_file = base.string() + ".gp.tmp";
     WriteFileAtomically(script_file, script);
     const std::string command = Quote(gnuplot) + " " + Quote(script_file) + " 2>/dev/null";

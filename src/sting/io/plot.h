@@ -19,6 +19,7 @@ struct PlotSpec {
   std::string name;  // file stem: DIR/name.csv, .png, .svg
   std::string title, x_label, y_label;
   std::vector<PlotSeries> series;
+  std::string key = "outside right";  // gnuplot's legend placement
 };
 
 struct PlotOutcome {

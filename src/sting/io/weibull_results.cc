@@ -183,6 +183,7 @@ PlotSpec WeibullPlot(const WeibullReport& r) {
                            r.strength_unit, e.fit.failures);
   spec.x_label = fmt::format("ln(strength / {})", r.strength_unit);
   spec.y_label = "ln ln(1/(1 - F))";
+  spec.key = "inside top left box opaque";  // the fitted lines rise to the right
   PlotSeries points{"failures (plotting positions)", {}, {}, true};
   double lo = INFINITY, hi = -INFINITY;
   for (const PlotPosition& p : PlotPositions(r.sample.strength_Pa, r.sample.suspended)) {
