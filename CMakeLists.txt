@@ -96,6 +96,7 @@ sting_layer(beam model
   src/sting/beam/quadrature.cc
   src/sting/beam/beam_model.cc
   src/sting/beam/statics.cc
+  src/sting/beam/weibull.cc
   src/sting/beam/rayleigh.cc
   src/sting/beam/lumping.cc
   src/sting/beam/influence.cc
@@ -112,6 +113,7 @@ sting_layer(aero beam
 sting_layer(dynamics aero
   src/sting/dynamics/transient.cc
   src/sting/dynamics/transient_run.cc
+  src/sting/dynamics/transient_failure.cc
   src/sting/dynamics/aeroelastic.cc
 )
 target_link_libraries(sting_dynamics PRIVATE Boost::headers)
@@ -120,11 +122,13 @@ sting_layer(optimize dynamics
   src/sting/optimize/evaluator.cc
   src/sting/optimize/optimizer.cc
   src/sting/optimize/sensitivities.cc
+  src/sting/optimize/failure_constraint.cc
 )
 target_link_libraries(sting_optimize PRIVATE NLopt::nlopt PkgConfig::IPOPT)
 
 sting_layer(identify optimize
   src/sting/identify/identify.cc
+  src/sting/identify/weibull_estimate.cc
 )
 target_link_libraries(sting_identify PRIVATE NLopt::nlopt)
 
@@ -143,6 +147,8 @@ sting_layer(io study
   src/sting/io/aero_reader.cc
   src/sting/io/simulation_reader.cc
   src/sting/io/optimize_reader.cc
+  src/sting/io/weibull_reader.cc
+  src/sting/io/weibull_results.cc
   src/sting/io/identify_reader.cc
   src/sting/io/identify_results.cc
   src/sting/io/study_reader.cc
@@ -188,6 +194,7 @@ add_executable(sting_cli
   cli/cmd_optimize.cc
   cli/cmd_identify.cc
   cli/cmd_study.cc
+  cli/cmd_weibull.cc
 )
 set_target_properties(sting_cli PROPERTIES OUTPUT_NAME sting
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

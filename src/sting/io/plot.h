@@ -11,7 +11,7 @@ namespace sting {
 
 struct PlotSeries {
   std::string title;
-  std::vector<double> x, y;
+  std::vector<double> x, y;  // a NaN point breaks the line
   bool points = false;  // markers only (lumped stations) instead of a line
 };
 
@@ -19,6 +19,7 @@ struct PlotSpec {
   std::string name;  // file stem: DIR/name.csv, .png, .svg
   std::string title, x_label, y_label;
   std::vector<PlotSeries> series;
+  std::string key = "outside right";  // gnuplot's legend placement
 };
 
 struct PlotOutcome {
