@@ -11,7 +11,7 @@
 #include "sting/io/plot.h"
 #include "sting/io/weibull_reader.h"
 #include "sting/io/weibull_results.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 
 namespace sting::cli {
 namespace {

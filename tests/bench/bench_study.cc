@@ -13,8 +13,8 @@
 
 #include <filesystem>
 
+#include "sting/app/study.h"
 #include "sting/io/study_reader.h"
-#include "sting/study/study.h"
 
 namespace sting {
 namespace {

@@ -11,9 +11,9 @@
 
 #include "sting/io/json_reader.h"
 #include "sting/io/study_reader.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 #include "scratch_folder.h"
-#include "sting/study/study.h"
+#include "sting/app/study.h"
 
 namespace {
 

@@ -9,8 +9,8 @@
 #include <numbers>
 
 #include "sting/aero/static_aeroelastic.h"
+#include "sting/core/errors.h"
 #include "sting/dynamics/transient.h"
-#include "sting/model/errors.h"
 
 namespace sting {
 namespace {

@@ -8,8 +8,8 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include "sting/core/errors.h"
 #include "sting/io/input_file.h"
-#include "sting/model/errors.h"
 
 namespace sting {
 namespace {

@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include "sting/core/errors.h"
 #include "sting/io/atomic_file.h"
-#include "sting/model/errors.h"
 
 namespace sting {
 namespace {

@@ -6,8 +6,8 @@
 #include <numbers>
 
 #include "sting/aero/aero_system.h"
+#include "sting/core/errors.h"
 #include "sting/io/weibull_results.h"
-#include "sting/model/errors.h"
 
 namespace sting {
 namespace {

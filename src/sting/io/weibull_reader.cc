@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "sting/io/csv_reader.h"
-#include "sting/model/errors.h"
+#include "sting/core/errors.h"
 #include "sting/model/units.h"
 
 namespace sting {
