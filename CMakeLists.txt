@@ -114,6 +114,7 @@ sting_layer(dynamics aero
   src/sting/dynamics/transient.cc
   src/sting/dynamics/transient_run.cc
   src/sting/dynamics/transient_failure.cc
+  src/sting/dynamics/friction_events.cc
   src/sting/dynamics/aeroelastic.cc
 )
 target_link_libraries(sting_dynamics PRIVATE Boost::headers)

@@ -15,7 +15,7 @@ sting_test(units_test model/units_test.cc)
 sting_test(history_test model/history_test.cc)
 sting_test(aero_test aero/aero_test.cc)
 sting_test(transient_test dynamics/transient_test.cc dynamics/massless_test.cc
-  dynamics/frequency_test.cc dynamics/plunge_test.cc)
+  dynamics/frequency_test.cc dynamics/plunge_test.cc dynamics/friction_events_test.cc)
 sting_test(aeroelastic_test dynamics/aeroelastic_test.cc)
 sting_test(quadrature_test beam/quadrature_test.cc)
 sting_test(statics_test beam/statics_test.cc)

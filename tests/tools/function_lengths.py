@@ -14,9 +14,9 @@ Exit status 1 when a function is longer than N lines (default 120).
 
 With --allow FILE, a ratchet: FILE lists functions that may stay longer than
 N, one a line as "LENGTH PATH NAME" (the path as found under DIR, '#' starts
-a comment). A listed function fails only when it grows beyond LENGTH; one
-that shrank, or is gone, is reported so that its entry can be lowered or
-removed.
+a comment). A listed function fails when it grows beyond LENGTH, and so does
+an entry that no longer matches: one whose function shrank (lower it, or
+remove it at N or below) or is gone, so that the list only goes down.
 """
 import argparse
 import os
@@ -169,10 +169,16 @@ def main():
     for (p, name), limit in sorted(allowed.items()):
         now = longest.get((p, name))
         if now is None:
-            print(f"note: {p}: {name} is listed in {a.allow} but not found: remove its entry")
+            print(f"{p}: {name} is listed in {a.allow} but not found: remove its entry",
+                  file=sys.stderr)
+            bad += 1
         elif now[0] < limit:
-            print(f"note: {p}:{now[1]}: {name} is {now[0]} lines, listed at {limit}: lower its entry"
-                  + (" (or remove it)" if now[0] <= a.max else ""))
+            # The ratchet: an entry follows its function down, so that it
+            # cannot grow back unnoticed.
+            print(f"{p}:{now[1]}: {name} is {now[0]} lines, listed at {limit}: "
+                  + ("remove its entry" if now[0] <= a.max else "lower its entry"),
+                  file=sys.stderr)
+            bad += 1
     return 1 if bad else 0
 
 

@@ -341,12 +341,13 @@ void TransientModel::CheckMassless(const DampingSettings& d) {
 // evaluated at the corrected q: Phi^T K E_m c = ((K Phi)_m)^T c = 0. Solved
 // by chord Newton steps on f_m with a difference Jacobian (one step when g
 // is linear in q_m). Leaves f, block and coupling assembled at the result.
-void TransientModel::CondenseMassless(double t, Eigen::VectorXd& q, const Eigen::VectorXd& v,
+void TransientModel::CondenseMassless(TransientWorkspace& w, double t, Eigen::VectorXd& q,
+                                      const Eigen::VectorXd& v,
                                       const std::vector<int>& modes) const {
   const auto m = static_cast<Eigen::Index>(massless_.size());
-  Eigen::VectorXd& f = work_.f;
+  Eigen::VectorXd& f = w.f;
   auto assemble = [&](Eigen::VectorXd& fm) {
-    Assemble(t, q, v, modes, &f, &work_.block, &work_.coupling);
+    Assemble(w, t, q, v, modes, &f, &w.block, &w.coupling);
     for (Eigen::Index j = 0; j < m; ++j) fm(j) = f(massless_[static_cast<std::size_t>(j)]);
   };
   Eigen::VectorXd fm(m), fp(m);
@@ -388,12 +389,12 @@ void TransientModel::CondenseMassless(double t, Eigen::VectorXd& q, const Eigen:
       t));
 }
 
-void TransientModel::ModalState(double t, const Eigen::VectorXd& eta,
+void TransientModel::ModalState(TransientWorkspace& w, double t, const Eigen::VectorXd& eta,
                                 const Eigen::VectorXd& eta_dot, const std::vector<int>& modes,
                                 Eigen::VectorXd* q, Eigen::VectorXd* v) const {
   q->noalias() = basis_ * eta;
   v->noalias() = basis_ * eta_dot;
-  if (massless_loaded_) CondenseMassless(t, *q, *v, modes);
+  if (massless_loaded_) CondenseMassless(w, t, *q, *v, modes);
 }
 
 double TransientModel::AlphaT(int i, double t, const Eigen::VectorXd& q,
@@ -405,14 +406,15 @@ double TransientModel::AlphaT(int i, double t, const Eigen::VectorXd& q,
   return f.a + q(n_ + i) + p;
 }
 
-void TransientModel::Assemble(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-                              const std::vector<int>& modes, Eigen::VectorXd* f_out,
+void TransientModel::Assemble(TransientWorkspace& w, double t, const Eigen::VectorXd& q,
+                              const Eigen::VectorXd& v, const std::vector<int>& modes,
+                              Eigen::VectorXd* f_out,
                               std::vector<Eigen::Matrix2d>* block_out,
                               Eigen::MatrixXd* coupling_out) const {
   const int n = n_, N = 2 * n;
   const Flow fl = FlowAt(problem_, t);
   Eigen::VectorXd& f = *f_out;
-  Eigen::VectorXd& Kq = work_.Kq;
+  Eigen::VectorXd& Kq = w.Kq;
   Kq.noalias() = K_ * q;
   f = -Kq;
   if (damping_.size() > 0) f.noalias() -= damping_ * v;
@@ -524,12 +526,19 @@ void TransientModel::Assemble(double t, const Eigen::VectorXd& q, const Eigen::V
 void TransientModel::Accelerations(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                                    const std::vector<int>& modes, Eigen::VectorXd* acc,
                                    Eigen::VectorXd* reaction) const {
+  TransientWorkspace w;
+  Accelerations(w, t, q, v, modes, acc, reaction);
+}
+
+void TransientModel::Accelerations(TransientWorkspace& w, double t, const Eigen::VectorXd& q,
+                                   const Eigen::VectorXd& v, const std::vector<int>& modes,
+                                   Eigen::VectorXd* acc, Eigen::VectorXd* reaction) const {
   const int n = n_, N = 2 * n;
   // The workspace keeps the right-hand side free of allocations.
-  Eigen::VectorXd& f = work_.f;
-  std::vector<Eigen::Matrix2d>& block = work_.block;
-  Eigen::MatrixXd& coupling = work_.coupling;
-  Assemble(t, q, v, modes, &f, &block, &coupling);
+  Eigen::VectorXd& f = w.f;
+  std::vector<Eigen::Matrix2d>& block = w.block;
+  Eigen::MatrixXd& coupling = w.coupling;
+  Assemble(w, t, q, v, modes, &f, &block, &coupling);
   bool any_stuck = false;
   for (int k = 0; k < N; ++k)
     any_stuck = any_stuck || (HasFriction(k) && modes[static_cast<std::size_t>(k)] == 0);
@@ -594,13 +603,20 @@ void TransientModel::Accelerations(double t, const Eigen::VectorXd& q, const Eig
 
 void TransientModel::MassAndForce(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                                   Eigen::MatrixXd* M, Eigen::VectorXd* f) const {
+  TransientWorkspace w;
+  MassAndForce(w, t, q, v, M, f);
+}
+
+void TransientModel::MassAndForce(TransientWorkspace& w, double t, const Eigen::VectorXd& q,
+                                  const Eigen::VectorXd& v, Eigen::MatrixXd* M,
+                                  Eigen::VectorXd* f) const {
   const int n = n_;
   // Friction acts only on slipping DOFs (modes +-1): all zero leaves it out.
   const std::vector<int> no_friction(static_cast<std::size_t>(2 * n), 0);
-  Assemble(t, q, v, no_friction, f, &work_.block, &work_.coupling);
-  *M = coupled_ ? work_.coupling : Eigen::MatrixXd(Eigen::MatrixXd::Zero(2 * n, 2 * n));
+  Assemble(w, t, q, v, no_friction, f, &w.block, &w.coupling);
+  *M = coupled_ ? w.coupling : Eigen::MatrixXd(Eigen::MatrixXd::Zero(2 * n, 2 * n));
   for (int i = 0; i < n; ++i) {
-    const Eigen::Matrix2d& B = work_.block[static_cast<std::size_t>(i)];
+    const Eigen::Matrix2d& B = w.block[static_cast<std::size_t>(i)];
     (*M)(i, i) += B(0, 0);
     (*M)(i, n + i) += B(0, 1);
     (*M)(n + i, i) += B(1, 0);
@@ -608,7 +624,8 @@ void TransientModel::MassAndForce(double t, const Eigen::VectorXd& q, const Eige
   }
 }
 
-void TransientModel::ModalAccelerations(double t, const Eigen::VectorXd& eta,
+void TransientModel::ModalAccelerations(TransientWorkspace& w, double t,
+                                        const Eigen::VectorXd& eta,
                                         const Eigen::VectorXd& eta_dot,
                                         const std::vector<int>& modes, Eigen::VectorXd* acc,
                                         Eigen::VectorXd* reaction) const {
@@ -618,18 +635,18 @@ void TransientModel::ModalAccelerations(double t, const Eigen::VectorXd& eta,
   // forces (the full problem is the case Phi = I).
   const int n = n_, N = 2 * n;
   const auto r = basis_.cols();
-  Eigen::VectorXd& q = work_.q;
-  Eigen::VectorXd& v = work_.v;
+  Eigen::VectorXd& q = w.q;
+  Eigen::VectorXd& v = w.v;
   q.noalias() = basis_ * eta;
   v.noalias() = basis_ * eta_dot;
-  Eigen::VectorXd& f = work_.f;
-  std::vector<Eigen::Matrix2d>& block = work_.block;
-  Eigen::MatrixXd& coupling = work_.coupling;
+  Eigen::VectorXd& f = w.f;
+  std::vector<Eigen::Matrix2d>& block = w.block;
+  Eigen::MatrixXd& coupling = w.coupling;
   if (massless_loaded_)
-    CondenseMassless(t, q, v, modes);  // assembles at the corrected q
+    CondenseMassless(w, t, q, v, modes);  // assembles at the corrected q
   else
-    Assemble(t, q, v, modes, &f, &block, &coupling);
-  Eigen::MatrixXd& MPhi = work_.MPhi;
+    Assemble(w, t, q, v, modes, &f, &block, &coupling);
+  Eigen::MatrixXd& MPhi = w.MPhi;
   MPhi.resize(N, r);
   for (int i = 0; i < n; ++i) {
     const Eigen::Matrix2d& B = block[static_cast<std::size_t>(i)];
@@ -637,18 +654,18 @@ void TransientModel::ModalAccelerations(double t, const Eigen::VectorXd& eta,
     MPhi.row(n + i) = B(1, 0) * basis_.row(i) + B(1, 1) * basis_.row(n + i);
   }
   if (coupled_) MPhi.noalias() += coupling * basis_;
-  std::vector<int>& stuck = work_.stuck_now;
+  std::vector<int>& stuck = w.stuck_now;
   stuck.clear();
   for (int k = 0; k < N; ++k)
     if (HasFriction(k) && modes[static_cast<std::size_t>(k)] == 0) stuck.push_back(k);
   const auto s = static_cast<Eigen::Index>(stuck.size());
-  Eigen::MatrixXd& Mr = work_.Mr;
-  Eigen::VectorXd& fr = work_.fr;
+  Eigen::MatrixXd& Mr = w.Mr;
+  Eigen::VectorXd& fr = w.fr;
   Mr.noalias() = basis_.transpose() * MPhi;
   fr.noalias() = basis_.transpose() * f;
   if (s == 0) {
-    work_.lu.compute(Mr);
-    *acc = work_.lu.solve(fr);
+    w.lu.compute(Mr);
+    *acc = w.lu.solve(fr);
     if (reaction) reaction->setZero(N);
     return;
   }
@@ -657,27 +674,27 @@ void TransientModel::ModalAccelerations(double t, const Eigen::VectorXd& eta,
   // forces as the least-squares (minimum-norm) solution of G lambda =
   // Mr eta'' - fr. Both depend on the stuck set alone, which changes only
   // at friction events: they are kept until it does.
-  if (stuck != work_.stuck) {
-    work_.stuck = stuck;
+  if (stuck != w.stuck) {
+    w.stuck = stuck;
     Eigen::MatrixXd Gt(s, r);
     for (Eigen::Index j = 0; j < s; ++j) Gt.row(j) = basis_.row(stuck[static_cast<std::size_t>(j)]);
-    work_.null_space = NullSpace(Gt);
-    work_.reaction_map = Gt.transpose().completeOrthogonalDecomposition().pseudoInverse();
+    w.null_space = NullSpace(Gt);
+    w.reaction_map = Gt.transpose().completeOrthogonalDecomposition().pseudoInverse();
   }
-  const Eigen::MatrixXd& Z = work_.null_space;
+  const Eigen::MatrixXd& Z = w.null_space;
   if (Z.cols() == 0) {
     acc->setZero(r);
   } else {
-    work_.MZ.noalias() = Z.transpose() * Mr * Z;
-    work_.zf.noalias() = Z.transpose() * fr;
-    work_.lu.compute(work_.MZ);
-    acc->noalias() = Z * work_.lu.solve(work_.zf);
+    w.MZ.noalias() = Z.transpose() * Mr * Z;
+    w.zf.noalias() = Z.transpose() * fr;
+    w.lu.compute(w.MZ);
+    acc->noalias() = Z * w.lu.solve(w.zf);
   }
   if (reaction) {
     reaction->setZero(N);
     fr.noalias() -= Mr * (*acc);
     for (Eigen::Index j = 0; j < s; ++j)
-      (*reaction)(stuck[static_cast<std::size_t>(j)]) = -work_.reaction_map.row(j).dot(fr);
+      (*reaction)(stuck[static_cast<std::size_t>(j)]) = -w.reaction_map.row(j).dot(fr);
   }
 }
 
@@ -703,8 +720,9 @@ double TransientModel::Energy(const Eigen::VectorXd& q, const Eigen::VectorXd& v
   return T + 0.5 * q.dot(K_ * q);
 }
 
-void TransientModel::ScanStress(const Eigen::VectorXd& q, StressScan* out) const {
-  Eigen::VectorXd& M = work_.moments;
+void TransientModel::ScanStress(TransientWorkspace& w, const Eigen::VectorXd& q,
+                                StressScan* out) const {
+  Eigen::VectorXd& M = w.moments;
   M.noalias() = stress_map_ * q;
   out->max_stress = -1.0;
   out->min_margin = std::numeric_limits<double>::infinity();

@@ -146,6 +146,22 @@ struct TransientResult {
   void Reset();
 };
 
+// The scratch space of the right-hand side, so that an evaluation
+// allocates nothing: one per simulation in progress. A TransientModel is
+// immutable once built, so one model serves any number of threads at once,
+// each with its own workspace (Simulate makes one per run; the overloads
+// without one make a fresh one per call).
+struct TransientWorkspace {
+  Eigen::VectorXd q, v, f, fr, moments, Kq;
+  std::vector<Eigen::Matrix2d> block;
+  Eigen::MatrixXd coupling, MPhi, Mr, MZ;
+  Eigen::VectorXd zf;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  // The stuck set of the last call, its null space and reaction map.
+  std::vector<int> stuck_now, stuck = {-1};
+  Eigen::MatrixXd null_space, reaction_map;
+};
+
 class TransientModel {
  public:
   // Builds lumps, C, K, the aerodynamic system, the damping matrix and the
@@ -166,19 +182,24 @@ class TransientModel {
   // Accelerations at (t, q, v) with the friction modes given (+1/-1
   // slipping, 0 stuck; size 2n, ignored where there is no friction);
   // `reaction` (if not null) receives the holding force of stuck DOFs.
+  void Accelerations(TransientWorkspace& w, double t, const Eigen::VectorXd& q,
+                     const Eigen::VectorXd& v, const std::vector<int>& modes, Eigen::VectorXd* a,
+                     Eigen::VectorXd* reaction = nullptr) const;
   void Accelerations(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                      const std::vector<int>& modes, Eigen::VectorXd* a,
                      Eigen::VectorXd* reaction = nullptr) const;
   // M(q) and f(t, q, v) of M(q) q'' = f as Accelerations assembles them (the
   // aerodynamic acceleration terms in M), all 2n DOFs, without friction: for
   // linearising the right-hand side (sting aeroelastic).
+  void MassAndForce(TransientWorkspace& w, double t, const Eigen::VectorXd& q,
+                    const Eigen::VectorXd& v, Eigen::MatrixXd* M, Eigen::VectorXd* f) const;
   void MassAndForce(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                     Eigen::MatrixXd* M, Eigen::VectorXd* f) const;
   // The same in the retained modal coordinates (q = Phi eta) of a reduced
   // model; `reaction` receives the holding forces of the stuck physical DOFs.
-  void ModalAccelerations(double t, const Eigen::VectorXd& eta, const Eigen::VectorXd& eta_dot,
-                          const std::vector<int>& modes, Eigen::VectorXd* acc,
-                          Eigen::VectorXd* reaction = nullptr) const;
+  void ModalAccelerations(TransientWorkspace& w, double t, const Eigen::VectorXd& eta,
+                          const Eigen::VectorXd& eta_dot, const std::vector<int>& modes,
+                          Eigen::VectorXd* acc, Eigen::VectorXd* reaction = nullptr) const;
   // The retained modes (mass-normalised columns; all 2n when not reduced).
   const Eigen::MatrixXd& basis() const { return basis_; }
   // Fewer coordinates than 2n: asked for, or DOFs without inertia (a point
@@ -188,8 +209,9 @@ class TransientModel {
   // The physical state of modal coordinates: q = Phi eta, v = Phi eta_dot,
   // with the static correction of the DOFs without inertia where they carry
   // loads (their rate then lacks the correction's).
-  void ModalState(double t, const Eigen::VectorXd& eta, const Eigen::VectorXd& eta_dot,
-                  const std::vector<int>& modes, Eigen::VectorXd* q, Eigen::VectorXd* v) const;
+  void ModalState(TransientWorkspace& w, double t, const Eigen::VectorXd& eta,
+                  const Eigen::VectorXd& eta_dot, const std::vector<int>& modes,
+                  Eigen::VectorXd* q, Eigen::VectorXd* v) const;
   // Friction capacity of DOF k at q (0 where none).
   double FrictionCapacity(int k, const Eigen::VectorXd& q) const;
   bool HasFriction(int k) const { return friction_kind_[static_cast<std::size_t>(k)] != 0; }
@@ -205,13 +227,13 @@ class TransientModel {
     double max_stress = 0.0, max_x = 0.0, min_margin = 0.0, margin_x = 0.0;
     int max_section = 0, margin_section = 0;
   };
-  void ScanStress(const Eigen::VectorXd& q, StressScan* out) const;
+  void ScanStress(TransientWorkspace& w, const Eigen::VectorXd& q, StressScan* out) const;
 
   // alpha_T at lump i and the plunge part of it.
   double AlphaT(int lump, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                 double* plunge) const;
 
-  // Not reentrant: one Simulate at a time per model (a scratch workspace).
+  // Reentrant: any number of runs of one model at once, on any threads.
   // Throws InputError for DOFs without inertia whose motion is undefined
   // (friction on them, for one).
   TransientResult Simulate() const;
@@ -220,12 +242,15 @@ class TransientModel {
   void Simulate(TransientResult* out) const;
 
  private:
-  void Assemble(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-                const std::vector<int>& modes, Eigen::VectorXd* f,
+  // One run of Simulate (transient_run.cc): its state, friction modes,
+  // stepper and recorder.
+  class Run;
+  void Assemble(TransientWorkspace& w, double t, const Eigen::VectorXd& q,
+                const Eigen::VectorXd& v, const std::vector<int>& modes, Eigen::VectorXd* f,
                 std::vector<Eigen::Matrix2d>* block, Eigen::MatrixXd* coupling) const;
   void CheckMassless(const DampingSettings& d);
-  void CondenseMassless(double t, Eigen::VectorXd& q, const Eigen::VectorXd& v,
-                        const std::vector<int>& modes) const;
+  void CondenseMassless(TransientWorkspace& w, double t, Eigen::VectorXd& q,
+                        const Eigen::VectorXd& v, const std::vector<int>& modes) const;
   struct Sample {
     double x = 0.0, c_over_I = 0.0, allowable = 0.0, yield = 0.0;
     int section = 0;
@@ -245,19 +270,6 @@ class TransientModel {
   Eigen::MatrixXd stress_map_;  // moments at the samples = stress_map_ q
   Eigen::RowVectorXd root_map_;
   bool coupled_ = false;  // accelerations coupled across lumps (aero)
-  // Scratch space of the right-hand side (one simulation at a time per
-  // model: Simulate is not reentrant on one TransientModel).
-  struct Work {
-    Eigen::VectorXd q, v, f, fr, moments, Kq;
-    std::vector<Eigen::Matrix2d> block;
-    Eigen::MatrixXd coupling, MPhi, Mr, MZ;
-    Eigen::VectorXd zf;
-    Eigen::PartialPivLU<Eigen::MatrixXd> lu;
-    // The stuck set of the last call, its null space and reaction map.
-    std::vector<int> stuck_now, stuck = {-1};
-    Eigen::MatrixXd null_space, reaction_map;
-  };
-  mutable Work work_;
   Eigen::MatrixXd basis_;  // retained modes
   bool reduced_ = false;
   double f_retained_ = 0.0;  // highest retained frequency

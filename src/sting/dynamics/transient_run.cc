@@ -11,9 +11,12 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <optional>
+#include <string>
 
 #include "sting/aero/static_aeroelastic.h"
 #include "sting/core/errors.h"
+#include "sting/dynamics/friction_events.h"
 #include "sting/dynamics/transient.h"
 
 namespace sting {
@@ -116,7 +119,7 @@ std::pair<double, double> Trend(const std::vector<double>& t, const std::vector<
   return {(sx - b * st) / n, b};
 }
 
-SeriesSummary Summarise(const std::vector<double>& t, const std::vector<double>& x,
+SeriesSummary SummariseSeries(const std::vector<double>& t, const std::vector<double>& x,
                         std::pair<double, double> window, double settling_amplitude) {
   SeriesSummary s;
   if (t.empty()) return s;
@@ -346,428 +349,515 @@ void TransientResult::Reset() {
   v = std::move(kv);
 }
 
-void TransientModel::Simulate(TransientResult* out) const {
-  const int n = n_, N = 2 * n;
-  const SimulationSettings& S = settings_;
-  const double L = length_;
-  if (massless_refusal_)
-    throw InputError(problem_.file, massless_refusal_->first, massless_refusal_->second);
-  out->Reset();
-  TransientResult& res = *out;
-  res.n = n;
-  // The state y = (coordinates, rates), scaled: in the full model
-  // (z/L, theta); in a reduced one the modal coordinates eta over
-  // sqrt(total mass) L (so both are of the size of a rotation).
-  const bool red = reduced_;
-  const int m = red ? static_cast<int>(basis_.cols()) : N;
-  const double eta_scale = std::sqrt(M0_.diagonal().head(n).sum()) * L;
-  auto scale_of = [&](int k) { return red ? eta_scale : (k < n ? L : 1.0); };
-  Eigen::VectorXd c_unpack(m), r_unpack(m);
-  std::vector<int> modes(static_cast<std::size_t>(N), 1);
-  auto unpack = [&](double t, const State& y, Eigen::VectorXd& q, Eigen::VectorXd& v) {
-    Eigen::VectorXd& c = c_unpack;
-    Eigen::VectorXd& r = r_unpack;
-    for (int k = 0; k < m; ++k) {
-      c(k) = y[static_cast<std::size_t>(k)] * scale_of(k);
-      r(k) = y[static_cast<std::size_t>(m + k)] * scale_of(k);
+// One run of the model: the state, the friction modes, the stepper and the
+// result being recorded. Simulate is Execute on a fresh Run, whose
+// workspace belongs to it, so that runs of one model do not share scratch
+// space. The steps of Execute, in order: the initial state (InitialState)
+// and friction modes (InitialModes); the stepper and its least step count
+// (MakeStepper); then per step the earliest friction event (NextEvent,
+// friction_events.h), the outputs up to it (Record) and the switch of modes
+// at it (ApplyEvent); last the summaries (Summarise).
+class TransientModel::Run {
+ public:
+  Run(const TransientModel& model, TransientResult* out)
+      : tm_(model),
+        S_(model.settings_),
+        res_(*out),
+        n_(model.n_),
+        N_(2 * model.n_),
+        red_(model.reduced_),
+        m_(model.reduced_ ? static_cast<int>(model.basis_.cols()) : 2 * model.n_),
+        // The state y = (coordinates, rates), scaled: in the full model
+        // (z/L, theta); in a reduced one the modal coordinates eta over
+        // sqrt(total mass) L (so both are of the size of a rotation).
+        eta_scale_(std::sqrt(model.M0_.diagonal().head(model.n_).sum()) * model.length_),
+        modes_(static_cast<std::size_t>(2 * model.n_), 1),
+        held_anyway_(static_cast<std::size_t>(2 * model.n_), false),
+        sys_([this](const State& y, State& dydt, double t) { Derivative(y, dydt, t); }) {}
+
+  void Execute();
+
+ private:
+  double Scale(int k) const { return red_ ? eta_scale_ : (k < n_ ? tm_.length_ : 1.0); }
+  void Unpack(double t, const State& y, Eigen::VectorXd& q, Eigen::VectorXd& v);
+  void Accelerate(double t, const State& y, const std::vector<int>& md, Eigen::VectorXd* a,
+                  Eigen::VectorXd* reaction);
+  void Derivative(const State& y, State& dydt, double t);
+  Eigen::VectorXd InitialCoordinates() const;
+  void InitialState();
+  void InitialModes();
+  void SettleModes(double t, const State& ys, const std::vector<int>& which);
+  bool CheckRelease(double t, const State& ys, int k);
+  void MakeStepper();
+  void MasslessRates(double t, const State& ys, const Eigen::VectorXd& q, Eigen::VectorXd& v);
+  bool Record(double t, const State& ys);
+  std::optional<std::string> StopReason(double t, const Eigen::VectorXd& q, double sigma,
+                                        double x, int section) const;
+  FrictionEvent NextEvent(double ta, double tb);
+  double EventFunction(int k, double t);
+  void ApplyEvent(const FrictionEvent& e, double ta);
+  void Summarise();
+
+  const TransientModel& tm_;
+  const SimulationSettings& S_;
+  TransientResult& res_;
+  const int n_, N_;
+  const bool red_;
+  const int m_;
+  const double eta_scale_;
+  TransientWorkspace w_;
+  std::vector<int> modes_;
+  std::vector<bool> held_anyway_;
+  bool any_friction_ = false;
+  long rhs_ = 0;
+  const System sys_;
+  State y_, ys_;
+  Eigen::VectorXd v0_;
+  std::unique_ptr<Stepper> stepper_;
+  long consecutive_zero_ = 0;
+  // Buffers: of Unpack, Accelerate, Derivative, Record and MasslessRates.
+  Eigen::VectorXd c_unpack_, r_unpack_, c_acc_, r_acc_, q_acc_, v_acc_, a_sys_, q_rec_, v_rec_;
+  State y_dot_, y_h_;
+  Eigen::VectorXd q_h_, v_h_, q_2h_;
+};
+
+void TransientModel::Run::Unpack(double t, const State& y, Eigen::VectorXd& q,
+                                 Eigen::VectorXd& v) {
+  Eigen::VectorXd& c = c_unpack_;
+  Eigen::VectorXd& r = r_unpack_;
+  c.resize(m_);
+  r.resize(m_);
+  for (int k = 0; k < m_; ++k) {
+    c(k) = y[static_cast<std::size_t>(k)] * Scale(k);
+    r(k) = y[static_cast<std::size_t>(m_ + k)] * Scale(k);
+  }
+  q.resize(N_);
+  v.resize(N_);
+  if (red_) {
+    tm_.ModalState(w_, t, c, r, modes_, &q, &v);
+  } else {
+    q = c;
+    v = r;
+  }
+}
+
+// Generalized accelerations (modal or physical) and the holding forces.
+void TransientModel::Run::Accelerate(double t, const State& y, const std::vector<int>& md,
+                                     Eigen::VectorXd* a, Eigen::VectorXd* reaction) {
+  if (red_) {
+    c_acc_.resize(m_);
+    r_acc_.resize(m_);
+    for (int k = 0; k < m_; ++k) {
+      c_acc_(k) = y[static_cast<std::size_t>(k)] * eta_scale_;
+      r_acc_(k) = y[static_cast<std::size_t>(m_ + k)] * eta_scale_;
     }
-    q.resize(N);
-    v.resize(N);
-    if (red) {
-      ModalState(t, c, r, modes, &q, &v);
-    } else {
-      q = c;
-      v = r;
+    tm_.ModalAccelerations(w_, t, c_acc_, r_acc_, md, a, reaction);
+  } else {
+    q_acc_.resize(N_);
+    v_acc_.resize(N_);
+    for (int k = 0; k < N_; ++k) {
+      q_acc_(k) = y[static_cast<std::size_t>(k)] * Scale(k);
+      v_acc_(k) = y[static_cast<std::size_t>(N_ + k)] * Scale(k);
     }
-  };
-  // Generalized accelerations (modal or physical) and the holding forces.
-  Eigen::VectorXd c_acc(m), r_acc(m), q_acc(N), v_acc(N);
-  auto accelerations = [&](double t, const State& y, const std::vector<int>& md,
-                           Eigen::VectorXd* a, Eigen::VectorXd* reaction) {
-    if (red) {
-      for (int k = 0; k < m; ++k) {
-        c_acc(k) = y[static_cast<std::size_t>(k)] * eta_scale;
-        r_acc(k) = y[static_cast<std::size_t>(m + k)] * eta_scale;
-      }
-      ModalAccelerations(t, c_acc, r_acc, md, a, reaction);
-    } else {
-      for (int k = 0; k < N; ++k) {
-        q_acc(k) = y[static_cast<std::size_t>(k)] * scale_of(k);
-        v_acc(k) = y[static_cast<std::size_t>(N + k)] * scale_of(k);
-      }
-      Accelerations(t, q_acc, v_acc, md, a, reaction);
-    }
-  };
-  std::vector<bool> held_anyway(static_cast<std::size_t>(N), false);
-  bool any_friction = false;
-  for (int k = 0; k < N; ++k) any_friction = any_friction || HasFriction(k);
-  long rhs = 0;
-  Eigen::VectorXd a_sys;
-  const System sys = [&](const State& y, State& dydt, double t) {
-    Eigen::VectorXd& a = a_sys;
-    accelerations(t, y, modes, &a, nullptr);
-    ++rhs;
-    dydt.resize(y.size());
-    for (int k = 0; k < m; ++k) {
-      dydt[static_cast<std::size_t>(k)] = y[static_cast<std::size_t>(m + k)];
-      dydt[static_cast<std::size_t>(m + k)] = a(k) / scale_of(k);
-    }
-  };
-  // Initial state.
-  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(N), v0 = Eigen::VectorXd::Zero(N);
-  if (S.initial == SimulationSettings::Initial::kGiven) {
-    for (const auto* given : {&S.initial_z, &S.initial_theta}) {
+    tm_.Accelerations(w_, t, q_acc_, v_acc_, md, a, reaction);
+  }
+}
+
+// The first-order system the stepper integrates: y' = (rates, accelerations).
+void TransientModel::Run::Derivative(const State& y, State& dydt, double t) {
+  Eigen::VectorXd& a = a_sys_;
+  Accelerate(t, y, modes_, &a, nullptr);
+  ++rhs_;
+  dydt.resize(y.size());
+  for (int k = 0; k < m_; ++k) {
+    dydt[static_cast<std::size_t>(k)] = y[static_cast<std::size_t>(m_ + k)];
+    dydt[static_cast<std::size_t>(m_ + k)] = a(k) / Scale(k);
+  }
+}
+
+// q at the start: given, the static trim, the static deflection under
+// gravity, or zero.
+Eigen::VectorXd TransientModel::Run::InitialCoordinates() const {
+  const Problem& problem = tm_.problem_;
+  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(N_);
+  if (S_.initial == SimulationSettings::Initial::kGiven) {
+    for (const auto* given : {&S_.initial_z, &S_.initial_theta}) {
       if (given->values.empty()) continue;
-      if (static_cast<int>(given->values.size()) != n)
-        throw InputError(problem_.file, given->pointer,
-                         fmt::format("{} values for {} lumps", given->values.size(), n));
-      for (int i = 0; i < n; ++i) {
-        const int k = (given == &S.initial_z ? 0 : n) + i;
+      if (static_cast<int>(given->values.size()) != n_)
+        throw InputError(problem.file, given->pointer,
+                         fmt::format("{} values for {} lumps", given->values.size(), n_));
+      for (int i = 0; i < n_; ++i) {
+        const int k = (given == &S_.initial_z ? 0 : n_) + i;
         const double value = given->values[static_cast<std::size_t>(i)];
-        if (value != 0.0 && std::find(massless_.begin(), massless_.end(), k) != massless_.end())
-          throw InputError(problem_.file, given->pointer,
+        if (value != 0.0 &&
+            std::find(tm_.massless_.begin(), tm_.massless_.end(), k) != tm_.massless_.end())
+          throw InputError(problem.file, given->pointer,
                            fmt::format("lump {} ({}) has no {} inertia: its initial value "
                                        "follows from the others by statics (give 0)",
-                                       i + 1, lumps_[static_cast<std::size_t>(i)].label,
-                                       k < n ? "translational" : "pitch"));
+                                       i + 1, tm_.lumps_[static_cast<std::size_t>(i)].label,
+                                       k < n_ ? "translational" : "pitch"));
         q0(k) = value;
       }
     }
-  } else if (S.initial == SimulationSettings::Initial::kStatic) {
-    if (problem_.aerodynamics && !aero_.bodies.empty()) {
+  } else if (S_.initial == SimulationSettings::Initial::kStatic) {
+    if (problem.aerodynamics && !tm_.aero_.bodies.empty()) {
       TrimRequest r;
-      r.q_inf_Pa = problem_.aerodynamics->flow.q.Value(S.t_start_s);
-      r.alpha_p_rad = problem_.aerodynamics->flow.alpha_p.Value(S.t_start_s);
-      r.self_weight = S.self_weight;
-      q0 = SolveTrim(problem_, model_, aero_, C_, r).x;
-    } else if (S.self_weight) {
+      r.q_inf_Pa = problem.aerodynamics->flow.q.Value(S_.t_start_s);
+      r.alpha_p_rad = problem.aerodynamics->flow.alpha_p.Value(S_.t_start_s);
+      r.self_weight = S_.self_weight;
+      q0 = SolveTrim(problem, tm_.model_, tm_.aero_, tm_.C_, r).x;
+    } else if (S_.self_weight) {
       // Gravity alone: q = C Q_g with the lumps' weights at theta = 0.
-      const double alpha = problem_.aerodynamics
-                               ? problem_.aerodynamics->flow.alpha_p.Value(S.t_start_s)
+      const double alpha = problem.aerodynamics
+                               ? problem.aerodynamics->flow.alpha_p.Value(S_.t_start_s)
                                : 0.0;
-      Eigen::VectorXd Qg(N);
-      for (int i = 0; i < n; ++i) {
-        const Lump& l = lumps_[static_cast<std::size_t>(i)];
+      Eigen::VectorXd Qg(N_);
+      for (int i = 0; i < n_; ++i) {
+        const Lump& l = tm_.lumps_[static_cast<std::size_t>(i)];
         const double w = l.mass_kg * kStandardGravity;
         Qg(i) = -w * std::cos(alpha);
-        Qg(n + i) = w * (l.cg_dz_m * std::sin(alpha) + l.cg_dx_m * std::cos(alpha));
+        Qg(n_ + i) = w * (l.cg_dz_m * std::sin(alpha) + l.cg_dx_m * std::cos(alpha));
       }
-      q0 = C_ * Qg;
+      q0 = tm_.C_ * Qg;
     }
   }
-  State y(static_cast<std::size_t>(2 * m));
-  {
-    // The reduced model starts from the mass-orthogonal projection of q0.
-    const Eigen::VectorXd c0 = red ? Eigen::VectorXd(basis_.transpose() * (M0_ * q0)) : q0;
-    const Eigen::VectorXd r0 = red ? Eigen::VectorXd(basis_.transpose() * (M0_ * v0)) : v0;
-    for (int k = 0; k < m; ++k) {
-      y[static_cast<std::size_t>(k)] = c0(k) / scale_of(k);
-      y[static_cast<std::size_t>(m + k)] = r0(k) / scale_of(k);
-    }
+  return q0;
+}
+
+void TransientModel::Run::InitialState() {
+  const Eigen::VectorXd q0 = InitialCoordinates();
+  v0_ = Eigen::VectorXd::Zero(N_);
+  y_.assign(static_cast<std::size_t>(2 * m_), 0.0);
+  // The reduced model starts from the mass-orthogonal projection of q0.
+  const Eigen::MatrixXd& Phi = tm_.basis_;
+  const Eigen::VectorXd c0 = red_ ? Eigen::VectorXd(Phi.transpose() * (tm_.M0_ * q0)) : q0;
+  const Eigen::VectorXd r0 = red_ ? Eigen::VectorXd(Phi.transpose() * (tm_.M0_ * v0_)) : v0_;
+  for (int k = 0; k < m_; ++k) {
+    y_[static_cast<std::size_t>(k)] = c0(k) / Scale(k);
+    y_[static_cast<std::size_t>(m_ + k)] = r0(k) / Scale(k);
   }
-  // Initial friction modes: stuck where the holding force is within reach.
-  auto settle_modes = [&](double t, const State& ys, const std::vector<int>& which) {
-    Eigen::VectorXd q, v, a, r;
-    unpack(t, ys, q, v);
-    std::vector<int> trial = modes;
-    for (int k : which) trial[static_cast<std::size_t>(k)] = 0;
-    accelerations(t, ys, trial, &a, &r);
-    for (int k : which) {
-      const double cap = FrictionCapacity(k, q);
-      modes[static_cast<std::size_t>(k)] =
-          std::fabs(r(k)) <= cap ? 0 : (r(k) > 0 ? -1 : 1);
-    }
-  };
-  // A DOF released while the other held DOFs still fix it (a reduced model
-  // has fewer modes than held DOFs) would not move: it stays held until the
-  // set of held DOFs changes. Returns whether the release stands.
-  auto check_release = [&](double t, const State& ys_now, int k) {
-    Eigen::VectorXd a;
-    accelerations(t, ys_now, modes, &a, nullptr);
-    const double ak = red ? basis_.row(k).dot(a) : a(k);
-    if (ak * modes[static_cast<std::size_t>(k)] > 0.0) return true;
-    modes[static_cast<std::size_t>(k)] = 0;
-    held_anyway[static_cast<std::size_t>(k)] = true;
-    return false;
-  };
-  {
-    std::vector<int> at_rest;
-    for (int k = 0; k < N; ++k) {
-      if (!HasFriction(k)) continue;
-      if (v0(k) != 0.0)
-        modes[static_cast<std::size_t>(k)] = v0(k) > 0 ? 1 : -1;
-      else
-        at_rest.push_back(k);
-    }
-    if (!at_rest.empty()) settle_modes(S.t_start_s, y, at_rest);
+}
+
+// Initial friction modes: slipping with a given velocity, else stuck where
+// the holding force is within reach.
+void TransientModel::Run::InitialModes() {
+  std::vector<int> at_rest;
+  for (int k = 0; k < N_; ++k) {
+    any_friction_ = any_friction_ || tm_.HasFriction(k);
+    if (!tm_.HasFriction(k)) continue;
+    if (v0_(k) != 0.0)
+      modes_[static_cast<std::size_t>(k)] = v0_(k) > 0 ? 1 : -1;
+    else
+      at_rest.push_back(k);
   }
-  std::unique_ptr<Stepper> stepper;
-  double dt0 = 0.01 / std::max(f_retained_, 1e-6);
-  if (S.integrator == SimulationSettings::Integrator::kRk4) {
-    const double h = S.rk4_step_s > 0 ? S.rk4_step_s : 1.0 / (20.0 * f_retained_);
-    stepper = std::make_unique<Rk4Stepper>(h);
+  if (!at_rest.empty()) SettleModes(S_.t_start_s, y_, at_rest);
+}
+
+// The modes of the DOFs `which`, at rest at (t, ys): held where the friction
+// can hold them with the others as they are.
+void TransientModel::Run::SettleModes(double t, const State& ys, const std::vector<int>& which) {
+  Eigen::VectorXd q, v, a, r;
+  Unpack(t, ys, q, v);
+  std::vector<int> trial = modes_;
+  for (int k : which) trial[static_cast<std::size_t>(k)] = 0;
+  Accelerate(t, ys, trial, &a, &r);
+  for (int k : which)
+    modes_[static_cast<std::size_t>(k)] = ModeAtRest(r(k), tm_.FrictionCapacity(k, q));
+}
+
+// A DOF released while the other held DOFs still fix it (a reduced model
+// has fewer modes than held DOFs) would not move: it stays held until the
+// set of held DOFs changes. Returns whether the release stands.
+bool TransientModel::Run::CheckRelease(double t, const State& ys, int k) {
+  Eigen::VectorXd a;
+  Accelerate(t, ys, modes_, &a, nullptr);
+  const double ak = red_ ? tm_.basis_.row(k).dot(a) : a(k);
+  if (ak * modes_[static_cast<std::size_t>(k)] > 0.0) return true;
+  modes_[static_cast<std::size_t>(k)] = 0;
+  held_anyway_[static_cast<std::size_t>(k)] = true;
+  return false;
+}
+
+// The stepper, after the least number of steps the run can take, known
+// before it starts: a fixed step's count, or for Dormand-Prince the
+// stability bound of an explicit method, h omega_max <= 3.5 (its region
+// reaches about 3.3 on the imaginary axis), so that a model too stiff for
+// max_steps fails at once instead of after hours.
+void TransientModel::Run::MakeStepper() {
+  const double f_retained = tm_.f_retained_;
+  const bool rk4 = S_.integrator == SimulationSettings::Integrator::kRk4;
+  if (rk4) {
+    const double h = S_.rk4_step_s > 0 ? S_.rk4_step_s : 1.0 / (20.0 * f_retained);
+    stepper_ = std::make_unique<Rk4Stepper>(h);
   } else {
-    stepper = std::make_unique<DopriStepper>(1e-3 * S.tolerance, S.tolerance,
-                                             0.05 / std::max(f_min_, 1e-6));
+    stepper_ = std::make_unique<DopriStepper>(1e-3 * S_.tolerance, S_.tolerance,
+                                              0.05 / std::max(tm_.f_min_, 1e-6));
   }
-  // The least number of steps the run can take, known before it starts: a
-  // fixed step's count, or for Dormand-Prince the stability bound of an
-  // explicit method, h omega_max <= 3.5 (its region reaches about 3.3 on
-  // the imaginary axis), so that a model too stiff for max_steps fails at
-  // once instead of after hours.
-  {
-    const double span = S.t_end_s - S.t_start_s;
-    const bool rk4 = S.integrator == SimulationSettings::Integrator::kRk4;
-    const double least =
-        rk4 ? span / stepper->Dt() : span * 2.0 * std::numbers::pi * f_retained_ / 3.5;
-    if (least > static_cast<double>(S.max_steps))
-      throw NumericalError(fmt::format(
-          "the run needs at least {:.3g} steps, more than simulation.max_steps = {}: {}; use a "
-          "modal reduction (simulation.reduction), or a larger max_steps",
-          least, S.max_steps,
-          rk4 ? fmt::format("the fixed step is {:.3g} s", stepper->Dt())
-              : fmt::format("the highest retained lumped mode, {:.4g} Hz, holds an explicit "
-                            "integrator's step below 3.5 / omega = {:.3g} s",
-                            f_retained_, 3.5 / (2.0 * std::numbers::pi * f_retained_))));
+  const double span = S_.t_end_s - S_.t_start_s;
+  const double least =
+      rk4 ? span / stepper_->Dt() : span * 2.0 * std::numbers::pi * f_retained / 3.5;
+  if (least > static_cast<double>(S_.max_steps))
+    throw NumericalError(fmt::format(
+        "the run needs at least {:.3g} steps, more than simulation.max_steps = {}: {}; use a "
+        "modal reduction (simulation.reduction), or a larger max_steps",
+        least, S_.max_steps,
+        rk4 ? fmt::format("the fixed step is {:.3g} s", stepper_->Dt())
+            : fmt::format("the highest retained lumped mode, {:.4g} Hz, holds an explicit "
+                          "integrator's step below 3.5 / omega = {:.3g} s",
+                          f_retained, 3.5 / (2.0 * std::numbers::pi * f_retained))));
+  stepper_->Initialize(y_, S_.t_start_s, 0.01 / std::max(f_retained, 1e-6));
+}
+
+// The recorded rates of loaded DOFs without inertia: their static
+// correction moves with t, q and v, so the rate is the derivative of q_m
+// along the motion, by second-order differences of the state expanded from
+// y(t) by its Taylor terms (y'' of the coordinates is y' of the rates);
+// forward ones at the start, where t - h is outside the run.
+void TransientModel::Run::MasslessRates(double t, const State& ys, const Eigen::VectorXd& q,
+                                        Eigen::VectorXd& v) {
+  sys_(ys, y_dot_, t);
+  const double h = 1e-3 / tm_.f_retained_;
+  auto expand = [&](double dt, Eigen::VectorXd& qh) {
+    y_h_ = ys;
+    for (int k = 0; k < m_; ++k) {
+      const auto i = static_cast<std::size_t>(k), j = static_cast<std::size_t>(m_ + k);
+      y_h_[i] += dt * y_dot_[i] + 0.5 * dt * dt * y_dot_[j];
+      y_h_[j] += dt * y_dot_[j];
+    }
+    Unpack(t + dt, y_h_, qh, v_h_);
+  };
+  expand(h, q_h_);
+  if (t - h >= S_.t_start_s) {
+    expand(-h, q_2h_);
+    for (int k : tm_.massless_) v(k) = (q_h_(k) - q_2h_(k)) / (2.0 * h);
+  } else {
+    expand(2.0 * h, q_2h_);
+    for (int k : tm_.massless_) v(k) = (-3.0 * q(k) + 4.0 * q_h_(k) - q_2h_(k)) / (2.0 * h);
   }
-  stepper->Initialize(y, S.t_start_s, dt0);
-  res.window = S.window_s.value_or(std::make_pair(0.5 * (S.t_start_s + S.t_end_s), S.t_end_s));
-  // Output.
-  const double dt_out = 1.0 / S.output_rate_Hz;
-  const long samples = static_cast<long>(std::floor((S.t_end_s - S.t_start_s) / dt_out + 1e-9)) + 1;
-  for (auto* v : {&res.t, &res.alpha_T1, &res.alpha_plunge1, &res.z_nose, &res.root_moment,
-                  &res.max_stress, &res.max_stress_x})
-    v->reserve(static_cast<std::size_t>(samples));
-  res.q.Reserve(N, samples);
-  res.v.Reserve(N, samples);
-  long next = 0;
-  Eigen::VectorXd q_rec(N), v_rec(N);
-  // The recorded rates of loaded DOFs without inertia: their static
-  // correction moves with t, q and v, so the rate is the derivative of q_m
-  // along the motion, by second-order differences of the state expanded
-  // from y(t) by its Taylor terms (y'' of the coordinates is y' of the
-  // rates); forward ones at the start, where t - h is outside the run.
-  State y_dot, y_h;
-  Eigen::VectorXd q_h, v_h, q_2h;
-  auto MasslessRates = [&](double t, const State& ys, const Eigen::VectorXd& q,
-                           Eigen::VectorXd& v) {
-    sys(ys, y_dot, t);
-    const double h = 1e-3 / f_retained_;
-    auto expand = [&](double dt, Eigen::VectorXd& qh) {
-      y_h = ys;
-      for (int k = 0; k < m; ++k) {
-        const auto i = static_cast<std::size_t>(k), j = static_cast<std::size_t>(m + k);
-        y_h[i] += dt * y_dot[i] + 0.5 * dt * dt * y_dot[j];
-        y_h[j] += dt * y_dot[j];
-      }
-      unpack(t + dt, y_h, qh, v_h);
-    };
-    expand(h, q_h);
-    if (t - h >= S.t_start_s) {
-      expand(-h, q_2h);
-      for (int k : massless_) v(k) = (q_h(k) - q_2h(k)) / (2.0 * h);
+}
+
+// Why the run must stop at this sample, if it must: a rotation past the
+// small-deflection bound, or a stress past stop_stress_factor x yield.
+std::optional<std::string> TransientModel::Run::StopReason(double t, const Eigen::VectorXd& q,
+                                                           double sigma, double x,
+                                                           int section) const {
+  for (int i = 0; i < n_; ++i)
+    if (std::fabs(q(n_ + i)) > S_.stop_rotation_rad)
+      return fmt::format(
+          "the sting diverged: theta_{} = {:.4g} deg at t = {:.6g} s passes the {:.4g} deg "
+          "bound of the small-deflection model",
+          i + 1, q(n_ + i) / kDeg, t, S_.stop_rotation_rad / kDeg);
+  const Material& material = tm_.model_.section(section).material;
+  if (sigma > S_.stop_stress_factor * material.yield_stress_Pa)
+    return fmt::format(
+        "the sting would have broken: the stress {:.4g} MPa at x = {:.4g} m, t = {:.6g} s, "
+        "passes {:g} x the yield stress of {}",
+        sigma / 1e6, x, t, S_.stop_stress_factor, material.name);
+  return std::nullopt;
+}
+
+// One output sample; false when the run must stop (a non-finite state, a
+// divergence or a broken sting).
+bool TransientModel::Run::Record(double t, const State& ys) {
+  Eigen::VectorXd& q = q_rec_;
+  Eigen::VectorXd& v = v_rec_;
+  Unpack(t, ys, q, v);
+  if (tm_.massless_loaded_) MasslessRates(t, ys, q, v);
+  if (!q.allFinite() || !v.allFinite()) {
+    res_.diverged = true;
+    res_.message = fmt::format("the state became non-finite at t = {:.6g} s", t);
+    return false;
+  }
+  double plunge = 0.0;
+  StressScan scan;
+  tm_.ScanStress(w_, q, &scan);
+  const double sigma = scan.max_stress, x = scan.max_x;
+  const int section = scan.max_section;
+  res_.t.push_back(t);
+  res_.q.Push(q);
+  res_.v.Push(v);
+  res_.alpha_T1.push_back(tm_.AlphaT(0, t, q, v, &plunge));
+  res_.alpha_plunge1.push_back(plunge);
+  res_.z_nose.push_back(S_.nose_x_m ? q(0) - (*S_.nose_x_m - tm_.lumps_[0].x_m) * q(n_) : q(0));
+  res_.root_moment.push_back(tm_.RootMoment(q));
+  res_.max_stress.push_back(sigma);
+  res_.max_stress_x.push_back(x);
+  if (sigma > res_.peak_stress || res_.t.size() == 1) {
+    res_.peak_stress = sigma;
+    res_.peak_stress_time = t;
+    res_.peak_stress_x = x;
+    res_.peak_stress_section = section;
+  }
+  if (scan.min_margin < res_.min_margin) {
+    res_.min_margin = scan.min_margin;
+    res_.min_margin_time = t;
+    res_.min_margin_x = scan.margin_x;
+    res_.min_margin_section = scan.margin_section;
+  }
+  if (auto reason = StopReason(t, q, sigma, x, section)) {
+    res_.diverged = true;
+    res_.message = std::move(*reason);
+    return false;
+  }
+  return true;
+}
+
+// The event function of DOF k at t in the last step (friction_events.h).
+double TransientModel::Run::EventFunction(int k, double t) {
+  stepper_->StateAt(t, ys_);
+  Eigen::VectorXd q, v;
+  Unpack(t, ys_, q, v);
+  const int mode = modes_[static_cast<std::size_t>(k)];
+  if (mode != 0) return mode * v(k);  // <= 0: the velocity reversed
+  Eigen::VectorXd a, r;
+  Accelerate(t, ys_, modes_, &a, &r);
+  return tm_.FrictionCapacity(k, q) - std::fabs(r(k));  // < 0: breaks away
+}
+
+// The earliest friction event in (ta, tb]. All event functions at the
+// step's end come from one evaluation; only the DOFs whose function fired
+// are located.
+FrictionEvent TransientModel::Run::NextEvent(double ta, double tb) {
+  std::vector<int> candidates;
+  if (any_friction_) {
+    stepper_->StateAt(tb, ys_);
+    Eigen::VectorXd q, v, a, r;
+    Unpack(tb, ys_, q, v);
+    bool any_stuck = false;
+    for (int k = 0; k < N_; ++k)
+      any_stuck = any_stuck || (tm_.HasFriction(k) && modes_[static_cast<std::size_t>(k)] == 0);
+    if (any_stuck) Accelerate(tb, ys_, modes_, &a, &r);
+    for (int k = 0; k < N_; ++k) {
+      if (!tm_.HasFriction(k)) continue;
+      const int mode = modes_[static_cast<std::size_t>(k)];
+      if (mode == 0 && held_anyway_[static_cast<std::size_t>(k)]) continue;
+      const double g = mode != 0 ? mode * v(k) : tm_.FrictionCapacity(k, q) - std::fabs(r(k));
+      if (EventFired(mode, g)) candidates.push_back(k);
+    }
+  }
+  return EarliestEvent(ta, tb, candidates, [&](int k, double t) {
+    return EventFired(modes_[static_cast<std::size_t>(k)], EventFunction(k, t));
+  });
+}
+
+// The switch of friction modes at event e (found in the step from ta) and
+// the stepper's restart there.
+void TransientModel::Run::ApplyEvent(const FrictionEvent& e, double ta) {
+  const double te = e.t;
+  ++res_.friction_events;
+  consecutive_zero_ = te - ta <= 1e-14 * std::max(1.0, std::fabs(te)) ? consecutive_zero_ + 1 : 0;
+  if (res_.friction_events > 1000000 || consecutive_zero_ > 1000)
+    throw NumericalError(fmt::format(
+        "friction events accumulate at t = {:.9g} s (stick-slip chatter); loosen the "
+        "friction or the tolerance",
+        te));
+  stepper_->StateAt(te, ys_);
+  const auto k = static_cast<std::size_t>(e.dof);
+  if (modes_[k] != 0) {
+    // The DOF stops: its velocity exactly 0. In a reduced model the modal
+    // rates are projected on the null space of the rows of every DOF that
+    // is now held (HeldRates), so that the DOFs held before stay held.
+    if (red_) {
+      std::vector<int> held = {e.dof};
+      for (int j = 0; j < N_; ++j)
+        if (j != e.dof && tm_.HasFriction(j) && modes_[static_cast<std::size_t>(j)] == 0)
+          held.push_back(j);
+      Eigen::MatrixXd Gt(static_cast<Eigen::Index>(held.size()), m_);
+      for (std::size_t j = 0; j < held.size(); ++j)
+        Gt.row(static_cast<Eigen::Index>(j)) = tm_.basis_.row(held[j]);
+      Eigen::VectorXd rate(m_);
+      for (int j = 0; j < m_; ++j) rate(j) = ys_[static_cast<std::size_t>(m_ + j)];
+      rate = HeldRates(Gt, rate);
+      for (int j = 0; j < m_; ++j) ys_[static_cast<std::size_t>(m_ + j)] = rate(j);
     } else {
-      expand(2.0 * h, q_2h);
-      for (int k : massless_) v(k) = (-3.0 * q(k) + 4.0 * q_h(k) - q_2h(k)) / (2.0 * h);
+      ys_[static_cast<std::size_t>(N_) + k] = 0.0;
     }
-  };
-  auto record = [&](double t, const State& ys) -> bool {
-    Eigen::VectorXd& q = q_rec;
-    Eigen::VectorXd& v = v_rec;
-    unpack(t, ys, q, v);
-    if (massless_loaded_) MasslessRates(t, ys, q, v);
-    if (!q.allFinite() || !v.allFinite()) {
-      res.diverged = true;
-      res.message = fmt::format("the state became non-finite at t = {:.6g} s", t);
-      return false;
-    }
-    double plunge = 0.0;
-    StressScan scan;
-    ScanStress(q, &scan);
-    const double sigma = scan.max_stress, x = scan.max_x;
-    const int section = scan.max_section;
-    res.t.push_back(t);
-    res.q.Push(q);
-    res.v.Push(v);
-    res.alpha_T1.push_back(AlphaT(0, t, q, v, &plunge));
-    res.alpha_plunge1.push_back(plunge);
-    res.z_nose.push_back(S.nose_x_m ? q(0) - (*S.nose_x_m - lumps_[0].x_m) * q(n) : q(0));
-    res.root_moment.push_back(RootMoment(q));
-    res.max_stress.push_back(sigma);
-    res.max_stress_x.push_back(x);
-    if (sigma > res.peak_stress || res.t.size() == 1) {
-      res.peak_stress = sigma;
-      res.peak_stress_time = t;
-      res.peak_stress_x = x;
-      res.peak_stress_section = section;
-    }
-    if (scan.min_margin < res.min_margin) {
-      res.min_margin = scan.min_margin;
-      res.min_margin_time = t;
-      res.min_margin_x = scan.margin_x;
-      res.min_margin_section = scan.margin_section;
-    }
-    for (int i = 0; i < n; ++i)
-      if (std::fabs(q(n + i)) > S.stop_rotation_rad) {
-        res.diverged = true;
-        res.message = fmt::format(
-            "the sting diverged: theta_{} = {:.4g} deg at t = {:.6g} s passes the {:.4g} deg "
-            "bound of the small-deflection model",
-            i + 1, q(n + i) / kDeg, t, S.stop_rotation_rad / kDeg);
-        return false;
-      }
-    const double yield = model_.section(section).material.yield_stress_Pa;
-    if (sigma > S.stop_stress_factor * yield) {
-      res.diverged = true;
-      res.message = fmt::format(
-          "the sting would have broken: the stress {:.4g} MPa at x = {:.4g} m, t = {:.6g} s, "
-          "passes {:g} x the yield stress of {}",
-          sigma / 1e6, x, t, S.stop_stress_factor, model_.section(section).material.name);
-      return false;
-    }
-    return true;
-  };
-  bool running = record(S.t_start_s, y);
-  next = 1;
-  State ys(y.size());
-  long consecutive_zero = 0;
+    SettleModes(te, ys_, {e.dof});
+    std::fill(held_anyway_.begin(), held_anyway_.end(), false);
+    if (modes_[k] != 0) CheckRelease(te, ys_, e.dof);
+  } else {
+    Eigen::VectorXd a, r;
+    Accelerate(te, ys_, modes_, &a, &r);
+    modes_[k] = SlipDirection(r(e.dof));
+    if (CheckRelease(te, ys_, e.dof)) std::fill(held_anyway_.begin(), held_anyway_.end(), false);
+  }
+  stepper_->Initialize(ys_,
+                       te, std::max(stepper_->Dt(), 1e-9 / std::max(tm_.f_retained_, 1.0)));
+}
+
+// The summaries of theta_1 and z_1 over the window, the peak stress's
+// margin, the failure probability and the closing message.
+void TransientModel::Run::Summarise() {
+  res_.rhs_evaluations = rhs_;
+  std::vector<double> th, z;
+  for (std::size_t k = 0; k < res_.q.size(); ++k) {
+    th.push_back(res_.q[k](n_));
+    z.push_back(res_.q[k](0));
+  }
+  res_.settling_amplitude_rad = S_.settling_amplitude_rad.value_or(0.05 * kDeg);
+  res_.theta_1 = SummariseSeries(res_.t, th, res_.window, res_.settling_amplitude_rad);
+  // The z settling amplitude: the same fraction of z_1's mean as the theta
+  // amplitude is of theta_1's, or 2 % of the mean.
+  const SeriesSummary zs = SummariseSeries(res_.t, z, res_.window, 0.0);
+  const double ratio = std::fabs(res_.theta_1.mean) > 0
+                           ? res_.settling_amplitude_rad / std::fabs(res_.theta_1.mean)
+                           : 0.02;
+  const double z_amp = std::max(ratio * std::fabs(zs.mean), 1e-12);
+  res_.z_1 = SummariseSeries(res_.t, z, res_.window, z_amp);
+  res_.peak_stress_margin =
+      tm_.model_.AllowableStress(res_.peak_stress_section) / res_.peak_stress - 1.0;
+  res_.failure_probability = RunFailure(tm_.model_, tm_.lumps_, tm_.K_, res_.t, res_.q);
+  if (!res_.diverged) res_.message = "completed";
+}
+
+void TransientModel::Run::Execute() {
+  res_.n = n_;
+  InitialState();
+  InitialModes();
+  MakeStepper();
+  res_.window =
+      S_.window_s.value_or(std::make_pair(0.5 * (S_.t_start_s + S_.t_end_s), S_.t_end_s));
+  const double dt_out = 1.0 / S_.output_rate_Hz;
+  const long samples =
+      static_cast<long>(std::floor((S_.t_end_s - S_.t_start_s) / dt_out + 1e-9)) + 1;
+  for (auto* v : {&res_.t, &res_.alpha_T1, &res_.alpha_plunge1, &res_.z_nose,
+                  &res_.root_moment, &res_.max_stress, &res_.max_stress_x})
+    v->reserve(static_cast<std::size_t>(samples));
+  res_.q.Reserve(N_, samples);
+  res_.v.Reserve(N_, samples);
+  bool running = Record(S_.t_start_s, y_);
+  long next = 1;
+  ys_.resize(y_.size());
   while (running && next < samples) {
-    if (res.steps >= S.max_steps)
+    if (res_.steps >= S_.max_steps)
       throw NumericalError(fmt::format(
           "{} steps (simulation.max_steps) reach only t = {:.6g} s of the run to {:.6g} s: the "
           "model is too stiff for its steps (high lumped frequencies or a large damping); use a "
           "modal reduction (simulation.reduction), a smaller damping, or a larger max_steps",
-          S.max_steps, res.t.back(), S.t_end_s));
-    const auto [ta, tb] = stepper->Step(sys);
-    ++res.steps;
-    // The earliest friction event in (ta, tb].
-    double te = tb;
-    int event_dof = -1;
-    auto g = [&](int k, double t) {
-      stepper->StateAt(t, ys);
-      Eigen::VectorXd q, v;
-      unpack(t, ys, q, v);
-      const int mode = modes[static_cast<std::size_t>(k)];
-      if (mode != 0) return mode * v(k);  // <= 0: the velocity reversed
-      Eigen::VectorXd a, r;
-      accelerations(t, ys, modes, &a, &r);
-      return FrictionCapacity(k, q) - std::fabs(r(k));  // < 0: breaks away
-    };
-    // All event functions at the step's end from one evaluation; only the
-    // DOFs whose function changed sign are located, the earliest first
-    // (a located time bounds the search of the others).
-    std::vector<int> candidates;
-    if (any_friction) {
-      stepper->StateAt(tb, ys);
-      Eigen::VectorXd q, v, a, r;
-      unpack(tb, ys, q, v);
-      bool any_stuck = false;
-      for (int k = 0; k < N; ++k)
-        any_stuck = any_stuck || (HasFriction(k) && modes[static_cast<std::size_t>(k)] == 0);
-      if (any_stuck) accelerations(tb, ys, modes, &a, &r);
-      for (int k = 0; k < N; ++k) {
-        if (!HasFriction(k)) continue;
-        const int mode = modes[static_cast<std::size_t>(k)];
-        if (mode == 0 && held_anyway[static_cast<std::size_t>(k)]) continue;
-        const bool fired = mode != 0 ? mode * v(k) <= 0.0
-                                     : FrictionCapacity(k, q) - std::fabs(r(k)) < 0.0;
-        if (fired) candidates.push_back(k);
-      }
-    }
-    for (int k : candidates) {
-      const int mode = modes[static_cast<std::size_t>(k)];
-      double lo = ta, hi = te;
-      if (hi < tb) {  // is it before the earliest so far?
-        const double gh = g(k, hi);
-        if (!(mode != 0 ? gh <= 0.0 : gh < 0.0)) continue;
-      }
-      for (int it = 0; it < 60 && hi - lo > 1e-11 * std::max(1.0, std::fabs(hi)); ++it) {
-        const double mid = 0.5 * (lo + hi);
-        const double gm = g(k, mid);
-        ((mode != 0 ? gm <= 0.0 : gm < 0.0) ? hi : lo) = mid;
-      }
-      if (hi < te || event_dof < 0) {
-        te = hi;
-        event_dof = k;
-      }
-    }
+          S_.max_steps, res_.t.back(), S_.t_end_s));
+    const auto [ta, tb] = stepper_->Step(sys_);
+    ++res_.steps;
+    const FrictionEvent event = NextEvent(ta, tb);
     // Outputs up to the event (or the step's end).
+    const double te = event.t;
     while (running && next < samples) {
-      const double to = S.t_start_s + static_cast<double>(next) * dt_out;
+      const double to = S_.t_start_s + static_cast<double>(next) * dt_out;
       if (to > te + 1e-12 * std::max(1.0, std::fabs(te))) break;
-      stepper->StateAt(std::min(to, te), ys);
-      running = record(to, ys);
+      stepper_->StateAt(std::min(to, te), ys_);
+      running = Record(to, ys_);
       ++next;
     }
     if (!running) break;
-    if (event_dof >= 0) {
-      ++res.friction_events;
-      consecutive_zero = te - ta <= 1e-14 * std::max(1.0, std::fabs(te)) ? consecutive_zero + 1 : 0;
-      if (res.friction_events > 1000000 || consecutive_zero > 1000)
-        throw NumericalError(fmt::format(
-            "friction events accumulate at t = {:.9g} s (stick-slip chatter); loosen the "
-            "friction or the tolerance",
-            te));
-      stepper->StateAt(te, ys);
-      const auto k = static_cast<std::size_t>(event_dof);
-      if (modes[k] != 0) {
-        // The DOF stops: its velocity exactly 0. In a reduced model the
-        // modal rates are projected on the null space of the rows of every
-        // DOF that is now held (the smallest change in the kinetic metric,
-        // which the mass-normalised modes make the identity), so that the
-        // DOFs held before stay held.
-        if (red) {
-          std::vector<int> held = {event_dof};
-          for (int j = 0; j < N; ++j)
-            if (j != event_dof && HasFriction(j) && modes[static_cast<std::size_t>(j)] == 0)
-              held.push_back(j);
-          Eigen::MatrixXd Gt(static_cast<Eigen::Index>(held.size()), m);
-          for (std::size_t j = 0; j < held.size(); ++j)
-            Gt.row(static_cast<Eigen::Index>(j)) = basis_.row(held[j]);
-          const Eigen::MatrixXd Z = NullSpace(Gt);
-          Eigen::VectorXd rate(m);
-          for (int j = 0; j < m; ++j) rate(j) = ys[static_cast<std::size_t>(m + j)];
-          rate = Z * (Z.transpose() * rate);
-          for (int j = 0; j < m; ++j) ys[static_cast<std::size_t>(m + j)] = rate(j);
-        } else {
-          ys[static_cast<std::size_t>(N) + k] = 0.0;
-        }
-        settle_modes(te, ys, {event_dof});
-        std::fill(held_anyway.begin(), held_anyway.end(), false);
-        if (modes[k] != 0) check_release(te, ys, event_dof);
-      } else {
-        Eigen::VectorXd a, r;
-        accelerations(te, ys, modes, &a, &r);
-        modes[k] = r(event_dof) > 0 ? -1 : 1;
-        if (check_release(te, ys, event_dof))
-          std::fill(held_anyway.begin(), held_anyway.end(), false);
-      }
-      stepper->Initialize(ys, te, std::max(stepper->Dt(), 1e-9 / std::max(f_retained_, 1.0)));
-    }
+    if (event.dof >= 0) ApplyEvent(event, ta);
   }
-  res.rhs_evaluations = rhs;
-  // Summaries.
-  std::vector<double> th, z;
-  for (std::size_t k = 0; k < res.q.size(); ++k) {
-    th.push_back(res.q[k](n));
-    z.push_back(res.q[k](0));
-  }
-  res.settling_amplitude_rad = S.settling_amplitude_rad.value_or(0.05 * kDeg);
-  res.theta_1 = Summarise(res.t, th, res.window, res.settling_amplitude_rad);
-  double z_amp = 0.02 * std::fabs(res.theta_1.mean);
-  {
-    // The z settling amplitude: the same fraction of z_1's mean as the
-    // theta amplitude is of theta_1's, or 2 % of the mean.
-    const SeriesSummary zs = Summarise(res.t, z, res.window, 0.0);
-    const double ratio = std::fabs(res.theta_1.mean) > 0
-                             ? res.settling_amplitude_rad / std::fabs(res.theta_1.mean)
-                             : 0.02;
-    z_amp = std::max(ratio * std::fabs(zs.mean), 1e-12);
-  }
-  res.z_1 = Summarise(res.t, z, res.window, z_amp);
-  res.peak_stress_margin = model_.AllowableStress(res.peak_stress_section) / res.peak_stress - 1.0;
-  res.failure_probability = RunFailure(model_, lumps_, K_, res.t, res.q);
-  if (!res.diverged) res.message = "completed";
+  Summarise();
+}
+
+void TransientModel::Simulate(TransientResult* out) const {
+  if (massless_refusal_)
+    throw InputError(problem_.file, massless_refusal_->first, massless_refusal_->second);
+  out->Reset();
+  Run(*this, out).Execute();
 }
 
 }  // namespace sting
