@@ -79,7 +79,7 @@ TEST(FailureConstraint, AnalyticGradientAgreesWithCentralDifferences) {
       J0.setZero(static_cast<Eigen::Index>(e.constraints.size()), space.size());
       ev.AnalyticGradients(x, e, &g0, &J0, &done);
       for (std::size_t j = 0; j < e.constraints.size(); ++j) {
-        if (e.constraints[j].kind != "failure_probability") continue;
+        if (e.constraints[j].kind != ConstraintKind::kFailureProbability) continue;
         ++rows;
         const auto jj = static_cast<Eigen::Index>(j);
         const double scale = std::max(Jf.row(jj).cwiseAbs().maxCoeff(), 1e-12);

@@ -152,11 +152,11 @@ TEST(Optimize, FiniteDifferenceGradientsMatchAnalyticDerivatives) {
     ASSERT_EQ(e.constraints.size(), 3u);
     const double allow = m.yield_stress_Pa;
     const double dsigma = F * L * (I - r * dI) / (I * I);
-    EXPECT_EQ(e.constraints[1].kind, "stress");
+    EXPECT_EQ(e.constraints[1].kind, ConstraintKind::kStress);
     EXPECT_NEAR(e.constraints[1].quantity / (F * L * r / I), 1.0, 1e-12);
     EXPECT_NEAR(J(1, 0) / (dsigma / allow), 1.0, 1e-6);
     const double dm = m.density_kg_per_m3 * 2 * kPi * r * L;
-    EXPECT_EQ(e.constraints[2].kind, "mass");
+    EXPECT_EQ(e.constraints[2].kind, ConstraintKind::kMass);
     EXPECT_NEAR(J(2, 0) / (dm / 30.0), 1.0, 1e-6);
   }
 }
@@ -267,7 +267,7 @@ TEST(Optimize, StressConstraintIsTheContinuousMaximum) {
     if (st.on_sting) grid[static_cast<std::size_t>(st.section)] = std::max(grid[static_cast<std::size_t>(st.section)], st.stress_Pa);
   int checked = 0;
   for (const auto& c : r.evaluation.constraints) {
-    if (c.kind != "stress") continue;
+    if (c.kind != ConstraintKind::kStress) continue;
     const auto k = static_cast<std::size_t>(c.section);
     EXPECT_GE(c.quantity, grid[k] * (1 - 1e-12));
     EXPECT_LT(c.quantity, grid[k] * (1 + 2e-3));
@@ -375,7 +375,7 @@ TEST(Optimize, BrittleSafetyFactorSetsTheCarbideAllowable) {
   ASSERT_TRUE(e.ok) << e.error;
   int found = 0;
   for (const auto& c : e.constraints) {
-    if (c.kind != "stress") continue;
+    if (c.kind != ConstraintKind::kStress) continue;
     const bool carbide = c.name.find("section 0") != std::string::npos;
     const double yield = (carbide ? 124e3 : 250e3) * 6894.757293168361;
     EXPECT_NEAR(c.limit / (carbide ? yield / 1.5 : yield), 1.0, 1e-12) << c.name;

@@ -18,12 +18,18 @@ using QK = QuantityKind;
 
 // The kind of quantity a constraint compares.
 QK KindOf(const ConstraintValue& c) {
-  if (c.kind == "stress") return QK::kStress;
-  if (c.kind == "frequency") return QK::kFrequency;
-  if (c.kind == "mass") return QK::kMass;
-  if (c.kind == "wall" || c.kind == "envelope" || c.kind == "length") return QK::kLength;
-  if (c.name == "settle_before_window") return QK::kTime;
-  if (c.name == "transient_stress") return QK::kStress;
+  switch (c.kind) {
+    case ConstraintKind::kStress:
+    case ConstraintKind::kTransientStress: return QK::kStress;
+    case ConstraintKind::kFrequency: return QK::kFrequency;
+    case ConstraintKind::kMass: return QK::kMass;
+    case ConstraintKind::kWall:
+    case ConstraintKind::kEnvelope:
+    case ConstraintKind::kLength: return QK::kLength;
+    case ConstraintKind::kSettling: return QK::kTime;
+    case ConstraintKind::kFailureProbability:
+    case ConstraintKind::kDivergence: return QK::kDimensionless;
+  }
   return QK::kDimensionless;
 }
 
@@ -243,7 +249,7 @@ nlohmann::json OptimizeJson(const Problem& problem, const OptimizeResult& result
     const ConstraintValue& c = ce[k];
     const QK kind = KindOf(c);
     nlohmann::json cj = {{"name", c.name},
-                         {"kind", c.kind},
+                         {"kind", ToString(c.kind)},
                          {"g", NumberOrNull(c.value)},
                          {"equality", c.equality},
                          {"quantity", NumberOrNull(u(c.quantity, kind))},

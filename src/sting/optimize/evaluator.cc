@@ -21,6 +21,22 @@
 #include "sting/optimize/failure_constraint.h"
 
 namespace sting {
+
+const char* ToString(ConstraintKind k) {
+  switch (k) {
+    case ConstraintKind::kWall: return "wall";
+    case ConstraintKind::kEnvelope: return "envelope";
+    case ConstraintKind::kLength: return "length";
+    case ConstraintKind::kStress: return "stress";
+    case ConstraintKind::kFailureProbability: return "failure_probability";
+    case ConstraintKind::kFrequency: return "frequency";
+    case ConstraintKind::kMass: return "mass";
+    case ConstraintKind::kDivergence: return "divergence";
+    case ConstraintKind::kSettling: return "run_time";  // the transient's, as named in the results
+    case ConstraintKind::kTransientStress: return "run_time";
+  }
+  return "?";
+}
 namespace {
 
 double& FieldOf(Section& s, DesignField f) {
@@ -233,7 +249,7 @@ Evaluation Evaluator::AnalyseProblem(Problem p) const {
     const double r_min = std::min(s.r_start_m, s.r_end_m);
     ConstraintValue c;
     c.name = fmt::format("wall[section {}]", k);
-    c.kind = "wall";
+    c.kind = ConstraintKind::kWall;
     // At least the wall the analyses need (1e-3 of the radius), so that a
     // feasible design is analysed as it is.
     const double t = std::max(t_min, kMinWallFraction * r_min);
@@ -262,7 +278,7 @@ Evaluation Evaluator::AnalyseProblem(Problem p) const {
     auto add = [&](const std::string& name, double xx, std::size_t k_left, std::size_t k_right) {
       ConstraintValue c;
       c.name = name;
-      c.kind = "envelope";
+      c.kind = ConstraintKind::kEnvelope;
       const double r_max = EnvelopeAt(oc.envelope, xx);
       const double rl = radius(k_left, xx), rr = radius(k_right, xx);
       c.section = static_cast<int>(rr >= rl ? k_right : k_left);
@@ -300,7 +316,7 @@ Evaluation Evaluator::AnalyseProblem(Problem p) const {
   if (oc.total_length_m) {
     ConstraintValue c;
     c.name = "total_length";
-    c.kind = "length";
+    c.kind = ConstraintKind::kLength;
     c.equality = true;
     c.quantity = p.Length();
     c.limit = *oc.total_length_m;
@@ -338,7 +354,7 @@ Evaluation Evaluator::AnalyseProblem(Problem p) const {
         for (const StressExtreme& s : r.section_max) {
           ConstraintValue c;
           c.name = fmt::format("stress[{}, section {}]", name, s.section);
-          c.kind = "stress";
+          c.kind = ConstraintKind::kStress;
           c.quantity = s.stress_Pa;
           c.limit = s.allowable_Pa;
           c.value = s.stress_Pa / s.allowable_Pa - 1.0;
@@ -369,7 +385,7 @@ Evaluation Evaluator::AnalyseProblem(Problem p) const {
     if (oc.min_frequency_Hz) {
       ConstraintValue c;
       c.name = "frequency";
-      c.kind = "frequency";
+      c.kind = ConstraintKind::kFrequency;
       c.quantity = oc.frequency_model == FrequencyModel::kLumped ? f_lumped : f_reference;
       c.limit = *oc.min_frequency_Hz;
       c.value = 1.0 - c.quantity / c.limit;
@@ -378,7 +394,7 @@ Evaluation Evaluator::AnalyseProblem(Problem p) const {
     if (oc.max_mass_kg) {
       ConstraintValue c;
       c.name = "mass";
-      c.kind = "mass";
+      c.kind = ConstraintKind::kMass;
       c.quantity = e.mass_kg;
       c.limit = *oc.max_mass_kg;
       c.value = e.mass_kg / *oc.max_mass_kg - 1.0;
@@ -397,7 +413,7 @@ Evaluation Evaluator::AnalyseProblem(Problem p) const {
           SolveDivergence(sys, inf.C, inf.K, a.flow.alpha_p.Value(0.0), a.q_max_Pa);
       ConstraintValue c;
       c.name = "divergence_margin";
-      c.kind = "divergence";
+      c.kind = ConstraintKind::kDivergence;
       c.quantity = d.margin;
       c.limit = *oc.min_divergence_margin;
       const double inv_qd = d.diverges ? 1.0 / d.q_divergence_Pa : 0.0;
@@ -423,7 +439,7 @@ Evaluation Evaluator::AnalyseProblem(Problem p) const {
     if (oc.settle_before_window) {
       ConstraintValue c;
       c.name = "settle_before_window";
-      c.kind = "run_time";
+      c.kind = ConstraintKind::kSettling;
       c.quantity = settling();
       c.limit = tr->window.first;
       c.value = (c.quantity - c.limit) / (sim->t_end_s - sim->t_start_s);
@@ -432,7 +448,7 @@ Evaluation Evaluator::AnalyseProblem(Problem p) const {
     if (oc.transient_stress) {
       ConstraintValue c;
       c.name = "transient_stress";
-      c.kind = "run_time";
+      c.kind = ConstraintKind::kTransientStress;
       // At the point of least margin: the allowable there, and the stress.
       c.limit = model.AllowableStress(tr->min_margin_section);
       c.quantity = c.limit / (1.0 + tr->min_margin);

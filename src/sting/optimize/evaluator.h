@@ -34,13 +34,31 @@
 
 namespace sting {
 
+// The families of design constraints. Each is made by one piece of
+// Evaluator::AnalyseProblem (evaluator.cc) and differentiated by one case of
+// Evaluator::AnalyticGradients (sensitivities.cc); a switch over this enum
+// dispatches both, so that the compiler names a family one of them misses.
+enum class ConstraintKind {
+  kWall,                // the hole's wall: r_hole + t_min <= r_min
+  kEnvelope,            // the radius envelope at a node
+  kLength,              // the total length
+  kStress,              // a load case's stress in a section
+  kFailureProbability,  // a load case's Weibull failure probability
+  kFrequency,           // the first frequency
+  kMass,                // the sting's mass
+  kDivergence,          // the divergence margin
+  kSettling,            // the transient settles before its window
+  kTransientStress,     // the transient's least stress margin
+};
+const char* ToString(ConstraintKind k);
+
 struct ConstraintValue {
   std::string name;   // "stress[condition 7, section 1]", "divergence_margin", ...
   double value = 0.0;  // g <= 0 feasible (h = 0 for an equality)
   bool equality = false;
   // The quantity and its limit, SI (for the report).
   double quantity = 0.0, limit = 0.0;
-  std::string kind;  // "stress", "divergence", "frequency", "mass", ...
+  ConstraintKind kind = ConstraintKind::kStress;
   // Where it binds (stress: the maximum; envelope: the worst point), and the
   // section (stress, envelope, wall; -1 for the others).
   double at_x_m = 0.0;

@@ -31,7 +31,7 @@ std::vector<FailureConstraintRow> FailureProbabilityConstraint(
     FailureConstraintRow row;
     ConstraintValue& c = row.value;
     c.name = fmt::format("failure_probability[{}]", name);
-    c.kind = "failure_probability";
+    c.kind = ConstraintKind::kFailureProbability;
     c.load_case = name;
     c.limit = p_max;
     const std::vector<WeibullNode> nodes = WeibullNodesOfLoads(model, LoadsOf(p, *lc));

@@ -122,6 +122,51 @@ bool TipLoads(const Problem& p, const LoadCase& lc, std::vector<double>* station
   return true;
 }
 
+// The derivative of a constraint row that follows from the geometry at one
+// station (wall, envelope, length, a load case's stress) with respect to a
+// variable that drives `fields`; false where it has none analytically (a
+// stress under self-weight, whose loads move with the design: differences).
+bool GeometricRow(const ConstraintValue& c, const Problem& p, const OptimizeConstraints& oc,
+                  const BeamModel& model,
+                  const std::vector<std::pair<int, DesignField>>& fields, double* v) {
+  switch (c.kind) {
+    case ConstraintKind::kWall: {
+      const Section& s = p.sections[static_cast<std::size_t>(c.section)];
+      const double r_min = std::min(s.r_start_m, s.r_end_m);
+      const double t_min = oc.min_wall_m.value_or(0.0);
+      // (r_h + t) / r_min - 1 with t = max(t_min, 1e-3 r_min).
+      const double num = s.r_hole_m + (t_min > 1e-3 * r_min ? t_min : 0.0);
+      for (const auto& [k, f] : fields) {
+        if (k != c.section) continue;
+        if (f == DesignField::kRHole) *v += 1.0 / r_min;
+        if (f == (c.start_is_min ? DesignField::kRStart : DesignField::kREnd))
+          *v -= num / (r_min * r_min);
+      }
+      return true;
+    }
+    case ConstraintKind::kEnvelope:
+      for (const auto& [k, f] : fields)
+        if (k == c.section) *v += AtX(model, k, f, c.at_x_m).dr / c.limit;
+      return true;
+    case ConstraintKind::kLength: *v = 0.0; return true;
+    case ConstraintKind::kStress: {
+      const LoadCase* lc = FindLoadCase(p, c.load_case);
+      if (!lc || lc->self_weight) return false;
+      if (c.quantity > 0.0) {
+        const SectionProperties sp = model.PropertiesAt(c.section, c.at_x_m);
+        for (const auto& [k, f] : fields) {
+          if (k != c.section) continue;
+          const FieldDerivative fd = AtX(model, k, f, c.at_x_m);
+          *v += (c.quantity / c.limit) *
+                (fd.dr / sp.outer_radius_m - fd.dI / sp.second_moment_m4);
+        }
+      }
+      return true;
+    }
+    default: return false;
+  }
+}
+
 }  // namespace
 
 void Evaluator::AnalyticGradients(const Eigen::VectorXd& x, const Evaluation& e,
@@ -354,51 +399,33 @@ void Evaluator::AnalyticGradients(const Eigen::VectorXd& x, const Evaluation& e,
       const ConstraintValue& c = e.constraints[j];
       double v = 0.0;
       bool ok = true;
-      if (c.kind == "wall") {
-        const Section& s = p.sections[static_cast<std::size_t>(c.section)];
-        const double r_min = std::min(s.r_start_m, s.r_end_m);
-        const double t_min = oc.min_wall_m.value_or(0.0);
-        // (r_h + t) / r_min - 1 with t = max(t_min, 1e-3 r_min).
-        const double num = s.r_hole_m + (t_min > 1e-3 * r_min ? t_min : 0.0);
-        for (const auto& [k, f] : fields) {
-          if (k != c.section) continue;
-          if (f == DesignField::kRHole) v += 1.0 / r_min;
-          if (f == (c.start_is_min ? DesignField::kRStart : DesignField::kREnd))
-            v -= num / (r_min * r_min);
+      switch (c.kind) {
+        case ConstraintKind::kWall:
+        case ConstraintKind::kEnvelope:
+        case ConstraintKind::kLength:
+        case ConstraintKind::kStress: ok = GeometricRow(c, p, oc, model, fields, &v); break;
+        case ConstraintKind::kFailureProbability: {
+          const auto row = std::find_if(failure.begin(), failure.end(), [&](const auto& r) {
+            return r.value.name == c.name;
+          });
+          ok = row != failure.end() && row->analytic[static_cast<std::size_t>(i)];
+          if (ok) v = row->gradient[static_cast<std::size_t>(i)];
+          break;
         }
-      } else if (c.kind == "envelope") {
-        for (const auto& [k, f] : fields)
-          if (k == c.section) v += AtX(model, k, f, c.at_x_m).dr / c.limit;
-      } else if (c.kind == "length") {
-        v = 0.0;
-      } else if (c.kind == "stress") {
-        const LoadCase* lc = FindLoadCase(p, c.load_case);
-        ok = lc && !lc->self_weight;
-        if (ok && c.quantity > 0.0) {
-          const SectionProperties sp = model.PropertiesAt(c.section, c.at_x_m);
-          for (const auto& [k, f] : fields) {
-            if (k != c.section) continue;
-            const FieldDerivative fd = AtX(model, k, f, c.at_x_m);
-            v += (c.quantity / c.limit) *
-                 (fd.dr / sp.outer_radius_m - fd.dI / sp.second_moment_m4);
-          }
-        }
-      } else if (c.kind == "failure_probability") {
-        const auto row = std::find_if(failure.begin(), failure.end(), [&](const auto& r) {
-          return r.value.name == c.name;
-        });
-        ok = row != failure.end() && row->analytic[static_cast<std::size_t>(i)];
-        if (ok) v = row->gradient[static_cast<std::size_t>(i)];
-      } else if (c.kind == "mass") {
-        v = dmass / c.limit;
-      } else if (c.kind == "divergence") {
-        ok = dmu_ok;
-        v = (1.0 + *oc.min_divergence_margin) * p.aerodynamics->q_max_Pa * dmu;
-      } else if (c.kind == "frequency" && oc.frequency_model == FrequencyModel::kLumped) {
-        ok = dfreq_ok;
-        v = -dfreq / c.limit;
-      } else {
-        ok = false;
+        case ConstraintKind::kMass: v = dmass / c.limit; break;
+        case ConstraintKind::kDivergence:
+          ok = dmu_ok;
+          v = (1.0 + *oc.min_divergence_margin) * p.aerodynamics->q_max_Pa * dmu;
+          break;
+        case ConstraintKind::kFrequency:
+          // Analytic for the lumped frequency; the reference's by differences.
+          ok = oc.frequency_model == FrequencyModel::kLumped && dfreq_ok;
+          v = -dfreq / c.limit;
+          break;
+        case ConstraintKind::kSettling:
+        case ConstraintKind::kTransientStress:
+          ok = false;  // the transient's: by differences
+          break;
       }
       if (ok) {
         (*J)(static_cast<Eigen::Index>(j), i) = v;
