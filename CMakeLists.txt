@@ -122,6 +122,7 @@ target_link_libraries(sting_dynamics PRIVATE Boost::headers)
 sting_layer(optimize dynamics
   src/sting/optimize/evaluator.cc
   src/sting/optimize/optimizer.cc
+  src/sting/optimize/nlopt_solve.cc
   src/sting/optimize/sensitivities.cc
   src/sting/optimize/failure_constraint.cc
 )
@@ -131,7 +132,6 @@ sting_layer(identify optimize
   src/sting/identify/identify.cc
   src/sting/identify/weibull_estimate.cc
 )
-target_link_libraries(sting_identify PRIVATE NLopt::nlopt)
 
 sting_layer(study identify
   src/sting/study/design.cc

@@ -8,7 +8,6 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
-#include <nlopt.hpp>
 #include <numeric>
 #include <random>
 #include <stdexcept>
@@ -20,6 +19,7 @@
 #include "sting/core/errors.h"
 #include "sting/core/parallel.h"
 #include "sting/dynamics/transient.h"
+#include "sting/optimize/nlopt_solve.h"
 #include "sting/optimize/optimizer.h"
 
 namespace sting {
@@ -274,86 +274,61 @@ struct StageOutcome {
   long evaluations = 0;
 };
 
-struct NloptData {
-  ResidualModel* model;
-  const IdentifySettings* s;
-  const std::vector<int>* free;
+// The best point of a solve: NLopt ends where it ends, and a diverging or
+// failed simulation on the way is worse than anything seen.
+struct BestPoint {
   std::vector<double> values;
-  Eigen::VectorXd r;
-  double best = std::numeric_limits<double>::infinity();
-  std::vector<double> best_values;
+  double objective = std::numeric_limits<double>::infinity();
   double worst = 0.0;
   long evaluations = 0;
 };
 
-double Objective(unsigned n, const double* u, double* grad, void* data) {
-  (void)grad;
-  auto* d = static_cast<NloptData*>(data);
-  if (InterruptRequested()) throw nlopt::forced_stop();
-  for (unsigned i = 0; i < n; ++i) {
-    const auto k = static_cast<std::size_t>((*d->free)[i]);
-    d->values[k] = ToValue(d->s->parameters[k], u[i]);
-  }
-  ++d->evaluations;
-  if (!d->model->Evaluate(d->values, &d->r, nullptr)) {
-    // A diverging or failed simulation: worse than anything seen.
-    return d->worst > 0 ? 10.0 * d->worst : 1e30;
-  }
-  const double f = d->r.squaredNorm();
-  d->worst = std::max(d->worst, f);
-  if (f < d->best) {
-    d->best = f;
-    d->best_values = d->values;
-  }
-  return f;
-}
-
-nlopt::algorithm Algorithm(const std::string& name, std::size_t dimension) {
-  // BOBYQA's quadratic model needs two dimensions; Subplex handles one.
-  if (name == "LN_BOBYQA") return dimension >= 2 ? nlopt::LN_BOBYQA : nlopt::LN_SBPLX;
-  if (name == "LN_NELDERMEAD") return nlopt::LN_NELDERMEAD;
-  if (name == "LN_COBYLA") return nlopt::LN_COBYLA;
-  return nlopt::LN_SBPLX;
-}
-
 StageOutcome FitFrom(ResidualModel* model, const IdentifySettings& s, const std::vector<int>& free,
                      const std::vector<double>& values, const std::vector<double>& u0) {
-  NloptData d{model, &s, &free, values, {}, std::numeric_limits<double>::infinity(), {}, 0.0, 0};
-  nlopt::opt opt(Algorithm(s.algorithm, free.size()), static_cast<unsigned>(free.size()));
-  opt.set_lower_bounds(std::vector<double>(free.size(), 0.0));
-  opt.set_upper_bounds(std::vector<double>(free.size(), 1.0));
-  opt.set_min_objective(Objective, &d);
-  opt.set_xtol_rel(s.tolerance);
-  opt.set_xtol_abs(std::vector<double>(free.size(), 0.1 * s.tolerance));
-  opt.set_ftol_rel(1e-14);
-  opt.set_maxeval(s.max_evaluations);
-  std::vector<double> step(free.size());
-  for (std::size_t i = 0; i < free.size(); ++i) step[i] = std::min(0.1, std::max(0.02, 0.5 * std::max(u0[i], 1.0 - u0[i]) * 0.2));
-  opt.set_initial_step(step);
+  const std::size_t n = free.size();
+  std::vector<double> trial = values;
+  Eigen::VectorXd r;
+  BestPoint best;
+  NloptProblem problem;
+  problem.algorithm = s.algorithm;
+  problem.dimension = static_cast<unsigned>(n);
+  problem.objective = [&](const double* u, double*) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(free[i]);
+      trial[k] = ToValue(s.parameters[k], u[i]);
+    }
+    ++best.evaluations;
+    if (!model->Evaluate(trial, &r, nullptr)) return best.worst > 0 ? 10.0 * best.worst : 1e30;
+    const double f = r.squaredNorm();
+    best.worst = std::max(best.worst, f);
+    if (f < best.objective) {
+      best.objective = f;
+      best.values = trial;
+    }
+    return f;
+  };
+  problem.stop_on_interrupt = true;
+  problem.xtol_rel = s.tolerance;
+  problem.xtol_abs.assign(n, 0.1 * s.tolerance);
+  problem.ftol_rel = 1e-14;
+  problem.max_evaluations = s.max_evaluations;
+  problem.initial_step.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    problem.initial_step[i] = std::min(0.1, std::max(0.02, 0.5 * std::max(u0[i], 1.0 - u0[i]) * 0.2));
   std::vector<double> u = u0;
+  const SolveTermination end = SolveNlopt(problem, u);
   StageOutcome out;
-  double f = 0.0;
-  try {
-    const nlopt::result res = opt.optimize(u, f);
-    out.status = NloptStatus(res);
-    out.success = res > 0 && res != nlopt::MAXEVAL_REACHED && res != nlopt::MAXTIME_REACHED;
-  } catch (const nlopt::forced_stop&) {
-    out.status = "NLOPT_FORCED_STOP (interrupted)";
-  } catch (const nlopt::roundoff_limited&) {
-    out.status = "NLOPT_ROUNDOFF_LIMITED";
-    out.success = true;
-  } catch (const std::exception& e) {
-    out.status = "NLOPT_FAILURE";
-    out.error = e.what();
-  }
-  out.evaluations = d.evaluations;
-  if (d.best_values.empty()) {
+  out.status = end.status;
+  out.success = end.IsSolutionUsable();
+  out.error = end.error;
+  out.evaluations = best.evaluations;
+  if (best.values.empty()) {
     out.success = false;
     if (out.error.empty()) out.error = model->error();
     return out;
   }
-  out.values = d.best_values;
-  out.objective = d.best;
+  out.values = best.values;
+  out.objective = best.objective;
   return out;
 }
 

@@ -10,7 +10,6 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
-#include <nlopt.hpp>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -19,6 +18,7 @@
 
 #include "sting/core/errors.h"
 #include "sting/core/parallel.h"
+#include "sting/optimize/nlopt_solve.h"
 
 namespace sting {
 namespace {
@@ -101,79 +101,56 @@ struct SolveOutcome {
 
 // ---- NLopt ----------------------------------------------------------------
 
-struct NloptData {
-  ScaledProblem* sp;
-  std::vector<int> rows;  // constraint rows of this (in)equality set
-};
-
-double NloptObjective(unsigned n, const double* u, double* grad, void* data) {
-  auto* d = static_cast<NloptData*>(data);
-  const double f = d->sp->At(u).objective;
-  if (grad) {
-    Eigen::VectorXd g;
-    Eigen::MatrixXd J;
-    d->sp->Grad(u, &g, &J);
-    for (unsigned i = 0; i < n; ++i) grad[i] = g(i);
-  }
-  return f;
-}
-
-void NloptConstraints(unsigned m, double* result, unsigned n, const double* u, double* grad,
-                      void* data) {
-  auto* d = static_cast<NloptData*>(data);
-  const Evaluation& e = d->sp->At(u);
-  for (unsigned j = 0; j < m; ++j) result[j] = e.constraints[static_cast<std::size_t>(d->rows[j])].value;
-  if (grad) {
-    Eigen::VectorXd g;
-    Eigen::MatrixXd J;
-    d->sp->Grad(u, &g, &J);
-    for (unsigned j = 0; j < m; ++j)
-      for (unsigned i = 0; i < n; ++i) grad[j * n + i] = J(d->rows[j], i);
-  }
-}
-
-nlopt::algorithm NloptAlgorithm(const std::string& name) {
-  if (name == "LD_SLSQP") return nlopt::LD_SLSQP;
-  if (name == "LD_MMA") return nlopt::LD_MMA;
-  if (name == "LD_CCSAQ") return nlopt::LD_CCSAQ;
-  if (name == "LN_COBYLA") return nlopt::LN_COBYLA;
-  if (name == "GN_ISRES") return nlopt::GN_ISRES;
-  throw std::invalid_argument("unknown NLopt algorithm " + name);
-}
-
 SolveOutcome RunNlopt(ScaledProblem& sp, const Evaluation& e0, const OptimizerSettings& s,
                       const Eigen::VectorXd& u0, unsigned long seed) {
   const auto n = static_cast<unsigned>(sp.n());
-  nlopt::opt opt(NloptAlgorithm(s.algorithm), n);
-  opt.set_lower_bounds(std::vector<double>(n, 0.0));
-  opt.set_upper_bounds(std::vector<double>(n, 1.0));
-  NloptData fd{&sp, {}}, ineq{&sp, {}}, eq{&sp, {}};
+  NloptProblem problem;
+  problem.algorithm = s.algorithm;
+  problem.dimension = n;
+  problem.objective = [&sp, n](const double* u, double* grad) {
+    const double f = sp.At(u).objective;
+    if (grad) {
+      Eigen::VectorXd g;
+      Eigen::MatrixXd J;
+      sp.Grad(u, &g, &J);
+      for (unsigned i = 0; i < n; ++i) grad[i] = g(i);
+    }
+    return f;
+  };
+  // The constraint rows of the inequality and of the equality set.
+  std::vector<int> ineq, eq;
   for (std::size_t j = 0; j < e0.constraints.size(); ++j)
-    (e0.constraints[j].equality ? eq : ineq).rows.push_back(static_cast<int>(j));
-  opt.set_min_objective(NloptObjective, &fd);
-  if (!ineq.rows.empty())
-    opt.add_inequality_mconstraint(NloptConstraints, &ineq,
-                                   std::vector<double>(ineq.rows.size(), 1e-9));
-  if (!eq.rows.empty())
-    opt.add_equality_mconstraint(NloptConstraints, &eq, std::vector<double>(eq.rows.size(), 1e-9));
-  opt.set_xtol_rel(s.tolerance);
-  opt.set_ftol_rel(s.tolerance);
-  opt.set_maxeval(s.max_evaluations);
-  if (s.algorithm == "GN_ISRES") nlopt::srand(seed);
+    (e0.constraints[j].equality ? eq : ineq).push_back(static_cast<int>(j));
+  auto set = [&sp, n](const std::vector<int>& rows) {
+    return NloptProblem::ConstraintSet{
+        static_cast<unsigned>(rows.size()), [&sp, n, &rows](double* result, const double* u,
+                                                            double* grad) {
+          const Evaluation& e = sp.At(u);
+          const std::size_t m = rows.size();
+          for (std::size_t j = 0; j < m; ++j)
+            result[j] = e.constraints[static_cast<std::size_t>(rows[j])].value;
+          if (grad) {
+            Eigen::VectorXd g;
+            Eigen::MatrixXd J;
+            sp.Grad(u, &g, &J);
+            for (std::size_t j = 0; j < m; ++j)
+              for (unsigned i = 0; i < n; ++i) grad[j * n + i] = J(rows[j], i);
+          }
+        }};
+  };
+  if (!ineq.empty()) problem.inequality = set(ineq);
+  if (!eq.empty()) problem.equality = set(eq);
+  problem.xtol_rel = s.tolerance;
+  problem.ftol_rel = s.tolerance;
+  problem.max_evaluations = s.max_evaluations;
+  if (s.algorithm == "GN_ISRES") problem.seed = seed;
+  problem.callback_error = [&sp] { return sp.last_error(); };
   std::vector<double> u(u0.data(), u0.data() + u0.size());
+  const SolveTermination end = SolveNlopt(problem, u);
   SolveOutcome out;
-  double f = 0.0;
-  try {
-    const nlopt::result r = opt.optimize(u, f);
-    out.status = NloptStatus(r);
-    out.success = r > 0 && r != nlopt::MAXEVAL_REACHED && r != nlopt::MAXTIME_REACHED;
-  } catch (const nlopt::roundoff_limited&) {
-    out.status = "NLOPT_ROUNDOFF_LIMITED";
-    out.success = true;  // NLopt: the result is still useful
-  } catch (const std::exception& ex) {
-    out.status = InterruptRequested() ? "NLOPT_FORCED_STOP (interrupted)" : "NLOPT_FAILURE";
-    out.error = sp.last_error().empty() ? ex.what() : sp.last_error();
-  }
+  out.status = end.status;
+  out.success = end.IsSolutionUsable();
+  out.error = end.error;
   out.x = sp.ToX(u.data());
   return out;
 }
@@ -399,24 +376,6 @@ GradientCheck CheckGradients(const Problem& problem, const std::vector<int>& mat
 }
 
 }  // namespace
-
-std::string NloptStatus(int result) {
-  const auto r = static_cast<nlopt::result>(result);
-  switch (r) {
-    case nlopt::SUCCESS: return "NLOPT_SUCCESS";
-    case nlopt::STOPVAL_REACHED: return "NLOPT_STOPVAL_REACHED";
-    case nlopt::FTOL_REACHED: return "NLOPT_FTOL_REACHED";
-    case nlopt::XTOL_REACHED: return "NLOPT_XTOL_REACHED";
-    case nlopt::MAXEVAL_REACHED: return "NLOPT_MAXEVAL_REACHED";
-    case nlopt::MAXTIME_REACHED: return "NLOPT_MAXTIME_REACHED";
-    case nlopt::FAILURE: return "NLOPT_FAILURE";
-    case nlopt::INVALID_ARGS: return "NLOPT_INVALID_ARGS";
-    case nlopt::OUT_OF_MEMORY: return "NLOPT_OUT_OF_MEMORY";
-    case nlopt::ROUNDOFF_LIMITED: return "NLOPT_ROUNDOFF_LIMITED";
-    case nlopt::FORCED_STOP: return "NLOPT_FORCED_STOP";
-    default: return fmt::format("NLOPT_RESULT_{}", static_cast<int>(r));
-  }
-}
 
 std::vector<std::string> ActiveConstraints(const Evaluation& e) {
   std::vector<std::string> names;

@@ -74,9 +74,6 @@ struct OptimizeResult {
 // run.
 OptimizeResult Optimize(const Problem& problem);
 
-// "NLOPT_XTOL_REACHED" for an nlopt::result.
-std::string NloptStatus(int result);
-
 // One continuous solve for one material assignment (for tests and the
 // enumeration).
 CandidateResult SolveCandidate(const Problem& problem, const std::vector<int>& materials,
