@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "sting/core/errors.h"
 
@@ -93,6 +94,29 @@ TEST(SolveNlopt, ACallbacksFailureAndItsReason) {
   p.callback_error = [] { return std::string("stress analysis: no equilibrium"); };
   end = SolveNlopt(p, u);
   EXPECT_EQ(end.error, "stress analysis: no equilibrium");
+}
+
+TEST(SolveNlopt, ADefectOfTheProgramIsNotAFailedEvaluation) {
+  // Anything but an Error from a callback is a defect: thrown again after
+  // the solve, whichever callback it came from.
+  NloptProblem p;
+  p.algorithm = "LD_SLSQP";
+  p.dimension = 1;
+  p.objective = [](const double* u, double* g) {
+    if (g) g[0] = 1.0;
+    return u[0];
+  };
+  p.inequality = NloptProblem::ConstraintSet{1, [](double*, const double*, double*) {
+                                               std::vector<int> none;
+                                               (void)none.at(3);  // std::out_of_range
+                                             }};
+  p.max_evaluations = 50;
+  std::vector<double> u = {0.5};
+  EXPECT_THROW(SolveNlopt(p, u), std::out_of_range);
+  NloptProblem q = p;
+  q.inequality.reset();
+  q.objective = [](const double*, double*) -> double { throw std::logic_error("a defect"); };
+  EXPECT_THROW(SolveNlopt(q, u), std::logic_error);
 }
 
 TEST(SolveNlopt, AnInterruptStopsTheSolve) {

@@ -100,7 +100,7 @@ CaseRecord RunCase(const Study& study, const StudyCase& c) {
   } catch (const InputError& e) {
     rec.status = fmt::format("failed: bad input{}: {}", BlamedFactors(study, c, e, analysing),
                              InStudyFile(study, e).what());
-  } catch (const std::exception& e) {
+  } catch (const Error& e) {  // a defect of the program ends the study instead
     rec.status = fmt::format("failed: {}", e.what());
   }
   // A status is one line of the table.
@@ -134,7 +134,7 @@ std::vector<std::string> CheckResponsesOnBase(const Study& study) {
       continue;
     } catch (const InterruptedError&) {
       throw;
-    } catch (const std::exception& e) {
+    } catch (const Error& e) {
       notes.push_back(fmt::format("the base problem's {} fails ({}): its responses are checked case by case",
                                   ToString(a), e.what()));
       continue;

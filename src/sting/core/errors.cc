@@ -68,7 +68,7 @@ std::string EchoInput(std::string_view text, std::size_t max_chars) {
 
 InputError::InputError(std::string file, std::string pointer,
                        std::string message)
-    : std::runtime_error(Compose(file, pointer, message)),
+    : Error(Compose(file, pointer, message)),
       file_(std::move(file)),
       pointer_(std::move(pointer)),
       message_(EscapeControls(message)) {}

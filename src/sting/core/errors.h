@@ -1,6 +1,13 @@
 // Error types. Bad input is an exception (InputError) carrying the file, the
 // JSON pointer of the offending value and the rule it broke; only cli/main.cc
 // and tests catch it. Numerical outcomes are results, not exceptions.
+//
+// Every error the program means to report derives from Error. A loop that
+// keeps going past a failed analysis (an optimiser's evaluation, a study's
+// case) catches Error alone: anything else is a defect of the program
+// (std::logic_error, a bad optional access, a JSON type error), which is
+// never turned into a failed evaluation but ends the run as an internal
+// error.
 #pragma once
 
 #include <cstddef>
@@ -16,9 +23,14 @@ namespace sting {
 // followed by "..." (a 10 MB cell is not worth printing).
 std::string EchoInput(std::string_view text, std::size_t max_chars = 80);
 
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // An InputError's message: control characters other than the newline
 // escaped as EchoInput does, whole.
-class InputError : public std::runtime_error {
+class InputError : public Error {
  public:
   // file: the file the value came from ("" for command-line input);
   // pointer: RFC 6901 JSON pointer of the value ("" when the whole file);
@@ -36,24 +48,24 @@ class InputError : public std::runtime_error {
 };
 
 // An output file could not be written (bad path, full disk).
-class OutputError : public std::runtime_error {
+class OutputError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  using Error::Error;
 };
 
 // A numerical failure that makes a requested result unusable (singular
 // flexibility matrix, non-finite value). Reported as such, never as NaN.
-class NumericalError : public std::runtime_error {
+class NumericalError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  using Error::Error;
 };
 
 // The user interrupted a long run (Ctrl-C): thrown from inside an analysis
 // loop once InterruptRequested() is set, caught where the results so far
 // can still be kept.
-class InterruptedError : public std::runtime_error {
+class InterruptedError : public Error {
  public:
-  InterruptedError() : std::runtime_error("interrupted") {}
+  InterruptedError() : Error("interrupted") {}
 };
 
 // Set by the command line's SIGINT handler (async-signal-safe: a lock-free

@@ -478,7 +478,7 @@ Evaluation Evaluator::AnalyseProblem(Problem p) const {
       }
       e.terms.push_back(v);
     }
-  } catch (const std::exception& ex) {
+  } catch (const Error& ex) {  // a defect of the program is not a failed analysis
     e.ok = false;
     e.error = ex.what();
     return e;

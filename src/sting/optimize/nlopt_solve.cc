@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <exception>
 #include <nlopt.hpp>
 #include <stdexcept>
 
@@ -25,17 +26,36 @@ nlopt::algorithm Algorithm(const std::string& name, unsigned dimension) {
 struct Callbacks {
   const NloptProblem* problem;
   const NloptProblem::ConstraintSet* set;
+  std::exception_ptr* defect;
 };
+
+// Runs a callback for NLopt: an Error (a failed analysis) goes on to NLopt,
+// which ends the solve as a failure; anything else is a defect of the
+// program, kept to be thrown again once NLopt has returned (its wrapper
+// would report it as a bare failure).
+template <class F>
+auto Guarded(const Callbacks* c, F&& f) {
+  try {
+    return f();
+  } catch (const Error&) {
+    throw;
+  } catch (const nlopt::forced_stop&) {
+    throw;
+  } catch (...) {
+    if (!*c->defect) *c->defect = std::current_exception();
+    throw nlopt::forced_stop();
+  }
+}
 
 double Objective(unsigned, const double* u, double* grad, void* data) {
   const auto* c = static_cast<const Callbacks*>(data);
   if (c->problem->stop_on_interrupt && InterruptRequested()) throw nlopt::forced_stop();
-  return c->problem->objective(u, grad);
+  return Guarded(c, [&] { return c->problem->objective(u, grad); });
 }
 
 void Constraints(unsigned, double* result, unsigned, const double* u, double* grad, void* data) {
   const auto* c = static_cast<const Callbacks*>(data);
-  c->set->values(result, u, grad);
+  Guarded(c, [&] { c->set->values(result, u, grad); });
 }
 
 }  // namespace
@@ -45,10 +65,11 @@ SolveTermination SolveNlopt(const NloptProblem& p, std::vector<double>& u) {
   nlopt::opt opt(Algorithm(p.algorithm, n), n);
   opt.set_lower_bounds(std::vector<double>(n, 0.0));
   opt.set_upper_bounds(std::vector<double>(n, 1.0));
-  Callbacks objective{&p, nullptr};
+  std::exception_ptr defect;
+  Callbacks objective{&p, nullptr, &defect};
   opt.set_min_objective(Objective, &objective);
-  Callbacks inequality{&p, p.inequality ? &*p.inequality : nullptr};
-  Callbacks equality{&p, p.equality ? &*p.equality : nullptr};
+  Callbacks inequality{&p, p.inequality ? &*p.inequality : nullptr, &defect};
+  Callbacks equality{&p, p.equality ? &*p.equality : nullptr, &defect};
   if (p.inequality && p.inequality->m > 0)
     opt.add_inequality_mconstraint(Constraints, &inequality,
                                    std::vector<double>(p.inequality->m, p.constraint_tolerance));
@@ -77,6 +98,7 @@ SolveTermination SolveNlopt(const NloptProblem& p, std::vector<double>& u) {
     const std::string kept = p.callback_error ? p.callback_error() : std::string();
     out.error = kept.empty() ? ex.what() : kept;
   }
+  if (defect) std::rethrow_exception(defect);
   return out;
 }
 

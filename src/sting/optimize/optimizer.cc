@@ -1,6 +1,7 @@
 #include "sting/optimize/optimizer.h"
 
 #include <IpIpoptApplication.hpp>
+#include <exception>
 #include <IpTNLP.hpp>
 #include <fmt/format.h>
 
@@ -60,7 +61,7 @@ class ScaledProblem {
     if (!have_grad_) {
       try {
         ev_->Gradients(x_, e_, &g_, &J_);
-      } catch (const std::exception& ex) {
+      } catch (const Error& ex) {
         Fail(ex.what());
       }
       g_ = (g_.array() * range_.array()).matrix();
@@ -227,6 +228,10 @@ class StingTnlp : public Ipopt::TNLP {
   const std::vector<double>& u() const { return u_; }
   const std::vector<double>& lambda() const { return lambda_; }
   const std::string& error() const { return error_; }
+  // Throws what a callback threw that was not an Error (a defect).
+  void RethrowDefect() const {
+    if (defect_) std::rethrow_exception(defect_);
+  }
 
  private:
   template <class F>
@@ -234,8 +239,12 @@ class StingTnlp : public Ipopt::TNLP {
     try {
       f();
       return true;
-    } catch (const std::exception& ex) {
+    } catch (const Error& ex) {
       error_ = ex.what();
+      return false;
+    } catch (...) {
+      // A defect of the program: Ipopt stops, and it is thrown again after.
+      if (!defect_) defect_ = std::current_exception();
       return false;
     }
   }
@@ -244,6 +253,7 @@ class StingTnlp : public Ipopt::TNLP {
   Eigen::VectorXd u0_;
   std::vector<double> u_, lambda_;
   std::string error_;
+  std::exception_ptr defect_;
 };
 
 std::string IpoptStatus(Ipopt::ApplicationReturnStatus s) {
@@ -294,6 +304,7 @@ SolveOutcome RunIpopt(ScaledProblem& sp, const Evaluation& e0, const OptimizerSe
   app->Options()->SetNumericValue("acceptable_tol", std::max(s.tolerance, 1e-8));
   app->Options()->SetIntegerValue("max_iter", std::max(1, s.max_evaluations));
   if (status == Ipopt::Solve_Succeeded) status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+  nlp->RethrowDefect();
   out.status = IpoptStatus(status);
   out.success = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
   out.error = nlp->error();
