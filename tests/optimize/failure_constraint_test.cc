@@ -12,6 +12,7 @@
 #include "sting/beam/statics.h"
 #include "sting/io/problem_reader.h"
 #include "sting/optimize/evaluator.h"
+#include "optimize/gradient_samples.h"
 
 namespace sting {
 namespace {
@@ -60,24 +61,14 @@ TEST(FailureConstraint, AnalyticGradientAgreesWithCentralDifferences) {
     const DesignSpace space(p, {});
     Evaluator ev(space, ObjectiveScales(p));
     std::mt19937 rng(3);
-    std::uniform_real_distribution<double> u(0.05, 0.95);
     int analytic = 0, rows = 0;
     double worst = 0.0;
     for (int trial = 0; trial < 5; ++trial) {
-      Eigen::VectorXd x(space.size());
-      for (int i = 0; i < space.size(); ++i)
-        x(i) = space.lower()(i) + u(rng) * (space.upper()(i) - space.lower()(i));
-      const Evaluation e = ev.Evaluate(x);
-      ASSERT_TRUE(e.ok) << e.error;
-      Eigen::VectorXd ga, gf, g0;
-      Eigen::MatrixXd Ja, Jf, J0;
-      ev.Gradients(x, e, &ga, &Ja);
-      ev.FiniteDifferenceGradients(x, e, &gf, &Jf);
-      std::vector<std::vector<char>> done(static_cast<std::size_t>(space.size()),
-                                          std::vector<char>(e.constraints.size() + 1, 0));
-      g0.setZero(space.size());
-      J0.setZero(static_cast<Eigen::Index>(e.constraints.size()), space.size());
-      ev.AnalyticGradients(x, e, &g0, &J0, &done);
+      const GradientSample g = SampleGradients(ev, space, rng);
+      ASSERT_TRUE(g.e.ok) << g.e.error;
+      const Evaluation& e = g.e;
+      const Eigen::MatrixXd &Ja = g.Ja, &Jf = g.Jf, &J0 = g.J0;
+      const auto& done = g.done;
       for (std::size_t j = 0; j < e.constraints.size(); ++j) {
         if (e.constraints[j].kind != ConstraintKind::kFailureProbability) continue;
         ++rows;

@@ -25,6 +25,7 @@
 #include "sting/io/problem_reader.h"
 #include "sting/optimize/evaluator.h"
 #include "sting/optimize/optimizer.h"
+#include "optimize/gradient_samples.h"
 
 namespace sting {
 namespace {
@@ -405,22 +406,13 @@ void CompareGradients(const Problem& p, const std::vector<int>& materials, unsig
   const DesignSpace space(p, materials);
   Evaluator ev(space, ObjectiveScales(p));
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(0.05, 0.95);
   for (int trial = 0; trial < designs; ++trial) {
-    Eigen::VectorXd x(space.size());
-    for (int i = 0; i < space.size(); ++i)
-      x(i) = space.lower()(i) + u(rng) * (space.upper()(i) - space.lower()(i));
-    const Evaluation e = ev.Evaluate(x);
-    ASSERT_TRUE(e.ok) << e.error;
-    Eigen::VectorXd ga, gf, g0;
-    Eigen::MatrixXd Ja, Jf, J0;
-    ev.Gradients(x, e, &ga, &Ja);
-    ev.FiniteDifferenceGradients(x, e, &gf, &Jf);
-    std::vector<std::vector<char>> done(static_cast<std::size_t>(space.size()),
-                                        std::vector<char>(e.constraints.size() + 1, 0));
-    g0.setZero(space.size());
-    J0.setZero(static_cast<Eigen::Index>(e.constraints.size()), space.size());
-    ev.AnalyticGradients(x, e, &g0, &J0, &done);
+    const GradientSample g = SampleGradients(ev, space, rng);
+    ASSERT_TRUE(g.e.ok) << g.e.error;
+    const Evaluation& e = g.e;
+    const Eigen::VectorXd &ga = g.ga, &gf = g.gf;
+    const Eigen::MatrixXd &Ja = g.Ja, &Jf = g.Jf;
+    const auto& done = g.done;
     const double gs = std::max(gf.cwiseAbs().maxCoeff(), 1e-12);
     for (int i = 0; i < space.size(); ++i) {
       if (done[static_cast<std::size_t>(i)][0]) ++*analytic_rows;
