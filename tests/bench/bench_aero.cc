@@ -8,6 +8,7 @@
 #include "sting/aero/static_aeroelastic.h"
 #include "sting/beam/influence.h"
 #include "sting/beam/lumping.h"
+#include "five_section_sting.h"
 
 namespace sting {
 namespace {
@@ -15,27 +16,11 @@ namespace {
 // The HIRT-like steel sting, 14 segments plus the model (n = 15), with the
 // model's aerodynamics, a pitching moment and sting airloads on 12 segments.
 Problem HirtWithAero(double axial_coefficient) {
-  const double in = 0.0254;
-  Material steel{"steel", 206.8e9, 7778.0, 1.72e9, 0.3, false, std::nullopt, "", std::nullopt};
-  auto section = [&](double l, double r0, double r1) {
-    Section s;
-    s.length_m = l * in;
-    s.r_start_m = r0 * in;
-    s.r_end_m = r1 * in;
-    s.r_hole_m = 0.5 * in;
-    s.material = steel;
-    return s;
-  };
+  const Material steel = BenchSteel();
   Problem p;
-  p.sections = {section(48.5, 1.9, 2.3), section(19, 2.3, 3.25), section(60, 3.25, 3.25)};
-  Mass model;
-  model.name = "model";
-  model.mass_kg = 180.0;
-  model.cg_dx_m = -0.15;
-  model.inertia_cg_kgm2 = 14.0;
-  p.masses = {model};
-  const double L = p.Length();
-  for (int i = 0; i <= 14; ++i) p.lump_boundaries_m.push_back(L * i / 14);
+  p.sections = {InchSection(48.5, 1.9, 2.3, steel), InchSection(19, 2.3, 3.25, steel),
+                InchSection(60, 3.25, 3.25, steel)};
+  AddModelAndLumps(&p);
   Aerodynamics a;
   a.flow.q = TimeHistory::Constant(137895.0);
   a.q_max_Pa = 137895.0;
