@@ -63,11 +63,12 @@ struct UniformBeam {
   double Omega(double f_hz) const { return 2 * kPi * f_hz * L * L * std::sqrt(mu() / EI()); }
 };
 
-// A 2 m, r = 5 cm steel cantilever with a model of `mass` kg at x = 0, of
-// pitch inertia `inertia_cg` about its cg, the cg `cg_dx` from the station;
-// `segments` 0 is a massless sting (n = 1).
-inline Problem ModelOnSting(int segments, double mass, double inertia_cg, double cg_dx) {
-  UniformBeam u(2.0, 0.05);
+// A steel cantilever (2 m, r = 5 cm unless given) with a model of `mass` kg
+// at x = 0, of pitch inertia `inertia_cg` about its cg, the cg `cg_dx` from
+// the station; `segments` 0 is a massless sting (n = 1).
+inline Problem ModelOnSting(int segments, double mass, double inertia_cg, double cg_dx,
+                            double length = 2.0, double radius = 0.05) {
+  UniformBeam u(length, radius);
   Problem p = u.problem;
   if (segments == 0)
     p.lump_boundaries_m.clear();

@@ -36,16 +36,8 @@ constexpr double CNa = 4.0, Cma = -0.4, CNad = -1.5, CNq = 2.0, Cmad = -3.0, Cmq
 // The model (mass centre 0.15 m ahead of its station at x = 0) on a
 // massless uniform steel cantilever; the body sits at the station.
 Problem OneLump(double iy_cg = kIcg, double dx = kDx) {
-  UniformBeam u(L, R);
-  Problem p = u.problem;
-  p.lump_boundaries_m.clear();  // massless sting: the model is the only lump
-  Mass m;
-  m.name = "model";
-  m.x_m = 0.0;
-  m.mass_kg = kMass;
-  m.inertia_cg_kgm2 = iy_cg;
-  m.cg_dx_m = dx;
-  p.masses = {m};
+  // A massless sting: the model is the only lump.
+  Problem p = test::ModelOnSting(0, kMass, iy_cg, dx, L, R);
   Aerodynamics a;
   a.flow.q = TimeHistory::Constant(1e5);
   a.flow.V = TimeHistory::Constant(V);
