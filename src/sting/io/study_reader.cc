@@ -109,14 +109,13 @@ StudyResponse ParseResponseName(const std::string& name, const std::string& file
 
 Study ReadStudyFile(const std::string& path) { return ReadStudy(ReadJsonFile(path), path); }
 
-Study ReadStudy(const nlohmann::json& json, const std::string& file) {
-  Study study;
-  study.file = file;
-  const JsonNode root(json, file, "", UnitSystem::kSI);
-  root.ExpectObject({"description", "base", "set", "factors", "design", "responses",
-                     "constraints", "pareto", "modes"});
+namespace {
 
-  // The base problem: a path relative to the study file, or inline.
+// The base problem (a path relative to the study file, or inline) with the
+// values `set` writes into it, validated as a problem: an error in what `set`
+// wrote is the study's.
+void ReadBase(const JsonNode& root, Study& study) {
+  const std::string& file = study.file;
   const JsonNode base = root.At("base");
   if (base.value().is_string()) {
     const std::filesystem::path p(base.String());
@@ -157,8 +156,6 @@ Study ReadStudy(const nlohmann::json& json, const std::string& file) {
       study.base[ptr] = value;
     }
   }
-  // The base itself must be a valid problem; an error in what `set` wrote
-  // is the study's.
   try {
     (void)ReadProblem(study.base, study.base_file);
   } catch (const InputError& e) {
@@ -184,155 +181,184 @@ Study ReadStudy(const nlohmann::json& json, const std::string& file) {
     throw;
   }
   study.units = UnitSystemFromString(study.base.at("units").get<std::string>());
+}
 
-  // The design decides what a factor must give.
-  std::string design = "grid";
-  const nlohmann::json* design_json = nullptr;
-  std::optional<JsonNode> design_node;
-  if (auto d = root.Find("design")) {
-    design_node = *d;
-    if (d->value().is_string()) {
-      design = d->String();
-    } else if (d->value().is_object()) {
-      d->ExpectObject({"type", "samples", "seed", "cases"});
-      design = d->At("type").String();
-      design_json = &d->value();
-    } else {
-      d->Fail("expected \"grid\", \"one_at_a_time\", {\"type\": \"lhs\", ...} or {\"type\": \"list\", ...}");
+// The design: its type (grid unless given) and, for an object, its node.
+struct DesignInput {
+  std::string type = "grid";
+  std::optional<JsonNode> node;
+};
+
+DesignInput ReadDesign(const JsonNode& root) {
+  DesignInput design;
+  auto d = root.Find("design");
+  if (!d) return design;
+  design.node = *d;
+  const bool is_object = d->value().is_object();
+  if (d->value().is_string()) {
+    design.type = d->String();
+  } else if (is_object) {
+    d->ExpectObject({"type", "samples", "seed", "cases"});
+    design.type = d->At("type").String();
+  } else {
+    d->Fail("expected \"grid\", \"one_at_a_time\", {\"type\": \"lhs\", ...} or {\"type\": \"list\", ...}");
+  }
+  const std::string& type = design.type;
+  if (d->value().is_string() && (type == "lhs" || type == "list"))
+    d->Fail(type == "lhs" ? "a Latin hypercube is {\"type\": \"lhs\", \"samples\": N, \"seed\": S}"
+                          : "a list design is {\"type\": \"list\", \"cases\": [[...], ...]}");
+  if (type != "grid" && type != "one_at_a_time" && type != "lhs" && type != "list")
+    (d->value().is_string() ? *d : d->At("type"))
+        .Fail(fmt::format("unknown design '{}' (grid, one_at_a_time, lhs, list)", EchoInput(type)));
+  if (is_object) {
+    if (type != "lhs" && (d->Has("samples") || d->Has("seed")))
+      d->Fail("'samples' and 'seed' belong to a Latin hypercube (\"type\": \"lhs\")");
+    if (type != "list" && d->Has("cases")) d->Fail("'cases' belongs to \"type\": \"list\"");
+  }
+  return design;
+}
+
+// The number of cases, counted factor by factor before any level is made.
+class CasePlan {
+ public:
+  explicit CasePlan(const std::string& design) : design_(design) {}
+  void Add(const JsonNode& where, double levels) {
+    if (design_ == "grid") planned_ *= levels;
+    if (design_ == "one_at_a_time") planned_ += levels;
+    if (planned_ > static_cast<double>(kMaxStudyCases))
+      where.Fail(fmt::format("the {} has {:.3g} cases or more, over the limit of {}",
+                             design_ == "grid" ? "grid" : "sweep", planned_, kMaxStudyCases));
+  }
+
+ private:
+  const std::string& design_;
+  double planned_ = 1.0;  // grid and one_at_a_time; the others do not plan
+};
+
+// A factor's pointer and linked pointers: each must exist in the base, none
+// may be set by another factor, and linked values must start equal.
+void ReadFactorPointers(const JsonNode& f, const nlohmann::json& base, std::vector<std::string>& used_pointers,
+                        StudyFactor& factor) {
+  std::vector<std::pair<nlohmann::json::json_pointer, JsonNode>> pointers;
+  const JsonNode pointer = f.At("pointer");
+  pointers.emplace_back(ParsePointer(pointer), pointer);
+  factor.pointer = pointer.String();
+  if (auto with = f.Find("with"))
+    for (const JsonNode& w : with->Elements(true)) {
+      pointers.emplace_back(ParsePointer(w), w);
+      factor.with.push_back(w.String());
     }
-    if (d->value().is_string() && (design == "lhs" || design == "list"))
-      d->Fail(design == "lhs" ? "a Latin hypercube is {\"type\": \"lhs\", \"samples\": N, \"seed\": S}"
-                              : "a list design is {\"type\": \"list\", \"cases\": [[...], ...]}");
-    if (design != "grid" && design != "one_at_a_time" && design != "lhs" && design != "list")
-      (d->value().is_string() ? *d : d->At("type"))
-          .Fail(fmt::format("unknown design '{}' (grid, one_at_a_time, lhs, list)", EchoInput(design)));
-    if (design_json) {
-      if (design != "lhs" && (d->Has("samples") || d->Has("seed")))
-        d->Fail("'samples' and 'seed' belong to a Latin hypercube (\"type\": \"lhs\")");
-      if (design != "list" && d->Has("cases")) d->Fail("'cases' belongs to \"type\": \"list\"");
+  for (const auto& [ptr, node] : pointers) {
+    if (!Contains(base, ptr))
+      node.Fail(fmt::format("'{}' does not exist in the base problem (missing from {}; "
+                            "\"set\" can add it first)",
+                            ptr.to_string(), MissingPart(base, ptr)));
+    const std::string text = ptr.to_string();
+    for (const std::string& other : used_pointers) {
+      if (IsPointerPrefix(text, other) || IsPointerPrefix(other, text))
+        node.Fail(fmt::format("'{}' is {} '{}', set by another factor", text,
+                              text == other ? "the same as" : "nested with", other));
+    }
+    used_pointers.push_back(text);
+  }
+  factor.base = base[pointers.front().first];
+  for (std::size_t i = 1; i < pointers.size(); ++i)
+    if (base[pointers[i].first] != factor.base)
+      pointers[i].second.Fail(fmt::format(
+          "'{}' holds {} in the base problem but '{}' holds {}: linked values must start equal",
+          pointers[i].first.to_string(), base[pointers[i].first].dump(), factor.pointer, factor.base.dump()));
+}
+
+// Explicit levels: finite, none twice (numbers compare as numbers).
+void ReadFactorValues(const JsonNode& f, const JsonNode& values, CasePlan& plan, StudyFactor& factor) {
+  if (f.Has("unit")) f.At("unit").Fail("'unit' applies to a range; write the values with their units");
+  factor.kind = StudyFactor::Kind::kValues;
+  const auto elements = values.Elements(false);
+  if (elements.empty()) values.Fail("empty list of values: a factor needs at least one");
+  plan.Add(values, static_cast<double>(elements.size()));
+  std::unordered_map<std::string, std::size_t> seen;
+  for (std::size_t i = 0; i < elements.size(); ++i) {
+    const nlohmann::json& v = elements[i].value();
+    if (v.is_number_float() && !std::isfinite(v.get<double>())) elements[i].Fail("not a finite number");
+    const std::string key = v.is_number() ? fmt::format("#{}", v.get<double>()) : v.dump();
+    if (const auto [at, fresh] = seen.emplace(key, i); !fresh)
+      elements[i].Fail(fmt::format("{} is given twice (also at index {})", v.dump(), at->second));
+    factor.levels.push_back(v);
+  }
+}
+
+// A linear or logarithmic range, in a unit of its own if given; a Latin
+// hypercube draws from it and takes no count.
+void ReadFactorRange(const JsonNode& f, bool lhs, UnitSystem units, CasePlan& plan, StudyFactor& factor) {
+  const bool log = f.Has("log_range");
+  const JsonNode range = f.At(log ? "log_range" : "range");
+  factor.kind = log ? StudyFactor::Kind::kLogRange : StudyFactor::Kind::kRange;
+  range.ExpectObject({"from", "to", "count"});
+  factor.from = range.At("from").Number();
+  factor.to = range.At("to").Number();
+  if (auto unit = f.Find("unit")) {
+    factor.unit = unit->String();
+    if (factor.unit.empty()) unit->Fail("empty unit");
+    try {
+      const ParsedUnit u = ParseUnit(factor.unit);
+      factor.unit_to_si = u.to_si;
+      factor.unit_kind = KindOfDimension(u.dimension);
+    } catch (const std::invalid_argument& e) {
+      unit->Fail(fmt::format("unit '{}': {}", EchoInput(factor.unit), e.what()));
     }
   }
-  study.design = design;
-  const bool list = design == "list";
-  const bool lhs = design == "lhs";
+  if (log && !(factor.from > 0.0)) range.At("from").Fail("a log range needs from > 0");
+  if (log && !(factor.to > 0.0)) range.At("to").Fail("a log range needs to > 0");
+  long count = 0;
+  if (auto c = range.Find("count")) {
+    if (lhs) c->Fail("a Latin hypercube takes no count: it draws one value per sample from the range");
+    count = c->Integer(0, kMaxStudyCases);
+    if (count == 0) c->Fail("empty range: count must be at least 1");
+  } else if (!lhs) {
+    range.Fail("missing 'count' (the number of levels from 'from' to 'to')");
+  }
+  if (count > 1 && factor.from == factor.to)
+    range.Fail(fmt::format("empty range: from = to = {} with count {}", factor.from, count));
+  if (count == 1 && factor.from != factor.to)
+    range.Fail(fmt::format("count 1 from {} to {}: give one value in 'values', or count 2 or more",
+                           factor.from, factor.to));
+  if (lhs && factor.from == factor.to) range.Fail(fmt::format("empty range: from = to = {}", factor.from));
+  if (!lhs) plan.Add(range, static_cast<double>(count));
+  auto levels = RangeLevels(factor, count, units);
+  if (!levels)
+    range.Fail(fmt::format("the range from {} to {} is too narrow for {} distinct levels", factor.from,
+                           factor.to, count));
+  factor.levels = std::move(*levels);
+}
 
-  const JsonNode factors = root.At("factors");
+void ReadFactors(const JsonNode& factors, const std::string& design, Study& study) {
   std::vector<std::string> used_pointers;
-  // The number of cases, checked factor by factor before any level is made.
-  double planned = design == "one_at_a_time" ? 1.0 : design == "grid" ? 1.0 : 0.0;
-  auto plan = [&](const JsonNode& where, double levels) {
-    if (design == "grid") planned *= levels;
-    if (design == "one_at_a_time") planned += levels;
-    if (planned > static_cast<double>(kMaxStudyCases))
-      where.Fail(fmt::format("the {} has {:.3g} cases or more, over the limit of {}",
-                             design == "grid" ? "grid" : "sweep", planned, kMaxStudyCases));
-  };
+  CasePlan plan(design);
   for (const JsonNode& f : factors.Elements(true)) {
     f.ExpectObject({"pointer", "with", "values", "range", "log_range", "unit"});
     StudyFactor factor;
-    std::vector<std::pair<nlohmann::json::json_pointer, JsonNode>> pointers;
-    const JsonNode pointer = f.At("pointer");
-    pointers.emplace_back(ParsePointer(pointer), pointer);
-    factor.pointer = pointer.String();
-    if (auto with = f.Find("with"))
-      for (const JsonNode& w : with->Elements(true)) {
-        pointers.emplace_back(ParsePointer(w), w);
-        factor.with.push_back(w.String());
-      }
-    for (const auto& [ptr, node] : pointers) {
-      if (!Contains(study.base, ptr))
-        node.Fail(fmt::format("'{}' does not exist in the base problem (missing from {}; "
-                              "\"set\" can add it first)",
-                              ptr.to_string(), MissingPart(study.base, ptr)));
-      const std::string text = ptr.to_string();
-      for (const std::string& other : used_pointers) {
-        if (IsPointerPrefix(text, other) || IsPointerPrefix(other, text))
-          node.Fail(fmt::format("'{}' is {} '{}', set by another factor", text,
-                                text == other ? "the same as" : "nested with", other));
-      }
-      used_pointers.push_back(text);
-    }
-    factor.base = study.base[pointers.front().first];
-    for (std::size_t i = 1; i < pointers.size(); ++i)
-      if (study.base[pointers[i].first] != factor.base)
-        pointers[i].second.Fail(fmt::format(
-            "'{}' holds {} in the base problem but '{}' holds {}: linked values must start equal",
-            pointers[i].first.to_string(), study.base[pointers[i].first].dump(), factor.pointer,
-            factor.base.dump()));
-
+    ReadFactorPointers(f, study.base, used_pointers, factor);
     const int given = f.Has("values") + f.Has("range") + f.Has("log_range");
-    if (list) {
+    if (design == "list") {
       if (given) f.Fail("a list design gives the values in design.cases; a factor has only 'pointer' and 'with'");
       if (f.Has("unit")) f.At("unit").Fail("a list design gives the values in design.cases");
       factor.kind = StudyFactor::Kind::kList;
-      study.factors.push_back(std::move(factor));
-      continue;
-    }
-    if (given != 1) f.Fail("give exactly one of 'values', 'range' and 'log_range'");
-    if (auto values = f.Find("values")) {
-      if (f.Has("unit")) f.At("unit").Fail("'unit' applies to a range; write the values with their units");
-      factor.kind = StudyFactor::Kind::kValues;
-      const auto elements = values->Elements(false);
-      if (elements.empty()) values->Fail("empty list of values: a factor needs at least one");
-      plan(*values, static_cast<double>(elements.size()));
-      std::unordered_map<std::string, std::size_t> seen;  // by value: numbers compare as numbers
-      for (std::size_t i = 0; i < elements.size(); ++i) {
-        const nlohmann::json& v = elements[i].value();
-        if (v.is_number_float() && !std::isfinite(v.get<double>())) elements[i].Fail("not a finite number");
-        const std::string key = v.is_number() ? fmt::format("#{}", v.get<double>()) : v.dump();
-        if (const auto [at, fresh] = seen.emplace(key, i); !fresh)
-          elements[i].Fail(fmt::format("{} is given twice (also at index {})", v.dump(), at->second));
-        factor.levels.push_back(v);
-      }
     } else {
-      const bool log = f.Has("log_range");
-      const JsonNode range = f.At(log ? "log_range" : "range");
-      factor.kind = log ? StudyFactor::Kind::kLogRange : StudyFactor::Kind::kRange;
-      range.ExpectObject({"from", "to", "count"});
-      factor.from = range.At("from").Number();
-      factor.to = range.At("to").Number();
-      if (auto unit = f.Find("unit")) {
-        factor.unit = unit->String();
-        if (factor.unit.empty()) unit->Fail("empty unit");
-        try {
-          const ParsedUnit u = ParseUnit(factor.unit);
-          factor.unit_to_si = u.to_si;
-          factor.unit_kind = KindOfDimension(u.dimension);
-        } catch (const std::invalid_argument& e) {
-          unit->Fail(fmt::format("unit '{}': {}", EchoInput(factor.unit), e.what()));
-        }
-      }
-      if (log && !(factor.from > 0.0)) range.At("from").Fail("a log range needs from > 0");
-      if (log && !(factor.to > 0.0)) range.At("to").Fail("a log range needs to > 0");
-      long count = 0;
-      if (auto c = range.Find("count")) {
-        if (lhs) c->Fail("a Latin hypercube takes no count: it draws one value per sample from the range");
-        count = c->Integer(0, kMaxStudyCases);
-        if (count == 0) c->Fail("empty range: count must be at least 1");
-      } else if (!lhs) {
-        range.Fail("missing 'count' (the number of levels from 'from' to 'to')");
-      }
-      if (count > 1 && factor.from == factor.to)
-        range.Fail(fmt::format("empty range: from = to = {} with count {}", factor.from, count));
-      if (count == 1 && factor.from != factor.to)
-        range.Fail(fmt::format("count 1 from {} to {}: give one value in 'values', or count 2 or more",
-                               factor.from, factor.to));
-      if (lhs && factor.from == factor.to)
-        range.Fail(fmt::format("empty range: from = to = {}", factor.from));
-      if (!lhs) plan(range, static_cast<double>(count));
-      auto levels = RangeLevels(factor, count, study.units);
-      if (!levels)
-        range.Fail(fmt::format("the range from {} to {} is too narrow for {} distinct levels", factor.from,
-                               factor.to, count));
-      factor.levels = std::move(*levels);
+      if (given != 1) f.Fail("give exactly one of 'values', 'range' and 'log_range'");
+      if (auto values = f.Find("values"))
+        ReadFactorValues(f, *values, plan, factor);
+      else
+        ReadFactorRange(f, design == "lhs", study.units, plan, factor);
     }
     study.factors.push_back(std::move(factor));
   }
+}
 
-  // Responses, then what refers to them.
+// Responses, then the constraints and Pareto terms that refer to them.
+void ReadResponses(const JsonNode& root, Study& study) {
   const JsonNode responses = root.At("responses");
   for (const JsonNode& r : responses.Elements(true)) {
-    StudyResponse response = ParseResponseName(r.String(), file, r.pointer());
+    StudyResponse response = ParseResponseName(r.String(), study.file, r.pointer());
     for (const auto& other : study.responses)
       if (other.name == response.name) r.Fail(fmt::format("'{}' is given twice", EchoInput(response.name)));
     study.responses.push_back(std::move(response));
@@ -370,6 +396,10 @@ Study ReadStudy(const nlohmann::json& json, const std::string& file) {
       study.pareto.push_back(term);
     }
   }
+}
+
+// The modes settings, and the analyses the responses need (in order).
+void ReadAnalyses(const JsonNode& root, Study& study) {
   if (auto modes = root.Find("modes")) {
     modes->ExpectObject({"count", "tolerance", "theory"});
     if (auto c = modes->Find("count")) study.settings.modes.count = static_cast<int>(c->Integer(1, 12));
@@ -395,44 +425,68 @@ Study ReadStudy(const nlohmann::json& json, const std::string& file) {
       study.settings.modes.shear = true;
   }
   std::sort(study.analyses.begin(), study.analyses.end());
+}
 
-  // The cases.
-  const std::size_t nf = study.factors.size();
-  auto add_case = [&](std::vector<nlohmann::json> values) {
+// The list design's cases, one row of values per case.
+std::vector<std::vector<nlohmann::json>> ListCases(const JsonNode& design, std::size_t factor_count) {
+  if (!design.value().is_object()) design.Fail("a list design is {\"type\": \"list\", \"cases\": [...]}");
+  const JsonNode cases = design.At("cases");
+  const auto rows = cases.Elements(false);
+  if (rows.empty()) cases.Fail("empty list of cases");
+  if (rows.size() > static_cast<std::size_t>(kMaxStudyCases))
+    cases.Fail(fmt::format("more than the limit of {} cases", kMaxStudyCases));
+  std::vector<std::vector<nlohmann::json>> all;
+  for (const JsonNode& row : rows) {
+    const auto items = row.Elements(false);
+    if (items.size() != factor_count) row.Fail(fmt::format("{} values for {} factors", items.size(), factor_count));
+    std::vector<nlohmann::json> values;
+    for (const auto& item : items) values.push_back(item.value());
+    all.push_back(std::move(values));
+  }
+  return all;
+}
+
+void MakeCases(const DesignInput& design, const JsonNode& factors, Study& study) {
+  std::vector<std::vector<nlohmann::json>> values;
+  if (design.type == "grid") {
+    values = GridCases(study.factors);
+  } else if (design.type == "one_at_a_time") {
+    values = OneAtATimeCases(study.factors, study.units);
+    if (values.size() > static_cast<std::size_t>(kMaxStudyCases))
+      factors.Fail(fmt::format("more than the limit of {} cases", kMaxStudyCases));
+  } else if (design.type == "lhs") {
+    const long samples = design.node->At("samples").Integer(1, kMaxStudyCases);
+    const std::uint64_t seed = design.node->Has("seed")
+                                   ? static_cast<std::uint64_t>(design.node->At("seed").Integer(0, 4294967295L))
+                                   : 1u;
+    values = LatinHypercubeCases(study.factors, static_cast<std::size_t>(samples), seed);
+  } else {
+    values = ListCases(*design.node, study.factors.size());
+  }
+  for (auto& v : values) {
     StudyCase c;
     c.index = static_cast<long>(study.cases.size());
-    c.values = std::move(values);
+    c.values = std::move(v);
     study.cases.push_back(std::move(c));
-  };
-  if (design == "grid") {
-    for (auto& values : GridCases(study.factors)) add_case(std::move(values));
-  } else if (design == "one_at_a_time") {
-    for (auto& values : OneAtATimeCases(study.factors, study.units)) add_case(std::move(values));
-    if (study.cases.size() > static_cast<std::size_t>(kMaxStudyCases))
-      factors.Fail(fmt::format("more than the limit of {} cases", kMaxStudyCases));
-  } else if (design == "lhs") {
-    const long samples = design_node->At("samples").Integer(1, kMaxStudyCases);
-    const std::uint64_t seed = design_node->Has("seed")
-                                   ? static_cast<std::uint64_t>(design_node->At("seed").Integer(0, 4294967295L))
-                                   : 1u;
-    for (auto& values : LatinHypercubeCases(study.factors, static_cast<std::size_t>(samples), seed))
-      add_case(std::move(values));
-  } else {  // list
-    if (!design_node->value().is_object()) design_node->Fail("a list design is {\"type\": \"list\", \"cases\": [...]}");
-    const JsonNode cases = design_node->At("cases");
-    const auto rows = cases.Elements(false);
-    if (rows.empty()) cases.Fail("empty list of cases");
-    if (rows.size() > static_cast<std::size_t>(kMaxStudyCases))
-      cases.Fail(fmt::format("more than the limit of {} cases", kMaxStudyCases));
-    for (const JsonNode& row : rows) {
-      const auto items = row.Elements(false);
-      if (items.size() != nf)
-        row.Fail(fmt::format("{} values for {} factors", items.size(), nf));
-      std::vector<nlohmann::json> values;
-      for (const auto& item : items) values.push_back(item.value());
-      add_case(std::move(values));
-    }
   }
+}
+
+}  // namespace
+
+Study ReadStudy(const nlohmann::json& json, const std::string& file) {
+  Study study;
+  study.file = file;
+  const JsonNode root(json, file, "", UnitSystem::kSI);
+  root.ExpectObject({"description", "base", "set", "factors", "design", "responses",
+                     "constraints", "pareto", "modes"});
+  ReadBase(root, study);
+  const DesignInput design = ReadDesign(root);
+  study.design = design.type;
+  const JsonNode factors = root.At("factors");
+  ReadFactors(factors, design.type, study);
+  ReadResponses(root, study);
+  ReadAnalyses(root, study);
+  MakeCases(design, factors, study);
 
   // The definition: the study with its base resolved (a resumed study on a
   // moved or edited base problem is a different study).
