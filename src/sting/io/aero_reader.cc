@@ -369,15 +369,7 @@ void CheckRunHistories(const JsonNode& aero_node, const Aerodynamics& a, double 
 Aerodynamics ReadAerodynamics(const JsonNode& node, const Problem& problem) {
   node.ExpectObject({"flow", "q_max", "bodies", "sting_loads", "measured_loads", "plunge"});
   Aerodynamics a;
-  if (auto pl = node.Find("plunge")) {
-    const std::string v = pl->String();
-    if (v == "report")
-      a.plunge = PlungeKinematics::kReport;
-    else if (v == "exact")
-      a.plunge = PlungeKinematics::kExact;
-    else
-      pl->Fail(fmt::format("'{}' is not a plunge form: report or exact", v));
-  }
+  if (auto pl = node.Find("plunge")) a.plunge = pl->Choice(kPlungeNames, "plunge form");
   const std::string base = std::filesystem::path(node.file()).parent_path().string();
   const JsonNode flow = node.At("flow");
   flow.ExpectObject({"q", "V", "alpha_p", "x_o", "z_o"});

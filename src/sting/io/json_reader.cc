@@ -250,6 +250,10 @@ void JsonNode::Fail(const std::string& message) const {
   throw InputError(file_, pointer_.empty() ? "/" : pointer_, message);
 }
 
+void JsonNode::FailChoice(std::string_view what, const std::string& text, const std::string& valid) const {
+  Fail(fmt::format("unknown {} '{}' (valid: {})", what, EchoInput(text), valid));
+}
+
 void JsonNode::ExpectObject(std::initializer_list<std::string_view> allowed) const {
   if (!value_->is_object())
     Fail(fmt::format("expected an object, found {}", TypeName(*value_)));

@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "sting/core/enum_names.h"
 #include "sting/model/units.h"
 
 namespace sting {
@@ -45,6 +46,7 @@ class JsonNode {
   void set_units(UnitSystem units) { units_ = units; }
 
   [[noreturn]] void Fail(const std::string& message) const;
+  [[noreturn]] void FailChoice(std::string_view what, const std::string& text, const std::string& valid) const;
 
   // Requires an object whose keys are all in `allowed`.
   void ExpectObject(std::initializer_list<std::string_view> allowed) const;
@@ -63,6 +65,14 @@ class JsonNode {
   long Integer(long min, long max) const;
   bool Bool() const;
   std::string String() const;
+  // One of an enum's names (enum_names.h); otherwise fails "unknown WHAT
+  // 'x' (valid: "a", "b")".
+  template <class E, std::size_t N>
+  E Choice(const EnumName<E> (&names)[N], std::string_view what) const {
+    const std::string text = String();
+    if (const auto value = FromName(names, text)) return *value;
+    FailChoice(what, text, ValidNames(names));
+  }
 
   // "2.6 in": an SI value written in the file's unit of its kind.
   std::string Describe(double value_si, QuantityKind kind) const;

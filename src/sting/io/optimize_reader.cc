@@ -122,13 +122,15 @@ class Reader {
     return {SectionIndex(node.At("section")), Field(node.At("field"))};
   }
 
-  static double Bound(const JsonNode& node) {
-    const double v = node.Quantity(QK::kLength);
+  // A length no sting has: over kMaxDimension_m.
+  static double Plausible(const JsonNode& node, double v) {
     if (v > kMaxDimension_m)
       node.Fail(fmt::format("{} is implausibly large (at most {})", node.Describe(v, QK::kLength),
                             node.Describe(kMaxDimension_m, QK::kLength)));
     return v;
   }
+
+  static double Bound(const JsonNode& node) { return Plausible(node, node.Quantity(QK::kLength)); }
 
   void ReadVariables(const JsonNode& node) {
     const auto entries = node.Elements(true);
@@ -344,11 +346,7 @@ class Reader {
   }
 
   static double PlausibleLength(const JsonNode& node) {
-    const double v = node.PositiveQuantity(QK::kLength);
-    if (v > kMaxDimension_m)
-      node.Fail(fmt::format("{} is implausibly large (at most {})", node.Describe(v, QK::kLength),
-                            node.Describe(kMaxDimension_m, QK::kLength)));
-    return v;
+    return Plausible(node, node.PositiveQuantity(QK::kLength));
   }
 
   void ReadEnvelope(const JsonNode& node) {
@@ -491,15 +489,7 @@ class Reader {
     node.ExpectObject({"library", "algorithm", "tolerance", "max_evaluations", "multistart",
                        "gradient_check", "gradients", "threads", "max_enumeration", "seed"});
     OptimizerSettings& s = out_.solver;
-    if (auto l = node.Find("library")) {
-      const std::string v = l->String();
-      if (v == "nlopt")
-        s.library = OptimizerLibrary::kNlopt;
-      else if (v == "ipopt")
-        s.library = OptimizerLibrary::kIpopt;
-      else
-        l->Fail(fmt::format("unknown library '{}' (valid: \"nlopt\", \"ipopt\")", EchoInput(v)));
-    }
+    if (auto l = node.Find("library")) s.library = l->Choice(kOptimizerLibraryNames, "library");
     if (auto a = node.Find("algorithm")) {
       if (s.library == OptimizerLibrary::kIpopt)
         a->Fail("the algorithm is NLopt's: Ipopt takes none (omit the key, or use \"library\": "

@@ -42,15 +42,7 @@ SimulationSettings ReadSimulation(const JsonNode& node, const Problem& problem) 
       r->Fail(fmt::format("{:.4g} output samples: at most {:.0f}",
                           (s.t_end_s - s.t_start_s) * s.output_rate_Hz, kMaxOutputSamples));
   }
-  if (auto i = node.Find("integrator")) {
-    const std::string v = i->String();
-    if (v == "dopri5")
-      s.integrator = SimulationSettings::Integrator::kDopri5;
-    else if (v == "rk4")
-      s.integrator = SimulationSettings::Integrator::kRk4;
-    else
-      i->Fail(fmt::format("unknown integrator '{}' (valid: \"dopri5\", \"rk4\")", EchoInput(v)));
-  }
+  if (auto i = node.Find("integrator")) s.integrator = i->Choice(SimulationSettings::kIntegratorNames, "integrator");
   if (auto t = node.Find("tolerance")) {
     s.tolerance = t->Number();
     if (!(s.tolerance >= 1e-13 && s.tolerance <= 1e-2))
@@ -73,13 +65,7 @@ SimulationSettings ReadSimulation(const JsonNode& node, const Problem& problem) 
     read("z", QK::kLength, &s.initial_z);
     read("theta", QK::kAngle, &s.initial_theta);
   } else if (i) {
-    const std::string v = i->String();
-    if (v == "rest")
-      s.initial = SimulationSettings::Initial::kRest;
-    else if (v == "static")
-      s.initial = SimulationSettings::Initial::kStatic;
-    else
-      i->Fail(fmt::format("unknown initial state '{}' (valid: \"rest\", \"static\")", EchoInput(v)));
+    s.initial = i->Choice(SimulationSettings::kInitialNames, "initial state");
   }
   if (auto w = node.Find("self_weight")) s.self_weight = w->Bool();
   if (auto x = node.Find("nose_x")) {

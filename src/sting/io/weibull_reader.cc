@@ -25,15 +25,7 @@ WeibullStrength ReadWeibullStrength(const JsonNode& node) {
     mn.Fail(fmt::format("the Weibull modulus must lie in [{:g}, {:g}], found {}",
                         kMinWeibullModulus, kMaxWeibullModulus, w.modulus));
   w.characteristic_strength_Pa = node.At("characteristic_strength").PositiveQuantity(QK::kStress);
-  if (auto f = node.Find("flaws")) {
-    const std::string v = f->String();
-    if (v == "volume")
-      w.flaws = WeibullStrength::Flaws::kVolume;
-    else if (v == "surface")
-      w.flaws = WeibullStrength::Flaws::kSurface;
-    else
-      f->Fail(fmt::format("unknown flaw population '{}' (valid: \"volume\", \"surface\")", v));
-  }
+  if (auto f = node.Find("flaws")) w.flaws = f->Choice(WeibullStrength::kFlawsNames, "flaw population");
   const bool volume = w.flaws == WeibullStrength::Flaws::kVolume;
   const char* wanted = volume ? "effective_volume" : "effective_area";
   const char* other = volume ? "effective_area" : "effective_volume";

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "sting/core/enum_names.h"
 #include "sting/model/history.h"
 
 namespace sting {
@@ -103,6 +104,8 @@ struct StingAirloads {
 // pitch, to first order in that velocity over V (the report's form is the
 // small-pitch one; it has 1/cos^2 alpha_p more plunge damping).
 enum class PlungeKinematics { kReport, kExact };
+inline constexpr EnumName<PlungeKinematics> kPlungeNames[] = {{PlungeKinematics::kReport, "report"},
+                                                              {PlungeKinematics::kExact, "exact"}};
 
 struct Aerodynamics {
   FlowHistories flow;

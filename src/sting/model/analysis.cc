@@ -5,19 +5,10 @@
 
 namespace sting {
 
-std::string ToString(BeamTheory theory) {
-  switch (theory) {
-    case BeamTheory::kEulerBernoulli: return "euler-bernoulli";
-    case BeamTheory::kRayleigh: return "rayleigh";
-    case BeamTheory::kTimoshenko: return "timoshenko";
-  }
-  return "rayleigh";
-}
+std::string ToString(BeamTheory theory) { return NameOf(kBeamTheoryNames, theory, "rayleigh"); }
 
 BeamTheory BeamTheoryFromString(const std::string& text) {
-  if (text == "euler-bernoulli") return BeamTheory::kEulerBernoulli;
-  if (text == "rayleigh") return BeamTheory::kRayleigh;
-  if (text == "timoshenko") return BeamTheory::kTimoshenko;
+  if (const auto theory = FromName(kBeamTheoryNames, text)) return *theory;
   throw std::invalid_argument("unknown beam theory '" + text +
                               "' (valid: euler-bernoulli, rayleigh, timoshenko)");
 }

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "sting/core/enum_names.h"
+
 namespace sting {
 
 enum class BeamTheory {
@@ -15,6 +17,9 @@ enum class BeamTheory {
   kRayleigh,        // bending with the cross-sections' rotary inertia rho I
   kTimoshenko,      // rotary inertia and shear deformation
 };
+inline constexpr EnumName<BeamTheory> kBeamTheoryNames[] = {{BeamTheory::kEulerBernoulli, "euler-bernoulli"},
+                                                            {BeamTheory::kRayleigh, "rayleigh"},
+                                                            {BeamTheory::kTimoshenko, "timoshenko"}};
 std::string ToString(BeamTheory theory);
 // Throws std::invalid_argument listing the valid spellings.
 BeamTheory BeamTheoryFromString(const std::string& text);

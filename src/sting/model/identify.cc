@@ -41,14 +41,7 @@ bool IsStiffness(IdentifyKind kind) {
          kind == IdentifyKind::kJointKz;
 }
 
-std::string ToString(TraceQuantity quantity) {
-  switch (quantity) {
-    case TraceQuantity::kTheta1: return "theta_1";
-    case TraceQuantity::kZ1: return "z_1";
-    case TraceQuantity::kZNose: return "z_nose";
-  }
-  return "?";
-}
+std::string ToString(TraceQuantity quantity) { return NameOf(kTraceQuantityNames, quantity); }
 
 std::string ToString(IdentifyKind kind) {
   for (const auto& [k, name] : kIdentifyKindNames)
@@ -56,13 +49,6 @@ std::string ToString(IdentifyKind kind) {
   return "?";
 }
 
-std::string ToString(DampingLaw law) {
-  switch (law) {
-    case DampingLaw::kCoulombLike: return "coulomb_like";
-    case DampingLaw::kCoulomb: return "coulomb";
-    case DampingLaw::kViscous: return "viscous";
-  }
-  return "?";
-}
+std::string ToString(DampingLaw law) { return NameOf(kDampingLawNames, law); }
 
 }  // namespace sting

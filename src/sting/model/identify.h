@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "sting/core/enum_names.h"
 #include "sting/model/history.h"
 
 namespace sting {
@@ -96,6 +97,10 @@ struct IdentifyParameter {
 
 // The damping laws compared by their residuals.
 enum class DampingLaw { kCoulombLike, kCoulomb, kViscous };
+inline constexpr EnumName<TraceQuantity> kTraceQuantityNames[] = {
+    {TraceQuantity::kTheta1, "theta_1"}, {TraceQuantity::kZ1, "z_1"}, {TraceQuantity::kZNose, "z_nose"}};
+inline constexpr EnumName<DampingLaw> kDampingLawNames[] = {
+    {DampingLaw::kCoulombLike, "coulomb_like"}, {DampingLaw::kCoulomb, "coulomb"}, {DampingLaw::kViscous, "viscous"}};
 
 // The names the problem file gives them: "theta_1", "z_1", "z_nose"; "fcof",
 // "fcom", ...; "coulomb_like", "coulomb", "viscous".

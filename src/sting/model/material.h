@@ -4,6 +4,8 @@
 #include <optional>
 #include <string>
 
+#include "sting/core/enum_names.h"
+
 namespace sting {
 
 // The two-parameter Weibull strength of a brittle material, from specimen
@@ -14,6 +16,7 @@ namespace sting {
 // (beam/weibull.h).
 struct WeibullStrength {
   enum class Flaws { kVolume, kSurface };
+  static constexpr EnumName<Flaws> kFlawsNames[] = {{Flaws::kVolume, "volume"}, {Flaws::kSurface, "surface"}};
   double modulus = 0.0;  // m
   double characteristic_strength_Pa = 0.0;  // sigma_theta of the specimens
   Flaws flaws = Flaws::kVolume;

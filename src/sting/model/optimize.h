@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "sting/core/enum_names.h"
 #include "sting/model/material.h"
 
 namespace sting {
@@ -101,6 +102,8 @@ struct MaterialChoice {
 };
 
 enum class OptimizerLibrary { kIpopt, kNlopt };
+inline constexpr EnumName<OptimizerLibrary> kOptimizerLibraryNames[] = {{OptimizerLibrary::kNlopt, "nlopt"},
+                                                                        {OptimizerLibrary::kIpopt, "ipopt"}};
 
 struct OptimizerSettings {
   OptimizerLibrary library = OptimizerLibrary::kNlopt;

@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "sting/core/enum_names.h"
+
 namespace sting {
 
 // Per-lump values: one number for every lump, or one per lump (checked
@@ -42,12 +44,16 @@ struct SimulationSettings {
   double t_end_s = 0.0;
   double output_rate_Hz = 10000.0;
   enum class Integrator { kDopri5, kRk4 };
+  static constexpr EnumName<Integrator> kIntegratorNames[] = {{Integrator::kDopri5, "dopri5"},
+                                                              {Integrator::kRk4, "rk4"}};
   Integrator integrator = Integrator::kDopri5;
   double tolerance = 1e-8;  // relative; absolute 1e-3 of it on z/L and theta
   double rk4_step_s = 0.0;  // 0: a twentieth of the highest lumped period
   // At rest and undeflected; in static equilibrium under the loads at
   // t_start; or given deflections (at rest), one per lump.
   enum class Initial { kRest, kStatic, kGiven };
+  // The initial states named in a file (a given state is an object).
+  static constexpr EnumName<Initial> kInitialNames[] = {{Initial::kRest, "rest"}, {Initial::kStatic, "static"}};
   Initial initial = Initial::kRest;
   PerLump initial_z, initial_theta;
   bool self_weight = false;
