@@ -113,138 +113,10 @@ class ResidualModel {
     int row = 0;
     std::size_t signal_index = 0;
     if (details) details->signals.clear();
-    if (traces_) {
-      for (std::size_t k = 0; k < s_.runs.size(); ++k) {
-        const IdentifyRun& run = s_.runs[k];
-        Problem p = runs_[k];
-        ApplyIdentified(s_, values, lumps_, &p);
-        double shift = 0.0;
-        for (std::size_t j = 0; j < s_.parameters.size(); ++j)
-          if (s_.parameters[j].kind == IdentifyKind::kTimeShift && s_.parameters[j].run == static_cast<int>(k))
-            shift = values[j];
-        try {
-          const BeamModel model(p);
-          const TransientModel system(p, model, *p.simulation);
-          system.Simulate(&result_);
-          if (result_.diverged) {
-            error_ = fmt::format("{}: {}", run.name, result_.message);
-            return false;
-          }
-          if (max_force || max_moment) {
-            const int n = system.lumps();
-            for (std::size_t o = 0; o < result_.q.size(); ++o) {
-              const Eigen::VectorXd kq = system.K() * result_.q[o];
-              for (int i = 0; i < n; ++i) {
-                if (max_force) *max_force = std::max(*max_force, std::fabs(kq(i)));
-                if (max_moment) *max_moment = std::max(*max_moment, std::fabs(kq(n + i)));
-              }
-            }
-          }
-          const int n = system.lumps();
-          const double d = p.simulation->nose_x_m ? *p.simulation->nose_x_m - system.lump_list()[0].x_m : 0.0;
-          for (std::size_t si = 0; si < run.signals.size(); ++si, ++signal_index) {
-            const TraceSignal& sig = run.signals[si];
-            double offset = 0.0;
-            for (std::size_t j = 0; j < s_.parameters.size(); ++j)
-              if (s_.parameters[j].kind == IdentifyKind::kOffset &&
-                  s_.parameters[j].run == static_cast<int>(k) &&
-                  s_.parameters[j].signal == static_cast<int>(si))
-                offset = values[j];
-            auto y = [&](std::size_t o, double* rate) {
-              const auto q = result_.q[o];
-              const auto v = result_.v[o];
-              switch (sig.quantity) {
-                case TraceQuantity::kTheta1: *rate = v(n); return q(n);
-                case TraceQuantity::kZ1: *rate = v(0); return q(0);
-                case TraceQuantity::kZNose: *rate = v(0) - d * v(n); return q(0) - d * q(n);
-              }
-              return 0.0;
-            };
-            SignalFit fit;
-            fit.run = static_cast<int>(k);
-            fit.signal = static_cast<int>(si);
-            fit.quantity = sig.quantity;
-            fit.scale = scales_[signal_index];
-            const std::vector<double>& T = result_.t;
-            std::size_t o = 0;
-            double ss = 0.0;
-            for (std::size_t j = 0; j < sig.t.size(); ++j) {
-              const double tm = sig.t[j] + shift;
-              while (o + 2 < T.size() && T[o + 1] < tm) ++o;
-              if (T.size() < 2 || tm < T.front() - 1e-12 || tm > T.back() + 1e-9) {
-                error_ = fmt::format("{}: the simulation ended at {} s, before the trace's {} s",
-                                     run.name, T.empty() ? 0.0 : T.back(), tm);
-                return false;
-              }
-              double v0 = 0, v1 = 0;
-              const double y0 = y(o, &v0), y1 = y(o + 1, &v1);
-              const double h = T[o + 1] - T[o];
-              const double x = std::clamp((tm - T[o]) / h, 0.0, 1.0);
-              const double x2 = x * x, x3 = x2 * x;
-              const double pred = (2 * x3 - 3 * x2 + 1) * y0 + (x3 - 2 * x2 + x) * h * v0 +
-                                  (-2 * x3 + 3 * x2) * y1 + (x3 - x2) * h * v1 + offset;
-              const double e = pred - sig.value[j];
-              ss += e * e;
-              (*r)(row++) = sig.weight * e / fit.scale;
-              if (details) {
-                fit.t.push_back(sig.t[j]);
-                fit.measured.push_back(sig.value[j]);
-                fit.fitted.push_back(pred);
-              }
-            }
-            if (details) {
-              fit.residual_rms = std::sqrt(ss / static_cast<double>(sig.t.size()));
-              fit.measured_mean = Mean(fit.measured);
-              fit.fitted_mean = Mean(fit.fitted);
-              fit.measured_amplitude = OscillationAmplitude(fit.t, fit.measured);
-              fit.fitted_amplitude = OscillationAmplitude(fit.t, fit.fitted);
-              details->signals.push_back(std::move(fit));
-            }
-          }
-        } catch (const NumericalError& e) {
-          error_ = fmt::format("{}: {}", run.name, e.what());
-          return false;
-        }
-      }
-    }
-    if (statics_ && (!s_.calibration.empty() || !s_.frequencies.empty())) {
-      Problem p = base_;
-      ApplyIdentified(s_, values, lumps_, &p);
-      const BeamModel model(p);
-      if (details) details->calibration.clear();
-      for (const CalibrationPoint& c : s_.calibration) {
-        Loads loads;
-        if (c.fz_N != 0.0) loads.forces.push_back({c.x_m, c.fz_N});
-        if (c.my_Nm != 0.0) loads.moments.push_back({c.x_m, c.my_Nm});
-        const StaticResult st = SolveStatic(model, loads, {c.x_m});
-        const StationResult* at = &st.stations.front();
-        for (const StationResult& sr : st.stations)
-          if (std::fabs(sr.x_m - c.x_m) < std::fabs(at->x_m - c.x_m)) at = &sr;
-        CalibrationFit fit;
-        if (c.deflection_m) {
-          (*r)(row++) = c.weight * (at->deflection_m - *c.deflection_m) / (c.tolerance * std::fabs(*c.deflection_m));
-          fit.deflection_measured = *c.deflection_m;
-          fit.deflection_fitted = at->deflection_m;
-        }
-        if (c.rotation_rad) {
-          (*r)(row++) = c.weight * (at->rotation_rad - *c.rotation_rad) / (c.tolerance * std::fabs(*c.rotation_rad));
-          fit.rotation_measured = *c.rotation_rad;
-          fit.rotation_fitted = at->rotation_rad;
-        }
-        if (details) details->calibration.push_back(fit);
-      }
-      if (!s_.frequencies.empty()) {
-        int count = 0;
-        for (const MeasuredFrequency& f : s_.frequencies) count = std::max(count, f.mode);
-        const ModalResult modes = LumpedModes(p, model, count);
-        if (details) details->frequencies.clear();
-        for (const MeasuredFrequency& f : s_.frequencies) {
-          const double fh = modes.frequencies_Hz.at(static_cast<std::size_t>(f.mode - 1));
-          (*r)(row++) = f.weight * (fh - f.hz) / (f.tolerance * f.hz);
-          if (details) details->frequencies.push_back({f.mode, f.hz, fh});
-        }
-      }
-    }
+    if (traces_)
+      for (std::size_t k = 0; k < s_.runs.size(); ++k)
+        if (!EvaluateRun(k, values, r, row, signal_index, details, max_force, max_moment)) return false;
+    if (statics_ && (!s_.calibration.empty() || !s_.frequencies.empty())) EvaluateStatics(values, r, row, details);
     if (!r->allFinite()) {
       error_ = "the residual is not finite";
       return false;
@@ -255,6 +127,155 @@ class ResidualModel {
   const std::string& error() const { return error_; }
 
  private:
+  // The value of parameter kind `kind` that belongs to run k (and signal
+  // si), or 0 when none is fitted.
+  double RunValue(const std::vector<double>& values, IdentifyKind kind, std::size_t k, int si = -1) const {
+    double value = 0.0;
+    for (std::size_t j = 0; j < s_.parameters.size(); ++j)
+      if (s_.parameters[j].kind == kind && s_.parameters[j].run == static_cast<int>(k) &&
+          (si < 0 || s_.parameters[j].signal == si))
+        value = values[j];
+    return value;
+  }
+
+  // Simulates run k and writes its residual rows from `row` on.
+  bool EvaluateRun(std::size_t k, const std::vector<double>& values, Eigen::VectorXd* r, int& row,
+                   std::size_t& signal_index, IdentifyResult* details, double* max_force, double* max_moment) {
+    const IdentifyRun& run = s_.runs[k];
+    Problem p = runs_[k];
+    ApplyIdentified(s_, values, lumps_, &p);
+    const double shift = RunValue(values, IdentifyKind::kTimeShift, k);
+    try {
+      const BeamModel model(p);
+      const TransientModel system(p, model, *p.simulation);
+      system.Simulate(&result_);
+      if (result_.diverged) {
+        error_ = fmt::format("{}: {}", run.name, result_.message);
+        return false;
+      }
+      if (max_force || max_moment) {
+        const int n = system.lumps();
+        for (std::size_t o = 0; o < result_.q.size(); ++o) {
+          const Eigen::VectorXd kq = system.K() * result_.q[o];
+          for (int i = 0; i < n; ++i) {
+            if (max_force) *max_force = std::max(*max_force, std::fabs(kq(i)));
+            if (max_moment) *max_moment = std::max(*max_moment, std::fabs(kq(n + i)));
+          }
+        }
+      }
+      const double d = p.simulation->nose_x_m ? *p.simulation->nose_x_m - system.lump_list()[0].x_m : 0.0;
+      for (std::size_t si = 0; si < run.signals.size(); ++si, ++signal_index) {
+        const double offset = RunValue(values, IdentifyKind::kOffset, k, static_cast<int>(si));
+        if (!FitSignal(k, si, system.lumps(), d, shift, offset, scales_[signal_index], r, row, details))
+          return false;
+      }
+    } catch (const NumericalError& e) {
+      error_ = fmt::format("{}: {}", run.name, e.what());
+      return false;
+    }
+    return true;
+  }
+
+  // One signal's residuals: the prediction between outputs is the cubic
+  // Hermite interpolant of the recorded values and rates, at the trace's
+  // time plus the run's shift, plus the signal's offset; `d` is the nose's
+  // distance ahead of the first lump.
+  bool FitSignal(std::size_t k, std::size_t si, int n, double d, double shift, double offset, double scale,
+                 Eigen::VectorXd* r, int& row, IdentifyResult* details) {
+    const IdentifyRun& run = s_.runs[k];
+    const TraceSignal& sig = run.signals[si];
+    auto y = [&](std::size_t o, double* rate) {
+      const auto q = result_.q[o];
+      const auto v = result_.v[o];
+      switch (sig.quantity) {
+        case TraceQuantity::kTheta1: *rate = v(n); return q(n);
+        case TraceQuantity::kZ1: *rate = v(0); return q(0);
+        case TraceQuantity::kZNose: *rate = v(0) - d * v(n); return q(0) - d * q(n);
+      }
+      return 0.0;
+    };
+    SignalFit fit;
+    fit.run = static_cast<int>(k);
+    fit.signal = static_cast<int>(si);
+    fit.quantity = sig.quantity;
+    fit.scale = scale;
+    const std::vector<double>& T = result_.t;
+    std::size_t o = 0;
+    double ss = 0.0;
+    for (std::size_t j = 0; j < sig.t.size(); ++j) {
+      const double tm = sig.t[j] + shift;
+      while (o + 2 < T.size() && T[o + 1] < tm) ++o;
+      if (T.size() < 2 || tm < T.front() - 1e-12 || tm > T.back() + 1e-9) {
+        error_ = fmt::format("{}: the simulation ended at {} s, before the trace's {} s", run.name,
+                             T.empty() ? 0.0 : T.back(), tm);
+        return false;
+      }
+      double v0 = 0, v1 = 0;
+      const double y0 = y(o, &v0), y1 = y(o + 1, &v1);
+      const double h = T[o + 1] - T[o];
+      const double x = std::clamp((tm - T[o]) / h, 0.0, 1.0);
+      const double x2 = x * x, x3 = x2 * x;
+      const double pred = (2 * x3 - 3 * x2 + 1) * y0 + (x3 - 2 * x2 + x) * h * v0 + (-2 * x3 + 3 * x2) * y1 +
+                          (x3 - x2) * h * v1 + offset;
+      const double e = pred - sig.value[j];
+      ss += e * e;
+      (*r)(row++) = sig.weight * e / fit.scale;
+      if (details) {
+        fit.t.push_back(sig.t[j]);
+        fit.measured.push_back(sig.value[j]);
+        fit.fitted.push_back(pred);
+      }
+    }
+    if (details) {
+      fit.residual_rms = std::sqrt(ss / static_cast<double>(sig.t.size()));
+      fit.measured_mean = Mean(fit.measured);
+      fit.fitted_mean = Mean(fit.fitted);
+      fit.measured_amplitude = OscillationAmplitude(fit.t, fit.measured);
+      fit.fitted_amplitude = OscillationAmplitude(fit.t, fit.fitted);
+      details->signals.push_back(std::move(fit));
+    }
+    return true;
+  }
+
+  // The calibration points' and frequencies' residual rows.
+  void EvaluateStatics(const std::vector<double>& values, Eigen::VectorXd* r, int& row, IdentifyResult* details) {
+    Problem p = base_;
+    ApplyIdentified(s_, values, lumps_, &p);
+    const BeamModel model(p);
+    if (details) details->calibration.clear();
+    for (const CalibrationPoint& c : s_.calibration) {
+      Loads loads;
+      if (c.fz_N != 0.0) loads.forces.push_back({c.x_m, c.fz_N});
+      if (c.my_Nm != 0.0) loads.moments.push_back({c.x_m, c.my_Nm});
+      const StaticResult st = SolveStatic(model, loads, {c.x_m});
+      const StationResult* at = &st.stations.front();
+      for (const StationResult& sr : st.stations)
+        if (std::fabs(sr.x_m - c.x_m) < std::fabs(at->x_m - c.x_m)) at = &sr;
+      CalibrationFit fit;
+      if (c.deflection_m) {
+        (*r)(row++) = c.weight * (at->deflection_m - *c.deflection_m) / (c.tolerance * std::fabs(*c.deflection_m));
+        fit.deflection_measured = *c.deflection_m;
+        fit.deflection_fitted = at->deflection_m;
+      }
+      if (c.rotation_rad) {
+        (*r)(row++) = c.weight * (at->rotation_rad - *c.rotation_rad) / (c.tolerance * std::fabs(*c.rotation_rad));
+        fit.rotation_measured = *c.rotation_rad;
+        fit.rotation_fitted = at->rotation_rad;
+      }
+      if (details) details->calibration.push_back(fit);
+    }
+    if (s_.frequencies.empty()) return;
+    int count = 0;
+    for (const MeasuredFrequency& f : s_.frequencies) count = std::max(count, f.mode);
+    const ModalResult modes = LumpedModes(p, model, count);
+    if (details) details->frequencies.clear();
+    for (const MeasuredFrequency& f : s_.frequencies) {
+      const double fh = modes.frequencies_Hz.at(static_cast<std::size_t>(f.mode - 1));
+      (*r)(row++) = f.weight * (fh - f.hz) / (f.tolerance * f.hz);
+      if (details) details->frequencies.push_back({f.mode, f.hz, fh});
+    }
+  }
+
   const Problem& base_;
   const IdentifySettings& s_;
   bool traces_, statics_;
@@ -388,17 +409,16 @@ ParameterEstimate Estimate(const IdentifyParameter& p, double value, double star
 }
 
 // Gauss-Newton covariance and the identifiability warnings at `values`.
-void Uncertainty(const Problem& problem, const IdentifySettings& s, const std::vector<double>& values,
-                 IdentifyResult* result) {
-  ResidualModel model(problem, true, true);
+// The residual's sensitivity to each parameter: central differences of
+// step 1e-3 in the search variable u (one-sided at a bound), divided by
+// dp/du. A column whose simulation failed is zero, with its reason in
+// `errors`.
+Eigen::MatrixXd ResidualJacobian(const Problem& problem, const IdentifySettings& s,
+                                 const std::vector<double>& values, Eigen::Index N,
+                                 std::vector<std::string>& errors) {
   const std::size_t P = s.parameters.size();
-  Eigen::VectorXd r0;
-  if (!model.Evaluate(values, &r0, result)) throw NumericalError(fmt::format("the fitted parameters "
-                                                                             "fail: {}", model.error()));
-  const auto N = r0.size();
-  Eigen::MatrixXd J(N, static_cast<Eigen::Index>(P));
   std::vector<Eigen::VectorXd> columns(P);
-  std::vector<std::string> errors(P);
+  errors.assign(P, "");
   RunParallel(P, s.threads, [&](std::size_t k) {
     ResidualModel m(problem, true, true);
     const IdentifyParameter& p = s.parameters[k];
@@ -419,65 +439,59 @@ void Uncertainty(const Problem& problem, const IdentifySettings& s, const std::v
     // d r / d p = (d r / d u) / (d p / d u).
     columns[k] = (rp - rm) / ((up - dn) * Jacobian(p, u));
   });
-  result->evaluations += 2 * static_cast<long>(P) + 1;
-  for (std::size_t k = 0; k < P; ++k) {
-    if (!errors[k].empty())
-      result->warnings.push_back(fmt::format("the sensitivity to {} could not be computed: {}",
-                                             s.parameters[k].name, errors[k]));
-    J.col(static_cast<Eigen::Index>(k)) = columns[k];
-  }
-  const double S = r0.squaredNorm();
-  const double dof = static_cast<double>(N) - static_cast<double>(P);
-  const double s2 = S / dof;
-  // Scale columns to unit norm for the conditioning (the units differ).
-  Eigen::VectorXd norms(static_cast<Eigen::Index>(P));
-  for (std::size_t k = 0; k < P; ++k) norms(static_cast<Eigen::Index>(k)) = J.col(static_cast<Eigen::Index>(k)).norm();
-  const double largest_effect = [&] {
-    double m = 0.0;
-    for (std::size_t k = 0; k < P; ++k)
-      m = std::max(m, norms(static_cast<Eigen::Index>(k)) * Jacobian(s.parameters[k], ToU(s.parameters[k], values[k])));
-    return m;
-  }();
+  Eigen::MatrixXd J(N, static_cast<Eigen::Index>(P));
+  for (std::size_t k = 0; k < P; ++k) J.col(static_cast<Eigen::Index>(k)) = columns[k];
+  return J;
+}
+
+// The parameters that do not act: a failed column (said already) or an
+// effect below 1e-9 of the largest (said here).
+std::vector<bool> DeadParameters(const Eigen::VectorXd& norms, const IdentifySettings& s,
+                                 const std::vector<double>& values, const std::vector<std::string>& errors,
+                                 IdentifyResult* result) {
+  const std::size_t P = s.parameters.size();
+  auto effect = [&](std::size_t k) {
+    return norms(static_cast<Eigen::Index>(k)) * Jacobian(s.parameters[k], ToU(s.parameters[k], values[k]));
+  };
+  double largest_effect = 0.0;
+  for (std::size_t k = 0; k < P; ++k) largest_effect = std::max(largest_effect, effect(k));
   std::vector<bool> dead(P, false);
   for (std::size_t k = 0; k < P; ++k) {
-    const double effect = norms(static_cast<Eigen::Index>(k)) * Jacobian(s.parameters[k], ToU(s.parameters[k], values[k]));
     if (!errors[k].empty()) {
-      dead[k] = true;  // said above
-    } else if (!(effect > 1e-9 * largest_effect) || effect == 0.0) {
+      dead[k] = true;
+    } else if (!(effect(k) > 1e-9 * largest_effect) || effect(k) == 0.0) {
       dead[k] = true;
       result->warnings.push_back(fmt::format(
-          "{} has no measurable effect on the data: it is not identifiable from them",
-          s.parameters[k].name));
+          "{} has no measurable effect on the data: it is not identifiable from them", s.parameters[k].name));
     }
   }
-  Eigen::MatrixXd Js = J;
-  for (std::size_t k = 0; k < P; ++k) {
-    const auto c = static_cast<Eigen::Index>(k);
-    Js.col(c) = dead[k] ? Eigen::VectorXd::Zero(N) : Eigen::VectorXd(J.col(c) / norms(c));
-  }
-  const Eigen::MatrixXd A = Js.transpose() * Js;
+  return dead;
+}
+
+// The condition number of the normal matrix restricted to the parameters
+// that act (a dead one is said apart); infinite when none acts.
+double LiveCondition(const Eigen::MatrixXd& A, const std::vector<bool>& dead) {
+  std::vector<Eigen::Index> live;
+  for (std::size_t k = 0; k < dead.size(); ++k)
+    if (!dead[k]) live.push_back(static_cast<Eigen::Index>(k));
+  if (live.empty()) return std::numeric_limits<double>::infinity();
+  Eigen::MatrixXd Al(static_cast<Eigen::Index>(live.size()), static_cast<Eigen::Index>(live.size()));
+  for (std::size_t a = 0; a < live.size(); ++a)
+    for (std::size_t b = 0; b < live.size(); ++b)
+      Al(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = A(live[a], live[b]);
+  const Eigen::VectorXd l = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Al, Eigen::EigenvaluesOnly).eigenvalues();
+  return l.minCoeff() > 0.0 ? l.maxCoeff() / l.minCoeff() : std::numeric_limits<double>::infinity();
+}
+
+// Standard errors and correlations from the covariance s2 (Js^T Js)^+ of
+// the unit-norm columns Js, by the pseudo-inverse: a parameter with a share
+// in a singular direction has no finite variance (reported as NaN).
+void SetCovariance(const Eigen::MatrixXd& A, const Eigen::VectorXd& norms, const std::vector<bool>& dead,
+                   double s2, IdentifyResult* result) {
+  const auto P = static_cast<std::size_t>(A.rows());
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(A);
   const double lmax = eig.eigenvalues().maxCoeff();
-  {
-    // The conditioning of the parameters that act (a dead one is said apart).
-    std::vector<Eigen::Index> live;
-    for (std::size_t k = 0; k < P; ++k)
-      if (!dead[k]) live.push_back(static_cast<Eigen::Index>(k));
-    Eigen::MatrixXd Al(static_cast<Eigen::Index>(live.size()), static_cast<Eigen::Index>(live.size()));
-    for (std::size_t a = 0; a < live.size(); ++a)
-      for (std::size_t b = 0; b < live.size(); ++b)
-        Al(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = A(live[a], live[b]);
-    if (live.empty()) {
-      result->condition = std::numeric_limits<double>::infinity();
-    } else {
-      const Eigen::VectorXd l = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Al, Eigen::EigenvaluesOnly).eigenvalues();
-      result->condition = l.minCoeff() > 0.0 ? l.maxCoeff() / l.minCoeff() : std::numeric_limits<double>::infinity();
-    }
-  }
-  // Cov of the scaled columns, by the pseudo-inverse (a singular direction
-  // gets an infinite variance, reported as NaN).
-  Eigen::MatrixXd cov_scaled = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(P), static_cast<Eigen::Index>(P));
-  // A parameter with a share in a singular direction has no finite variance.
+  Eigen::MatrixXd cov_scaled = Eigen::MatrixXd::Zero(A.rows(), A.rows());
   std::vector<bool> unbounded(P, false);
   for (Eigen::Index i = 0; i < eig.eigenvalues().size(); ++i) {
     const double l = eig.eigenvalues()(i);
@@ -488,7 +502,7 @@ void Uncertainty(const Problem& problem, const IdentifySettings& s, const std::v
         if (std::fabs(eig.eigenvectors()(static_cast<Eigen::Index>(k), i)) > 1e-6) unbounded[k] = true;
     }
   }
-  result->correlation = Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(P), static_cast<Eigen::Index>(P));
+  result->correlation = Eigen::MatrixXd::Identity(A.rows(), A.rows());
   for (std::size_t k = 0; k < P; ++k) {
     const auto c = static_cast<Eigen::Index>(k);
     ParameterEstimate& e = result->parameters[k];
@@ -504,6 +518,12 @@ void Uncertainty(const Problem& problem, const IdentifySettings& s, const std::v
         result->correlation(c, d) = cov_scaled(c, d) / std::sqrt(cov_scaled(c, c) * cov_scaled(d, d));
     }
   }
+}
+
+// What an engineer should know of the estimates: trade-offs, a
+// near-singular fit, poorly determined values, values on a bound.
+void UncertaintyWarnings(const IdentifySettings& s, IdentifyResult* result) {
+  const std::size_t P = s.parameters.size();
   for (std::size_t k = 0; k < P; ++k)
     for (std::size_t l = k + 1; l < P; ++l) {
       const double rho = result->correlation(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(l));
@@ -525,6 +545,39 @@ void Uncertainty(const Problem& problem, const IdentifySettings& s, const std::v
                                              e.name));
     if (e.at_bound) result->warnings.push_back(fmt::format("{} ends on a bound of its range", e.name));
   }
+}
+
+void Uncertainty(const Problem& problem, const IdentifySettings& s, const std::vector<double>& values,
+                 IdentifyResult* result) {
+  ResidualModel model(problem, true, true);
+  const std::size_t P = s.parameters.size();
+  Eigen::VectorXd r0;
+  if (!model.Evaluate(values, &r0, result)) throw NumericalError(fmt::format("the fitted parameters "
+                                                                             "fail: {}", model.error()));
+  const auto N = r0.size();
+  std::vector<std::string> errors;
+  const Eigen::MatrixXd J = ResidualJacobian(problem, s, values, N, errors);
+  result->evaluations += 2 * static_cast<long>(P) + 1;
+  for (std::size_t k = 0; k < P; ++k)
+    if (!errors[k].empty())
+      result->warnings.push_back(fmt::format("the sensitivity to {} could not be computed: {}",
+                                             s.parameters[k].name, errors[k]));
+  const double S = r0.squaredNorm();
+  const double dof = static_cast<double>(N) - static_cast<double>(P);
+  const double s2 = S / dof;
+  // Scale columns to unit norm for the conditioning (the units differ).
+  Eigen::VectorXd norms(static_cast<Eigen::Index>(P));
+  for (std::size_t k = 0; k < P; ++k) norms(static_cast<Eigen::Index>(k)) = J.col(static_cast<Eigen::Index>(k)).norm();
+  const std::vector<bool> dead = DeadParameters(norms, s, values, errors, result);
+  Eigen::MatrixXd Js = J;
+  for (std::size_t k = 0; k < P; ++k) {
+    const auto c = static_cast<Eigen::Index>(k);
+    Js.col(c) = dead[k] ? Eigen::VectorXd::Zero(N) : Eigen::VectorXd(J.col(c) / norms(c));
+  }
+  const Eigen::MatrixXd A = Js.transpose() * Js;
+  result->condition = LiveCondition(A, dead);
+  SetCovariance(A, norms, dead, s2, result);
+  UncertaintyWarnings(s, result);
   result->objective = S;
   result->rows = static_cast<int>(N);
   result->residual_rms = std::sqrt(S / static_cast<double>(N));
@@ -631,46 +684,46 @@ bool IdentifyResiduals(const Problem& problem, const std::vector<double>& values
   return model.Evaluate(values, residuals, details);
 }
 
-IdentifyResult Identify(const Problem& problem) {
-  const auto started = std::chrono::steady_clock::now();
-  if (!problem.identify) throw std::invalid_argument("Identify: the problem has no identify block");
-  const IdentifySettings& s = *problem.identify;
-  IdentifyResult result;
-  const std::size_t P = s.parameters.size();
+namespace {
 
-  // The starting values: given, else the problem's own, clamped.
-  std::vector<double> values(P), starts(P);
-  {
-    Problem own = problem;
-    for (std::size_t k = 0; k < P; ++k) {
-      const IdentifyParameter& p = s.parameters[k];
-      double v = 0.5 * (p.lower + p.upper);
-      if (p.log_scale) v = std::sqrt(p.lower * p.upper);
-      const DampingSettings* d = own.simulation ? &own.simulation->damping : nullptr;
-      auto lump_value = [&](const PerLump& f) {
-        if (f.values.empty()) return 0.0;
-        return f.values.size() == 1 || p.lumps.empty() ? f.values.front() : f.values.at(static_cast<std::size_t>(p.lumps.front()));
-      };
-      switch (p.kind) {
-        case IdentifyKind::kFcof: if (d) v = lump_value(d->fcof); break;
-        case IdentifyKind::kFcom: if (d) v = lump_value(d->fcom); break;
-        case IdentifyKind::kCoulombForce: if (d) v = lump_value(d->coulomb_force); break;
-        case IdentifyKind::kCoulombMoment: if (d) v = lump_value(d->coulomb_moment); break;
-        case IdentifyKind::kViscousRatio: if (d) v = d->modal_ratios.empty() ? 0.0 : d->modal_ratios.front(); break;
-        case IdentifyKind::kRayleighMass: if (d) v = d->rayleigh_mass; break;
-        case IdentifyKind::kRayleighStiffness: if (d) v = d->rayleigh_stiffness; break;
-        case IdentifyKind::kStiffnessScale: v = 1.0; break;
-        case IdentifyKind::kJointKTheta: v = own.joints[static_cast<std::size_t>(p.joint)].k_theta_Nm_per_rad; break;
-        case IdentifyKind::kJointKz: v = own.joints[static_cast<std::size_t>(p.joint)].k_z_N_per_m; break;
-        case IdentifyKind::kTimeShift:
-        case IdentifyKind::kOffset: v = 0.0; break;
-      }
-      if (!std::isfinite(v)) v = p.upper;
-      values[k] = std::clamp(p.start.value_or(v), p.lower, p.upper);
-      starts[k] = values[k];
+// The starting values: given, else the problem's own, clamped to the range.
+std::vector<double> StartingValues(const Problem& problem, const IdentifySettings& s) {
+  std::vector<double> values(s.parameters.size());
+  const DampingSettings* d = problem.simulation ? &problem.simulation->damping : nullptr;
+  for (std::size_t k = 0; k < s.parameters.size(); ++k) {
+    const IdentifyParameter& p = s.parameters[k];
+    double v = 0.5 * (p.lower + p.upper);
+    if (p.log_scale) v = std::sqrt(p.lower * p.upper);
+    auto lump_value = [&](const PerLump& f) {
+      if (f.values.empty()) return 0.0;
+      return f.values.size() == 1 || p.lumps.empty() ? f.values.front()
+                                                     : f.values.at(static_cast<std::size_t>(p.lumps.front()));
+    };
+    switch (p.kind) {
+      case IdentifyKind::kFcof: if (d) v = lump_value(d->fcof); break;
+      case IdentifyKind::kFcom: if (d) v = lump_value(d->fcom); break;
+      case IdentifyKind::kCoulombForce: if (d) v = lump_value(d->coulomb_force); break;
+      case IdentifyKind::kCoulombMoment: if (d) v = lump_value(d->coulomb_moment); break;
+      case IdentifyKind::kViscousRatio: if (d) v = d->modal_ratios.empty() ? 0.0 : d->modal_ratios.front(); break;
+      case IdentifyKind::kRayleighMass: if (d) v = d->rayleigh_mass; break;
+      case IdentifyKind::kRayleighStiffness: if (d) v = d->rayleigh_stiffness; break;
+      case IdentifyKind::kStiffnessScale: v = 1.0; break;
+      case IdentifyKind::kJointKTheta: v = problem.joints[static_cast<std::size_t>(p.joint)].k_theta_Nm_per_rad; break;
+      case IdentifyKind::kJointKz: v = problem.joints[static_cast<std::size_t>(p.joint)].k_z_N_per_m; break;
+      case IdentifyKind::kTimeShift:
+      case IdentifyKind::kOffset: v = 0.0; break;
     }
+    if (!std::isfinite(v)) v = p.upper;
+    values[k] = std::clamp(p.start.value_or(v), p.lower, p.upper);
   }
+  return values;
+}
 
+// The main fit: all parameters to all data, or staged (stiffness to the
+// calibration and frequencies, then the rest to the runs).
+StageOutcome MainFit(const Problem& problem, const IdentifySettings& s, std::vector<double>& values,
+                     IdentifyResult& result) {
+  const std::size_t P = s.parameters.size();
   std::vector<int> stiffness, rest, all(P);
   std::iota(all.begin(), all.end(), 0);
   for (std::size_t k = 0; k < P; ++k) (IsStiffness(s.parameters[k].kind) ? stiffness : rest).push_back(static_cast<int>(k));
@@ -689,83 +742,107 @@ IdentifyResult Identify(const Problem& problem) {
     result.stages.push_back(fmt::format("all parameters to all data: {}", last.status));
     values = last.values;
   }
+  return last;
+}
+
+// One damping law fitted alone to the traces, with the other parameters
+// held at the main fit's values (time shifts and offsets free); the largest
+// internal force and moment of the main fit scale its Coulomb levels.
+LawFit FitLaw(DampingLaw law, const Problem& problem, const IdentifySettings& s, const std::vector<double>& values,
+              double max_force, double max_moment, IdentifyResult& result) {
+  const std::size_t P = s.parameters.size();
+  IdentifySettings ls = s;
+  ls.parameters.clear();
+  std::vector<double> lv;
+  for (std::size_t k = 0; k < P; ++k)
+    if (!IsDamping(s.parameters[k].kind)) {
+      ls.parameters.push_back(s.parameters[k]);
+      lv.push_back(values[k]);
+    }
+  const std::size_t first_law = ls.parameters.size();
+  for (IdentifyParameter& p : LawParameters(law, s, max_force, max_moment)) {
+    // Start from the main fit's value of the same parameter, if any.
+    double v = 0.5 * (p.lower + p.upper);
+    for (std::size_t k = 0; k < P; ++k)
+      if (s.parameters[k].kind == p.kind && s.parameters[k].lumps.empty()) v = values[k];
+    ls.parameters.push_back(p);
+    lv.push_back(v);
+  }
+  Problem lp = problem;
+  if (lp.simulation) lp.simulation->damping = DampingSettings{};
+  lp.identify = ls;
+  std::vector<int> free;
+  for (std::size_t k = first_law; k < ls.parameters.size(); ++k) free.push_back(static_cast<int>(k));
+  for (std::size_t k = 0; k < first_law; ++k)
+    if (ls.parameters[k].kind == IdentifyKind::kTimeShift || ls.parameters[k].kind == IdentifyKind::kOffset)
+      free.push_back(static_cast<int>(k));
+  LawFit fit;
+  fit.law = law;
+  if (MainFitIsLaw(law, s, problem)) {
+    // The main fit is this law's fit: its residual over the trace rows.
+    ResidualModel m(problem, true, false);
+    Eigen::VectorXd r;
+    if (m.Evaluate(values, &r, nullptr)) {
+      ++result.evaluations;
+      fit.status = result.status;
+      for (std::size_t k = 0; k < P; ++k)
+        if (IsDamping(s.parameters[k].kind)) fit.parameters.push_back(result.parameters[k]);
+      fit.residual_rms = std::sqrt(r.squaredNorm() / static_cast<double>(r.size()));
+      return fit;
+    }
+  }
+  try {
+    const StageOutcome o = FitStage(lp, *lp.identify, free, lv, true, false, s.starts, &result.evaluations);
+    fit.status = o.status;
+    for (std::size_t k = first_law; k < ls.parameters.size(); ++k)
+      fit.parameters.push_back(Estimate(ls.parameters[k], o.values[k], lv[k]));
+    int rows = ResidualModel(lp, true, false).rows();
+    fit.residual_rms = std::sqrt(o.objective / rows);
+  } catch (const NumericalError& e) {
+    fit.status = e.what();
+    fit.residual_rms = kNaN;
+  }
+  return fit;
+}
+
+// The damping laws compared, each fitted alone; the best is marked.
+void CompareLaws(const Problem& problem, const IdentifySettings& s, const std::vector<double>& values,
+                 IdentifyResult& result) {
+  double max_force = 0.0, max_moment = 0.0;
+  {
+    ResidualModel m(problem, true, false);
+    Eigen::VectorXd r;
+    m.Evaluate(values, &r, nullptr, &max_force, &max_moment);
+  }
+  for (DampingLaw law : s.compare_laws) {
+    if (InterruptRequested()) break;
+    result.laws.push_back(FitLaw(law, problem, s, values, max_force, max_moment, result));
+  }
+  std::size_t best = result.laws.size();
+  for (std::size_t i = 0; i < result.laws.size(); ++i)
+    if (std::isfinite(result.laws[i].residual_rms) &&
+        (best == result.laws.size() || result.laws[i].residual_rms < result.laws[best].residual_rms))
+      best = i;
+  if (best < result.laws.size()) result.laws[best].best = true;
+}
+
+}  // namespace
+
+IdentifyResult Identify(const Problem& problem) {
+  const auto started = std::chrono::steady_clock::now();
+  if (!problem.identify) throw std::invalid_argument("Identify: the problem has no identify block");
+  const IdentifySettings& s = *problem.identify;
+  IdentifyResult result;
+  const std::size_t P = s.parameters.size();
+  std::vector<double> values = StartingValues(problem, s);
+  const std::vector<double> starts = values;
+  const StageOutcome last = MainFit(problem, s, values, result);
   result.status = last.status;
   result.converged = last.success;
   result.interrupted = InterruptRequested();
   for (std::size_t k = 0; k < P; ++k) result.parameters.push_back(Estimate(s.parameters[k], values[k], starts[k]));
   Uncertainty(problem, s, values, &result);
-
-  // The damping laws, each fitted alone with the other parameters held.
-  if (!s.compare_laws.empty() && !result.interrupted) {
-    double max_force = 0.0, max_moment = 0.0;
-    {
-      ResidualModel m(problem, true, false);
-      Eigen::VectorXd r;
-      m.Evaluate(values, &r, nullptr, &max_force, &max_moment);
-    }
-    for (DampingLaw law : s.compare_laws) {
-      if (InterruptRequested()) break;
-      IdentifySettings ls = s;
-      ls.parameters.clear();
-      std::vector<double> lv;
-      for (std::size_t k = 0; k < P; ++k)
-        if (!IsDamping(s.parameters[k].kind)) {
-          ls.parameters.push_back(s.parameters[k]);
-          lv.push_back(values[k]);
-        }
-      const std::size_t first_law = ls.parameters.size();
-      for (IdentifyParameter& p : LawParameters(law, s, max_force, max_moment)) {
-        // Start from the main fit's value of the same parameter, if any.
-        double v = 0.5 * (p.lower + p.upper);
-        for (std::size_t k = 0; k < P; ++k)
-          if (s.parameters[k].kind == p.kind && s.parameters[k].lumps.empty()) v = values[k];
-        ls.parameters.push_back(p);
-        lv.push_back(v);
-      }
-      Problem lp = problem;
-      if (lp.simulation) lp.simulation->damping = DampingSettings{};
-      lp.identify = ls;
-      std::vector<int> free;
-      for (std::size_t k = first_law; k < ls.parameters.size(); ++k) free.push_back(static_cast<int>(k));
-      for (std::size_t k = 0; k < first_law; ++k)
-        if (ls.parameters[k].kind == IdentifyKind::kTimeShift || ls.parameters[k].kind == IdentifyKind::kOffset)
-          free.push_back(static_cast<int>(k));
-      LawFit fit;
-      fit.law = law;
-      if (MainFitIsLaw(law, s, problem)) {
-        // The main fit is this law's fit: its residual over the trace rows.
-        ResidualModel m(problem, true, false);
-        Eigen::VectorXd r;
-        if (m.Evaluate(values, &r, nullptr)) {
-          ++result.evaluations;
-          fit.status = result.status;
-          for (std::size_t k = 0; k < P; ++k)
-            if (IsDamping(s.parameters[k].kind)) fit.parameters.push_back(result.parameters[k]);
-          fit.residual_rms = std::sqrt(r.squaredNorm() / static_cast<double>(r.size()));
-          result.laws.push_back(std::move(fit));
-          continue;
-        }
-      }
-      try {
-        const StageOutcome o = FitStage(lp, *lp.identify, free, lv, true, false, s.starts, &result.evaluations);
-        fit.status = o.status;
-        for (std::size_t k = first_law; k < ls.parameters.size(); ++k)
-          fit.parameters.push_back(Estimate(ls.parameters[k], o.values[k], lv[k]));
-        int rows = ResidualModel(lp, true, false).rows();
-        fit.residual_rms = std::sqrt(o.objective / rows);
-      } catch (const NumericalError& e) {
-        fit.status = e.what();
-        fit.residual_rms = kNaN;
-      }
-      result.laws.push_back(std::move(fit));
-    }
-    std::size_t best = result.laws.size();
-    for (std::size_t i = 0; i < result.laws.size(); ++i)
-      if (std::isfinite(result.laws[i].residual_rms) &&
-          (best == result.laws.size() || result.laws[i].residual_rms < result.laws[best].residual_rms))
-        best = i;
-    if (best < result.laws.size()) result.laws[best].best = true;
-  }
+  if (!s.compare_laws.empty() && !result.interrupted) CompareLaws(problem, s, values, result);
   result.interrupted = InterruptRequested();
   if (!result.converged)
     result.warnings.push_back(fmt::format("the fit did not converge ({})", result.status));
