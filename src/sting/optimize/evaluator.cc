@@ -233,12 +233,13 @@ Evaluation Evaluator::Analyse(const Eigen::VectorXd& x) const {
   return AnalyseProblem(space_.Apply(x));
 }
 
-Evaluation Evaluator::AnalyseProblem(Problem p) const {
-  const OptimizeSettings& o = *space_.base().optimize;
+namespace {
+
+// The wall rows: at least the wall the analyses need (1e-3 of the radius),
+// so that a feasible design is analysed as it is; on every section a
+// variable or link moves, and on all when a minimum wall is given.
+void WallRows(const Problem& p, const OptimizeSettings& o, std::vector<ConstraintValue>& rows) {
   const OptimizeConstraints& oc = o.constraints;
-  Evaluation e;
-  ApplyBrittleFactor(&p);
-  // Geometric constraints first: they need no analysis.
   std::vector<bool> touched(p.sections.size(), false);
   for (const auto& v : o.variables) touched[static_cast<std::size_t>(v.section)] = true;
   for (const auto& l : o.links) touched[static_cast<std::size_t>(l.section)] = true;
@@ -250,76 +251,219 @@ Evaluation Evaluator::AnalyseProblem(Problem p) const {
     ConstraintValue c;
     c.name = fmt::format("wall[section {}]", k);
     c.kind = ConstraintKind::kWall;
-    // At least the wall the analyses need (1e-3 of the radius), so that a
-    // feasible design is analysed as it is.
     const double t = std::max(t_min, kMinWallFraction * r_min);
     c.quantity = r_min - s.r_hole_m;
     c.limit = t;
     c.value = (s.r_hole_m + t) / r_min - 1.0;
     c.section = static_cast<int>(k);
     c.start_is_min = s.r_start_m <= s.r_end_m;
-    e.constraints.push_back(c);
+    rows.push_back(c);
   }
-  if (!oc.envelope.empty()) {
-    // r and r_max are both piecewise linear in x, so r <= r_max holds
-    // everywhere when it holds at the breakpoints of either: one row per
-    // section end ("node": at a joint the larger of the radii either side)
-    // and one per envelope point inside the sting (in the section that holds
-    // it). An envelope point on a node of the problem's own design is that
-    // node's row already, and is left out when no length can move the nodes.
-    const double L = p.Length();
-    std::vector<double> starts = {0.0};
-    for (const Section& s : p.sections) starts.push_back(starts.back() + s.length_m);
-    auto radius = [&](std::size_t k, double xx) {
-      const Section& s = p.sections[k];
-      const double xi = std::clamp((xx - starts[k]) / s.length_m, 0.0, 1.0);
-      return s.r_start_m + (s.r_end_m - s.r_start_m) * xi;
-    };
-    auto add = [&](const std::string& name, double xx, std::size_t k_left, std::size_t k_right) {
-      ConstraintValue c;
-      c.name = name;
-      c.kind = ConstraintKind::kEnvelope;
-      const double r_max = EnvelopeAt(oc.envelope, xx);
-      const double rl = radius(k_left, xx), rr = radius(k_right, xx);
-      c.section = static_cast<int>(rr >= rl ? k_right : k_left);
-      c.quantity = std::max(rl, rr);
-      c.limit = r_max;
-      c.at_x_m = xx;
-      c.value = c.quantity / r_max - 1.0;
-      e.constraints.push_back(c);
-    };
-    const std::size_t n = p.sections.size();
-    for (std::size_t j = 0; j <= n; ++j)
-      add(fmt::format("envelope[node {}]", j), starts[j], j == 0 ? 0 : j - 1, j == n ? n - 1 : j);
-    bool lengths_vary = false;
-    for (const auto& v : o.variables) lengths_vary = lengths_vary || v.field == DesignField::kLength;
-    for (const auto& l : o.links) lengths_vary = lengths_vary || l.field == DesignField::kLength;
-    const Problem& own = space_.base();
-    for (std::size_t i = 0; i < oc.envelope.size(); ++i) {
-      const double xe = oc.envelope[i].x_m;
-      if (!(xe > 0.0 && xe < own.Length())) continue;
-      if (!lengths_vary) {
-        double x_node = 0.0;
-        bool on_node = false;
-        for (const Section& s : own.sections) {
-          x_node += s.length_m;
-          on_node = on_node || std::fabs(x_node - xe) <= 1e-9 * own.Length();
-        }
-        if (on_node) continue;
+}
+
+// r and r_max are both piecewise linear in x, so r <= r_max holds
+// everywhere when it holds at the breakpoints of either: one row per
+// section end ("node": at a joint the larger of the radii either side) and
+// one per envelope point inside the sting (in the section that holds it).
+// An envelope point on a node of the problem's own design (`own`) is that
+// node's row already, and is left out when no length can move the nodes.
+void EnvelopeRows(const Problem& p, const Problem& own, const OptimizeSettings& o,
+                  std::vector<ConstraintValue>& rows) {
+  const OptimizeConstraints& oc = o.constraints;
+  const double L = p.Length();
+  std::vector<double> starts = {0.0};
+  for (const Section& s : p.sections) starts.push_back(starts.back() + s.length_m);
+  auto radius = [&](std::size_t k, double xx) {
+    const Section& s = p.sections[k];
+    const double xi = std::clamp((xx - starts[k]) / s.length_m, 0.0, 1.0);
+    return s.r_start_m + (s.r_end_m - s.r_start_m) * xi;
+  };
+  auto add = [&](const std::string& name, double xx, std::size_t k_left, std::size_t k_right) {
+    ConstraintValue c;
+    c.name = name;
+    c.kind = ConstraintKind::kEnvelope;
+    const double r_max = EnvelopeAt(oc.envelope, xx);
+    const double rl = radius(k_left, xx), rr = radius(k_right, xx);
+    c.section = static_cast<int>(rr >= rl ? k_right : k_left);
+    c.quantity = std::max(rl, rr);
+    c.limit = r_max;
+    c.at_x_m = xx;
+    c.value = c.quantity / r_max - 1.0;
+    rows.push_back(c);
+  };
+  const std::size_t n = p.sections.size();
+  for (std::size_t j = 0; j <= n; ++j)
+    add(fmt::format("envelope[node {}]", j), starts[j], j == 0 ? 0 : j - 1, j == n ? n - 1 : j);
+  bool lengths_vary = false;
+  for (const auto& v : o.variables) lengths_vary = lengths_vary || v.field == DesignField::kLength;
+  for (const auto& l : o.links) lengths_vary = lengths_vary || l.field == DesignField::kLength;
+  for (std::size_t i = 0; i < oc.envelope.size(); ++i) {
+    const double xe = oc.envelope[i].x_m;
+    if (!(xe > 0.0 && xe < own.Length())) continue;
+    if (!lengths_vary) {
+      double x_node = 0.0;
+      bool on_node = false;
+      for (const Section& s : own.sections) {
+        x_node += s.length_m;
+        on_node = on_node || std::fabs(x_node - xe) <= 1e-9 * own.Length();
       }
-      std::size_t k = 0;
-      while (k + 1 < n && xe >= starts[k + 1]) ++k;
-      if (xe >= L) k = n - 1;
-      add(fmt::format("envelope[point {}]", i), std::min(xe, L), k, k);
+      if (on_node) continue;
+    }
+    std::size_t k = 0;
+    while (k + 1 < n && xe >= starts[k + 1]) ++k;
+    if (xe >= L) k = n - 1;
+    add(fmt::format("envelope[point {}]", i), std::min(xe, L), k, k);
+  }
+}
+
+// The static solutions, one per load case used, solved when first asked.
+class StaticSolutions {
+ public:
+  StaticSolutions(const Problem& p, const BeamModel& model) : p_(p), model_(model) {}
+  const StaticResult& Of(const std::string& name) {
+    for (const auto& [n, r] : solved_)
+      if (n == name) return r;
+    solved_.emplace_back(name, SolveLoadCase(p_, model_, FindCase(p_, name)));
+    return solved_.back().second;
+  }
+
+ private:
+  const Problem& p_;
+  const BeamModel& model_;
+  std::vector<std::pair<std::string, StaticResult>> solved_;
+};
+
+// The bending-stress rows: each section's largest stress over its
+// allowable, in each stress load case (all of them unless named).
+void StressRows(const Problem& p, const OptimizeSettings& o, StaticSolutions& statics,
+                std::vector<ConstraintValue>& rows) {
+  const OptimizeConstraints& oc = o.constraints;
+  for (const auto& t : o.objective)
+    if (t.kind == ObjectiveKind::kTipDeflection || t.kind == ObjectiveKind::kTipRotation) statics.Of(t.load_case);
+  if (!oc.stress) return;
+  std::vector<std::string> stress_cases = oc.stress_load_cases;
+  if (stress_cases.empty())
+    for (const auto& c : p.load_cases) stress_cases.push_back(c.name);
+  for (const auto& name : stress_cases) statics.Of(name);
+  for (const auto& name : stress_cases) {
+    const StaticResult& r = statics.Of(name);
+    for (const StressExtreme& s : r.section_max) {
+      ConstraintValue c;
+      c.name = fmt::format("stress[{}, section {}]", name, s.section);
+      c.kind = ConstraintKind::kStress;
+      c.quantity = s.stress_Pa;
+      c.limit = s.allowable_Pa;
+      c.value = s.stress_Pa / s.allowable_Pa - 1.0;
+      c.at_x_m = s.x_m;
+      c.section = s.section;
+      c.load_case = name;
+      rows.push_back(c);
     }
   }
-  if (oc.total_length_m) {
+}
+
+// The first frequency of each model that a constraint or objective term
+// asks for (0 where none does).
+struct FirstFrequencies {
+  double lumped_Hz = 0.0, reference_Hz = 0.0;
+  bool lumped = false;  // the lumped one was asked for
+  double Of(FrequencyModel m) const { return m == FrequencyModel::kLumped ? lumped_Hz : reference_Hz; }
+};
+
+FirstFrequencies SolveFirstFrequencies(const Problem& p, const BeamModel& model, const OptimizeSettings& o) {
+  const OptimizeConstraints& oc = o.constraints;
+  bool need_lumped = oc.min_frequency_Hz && oc.frequency_model == FrequencyModel::kLumped;
+  bool need_reference = oc.min_frequency_Hz && oc.frequency_model == FrequencyModel::kReference;
+  for (const auto& t : o.objective)
+    if (t.kind == ObjectiveKind::kFrequency)
+      (t.frequency_model == FrequencyModel::kLumped ? need_lumped : need_reference) = true;
+  FirstFrequencies f;
+  f.lumped = need_lumped;
+  if (need_lumped) f.lumped_Hz = LumpedModes(p, model, 1).frequencies_Hz.at(0);
+  if (need_reference) {
+    ReferenceOptions ro;
+    ro.count = 1;
+    const ReferenceModes ref = ConvergedReference(p, model, ro);
+    if (!ref.converged) throw NumericalError("the finite-element reference did not converge");
+    f.reference_Hz = ref.solution.frequencies_Hz.at(0);
+  }
+  return f;
+}
+
+// Divergence: g = (1 + margin_min) q_max / q_D - 1, smooth in 1/q_D (the
+// eigenvalue of C A) and -1 when the sting cannot diverge.
+ConstraintValue DivergenceRow(const Problem& p, const BeamModel& model, double min_margin, Evaluation& e) {
+  const std::vector<Lump> lumps = BuildLumps(p, model);
+  std::vector<double> stations;
+  for (const auto& l : lumps) stations.push_back(l.x_m);
+  const InfluenceResult inf = ComputeInfluence(model, stations);
+  const AeroSystem sys = BuildAeroSystem(p, model, lumps, inf.K);
+  const Aerodynamics& a = *p.aerodynamics;
+  const DivergenceResult d = SolveDivergence(sys, inf.C, inf.K, a.flow.alpha_p.Value(0.0), a.q_max_Pa);
+  ConstraintValue c;
+  c.name = "divergence_margin";
+  c.kind = ConstraintKind::kDivergence;
+  c.quantity = d.margin;
+  c.limit = min_margin;
+  const double inv_qd = d.diverges ? 1.0 / d.q_divergence_Pa : 0.0;
+  c.value = (1.0 + min_margin) * a.q_max_Pa * inv_qd - 1.0;
+  if (d.diverges) e.q_divergence_Pa = d.q_divergence_Pa;
+  return c;
+}
+
+// The run's settling time; not settled by the end: the end plus the run,
+// diverged: the end plus twice the run (worse than any time).
+double SettlingTime(const TransientResult& tr, const SimulationSettings& sim) {
+  const double span = sim.t_end_s - sim.t_start_s;
+  if (tr.diverged) return sim.t_end_s + 2.0 * span;
+  return std::isnan(tr.theta_1.settling_time) ? sim.t_end_s + span : tr.theta_1.settling_time;
+}
+
+void TransientRows(const TransientResult& tr, const SimulationSettings& sim, const BeamModel& model,
+                   const OptimizeConstraints& oc, std::vector<ConstraintValue>& rows) {
+  if (oc.settle_before_window) {
     ConstraintValue c;
-    c.name = "total_length";
-    c.kind = ConstraintKind::kLength;
+    c.name = "settle_before_window";
+    c.kind = ConstraintKind::kSettling;
+    c.quantity = SettlingTime(tr, sim);
+    c.limit = tr.window.first;
+    c.value = (c.quantity - c.limit) / (sim.t_end_s - sim.t_start_s);
+    rows.push_back(c);
+  }
+  if (oc.transient_stress) {
+    ConstraintValue c;
+    c.name = "transient_stress";
+    c.kind = ConstraintKind::kTransientStress;
+    // At the point of least margin: the allowable there, and the stress.
+    c.limit = model.AllowableStress(tr.min_margin_section);
+    c.quantity = c.limit / (1.0 + tr.min_margin);
+    c.value = tr.diverged ? 10.0 : 1.0 / (1.0 + tr.min_margin) - 1.0;
+    rows.push_back(c);
+  }
+}
+
+ConstraintValue BoundRow(const char* name, ConstraintKind kind, double quantity, double limit) {
+  ConstraintValue c;
+  c.name = name;
+  c.kind = kind;
+  c.quantity = quantity;
+  c.limit = limit;
+  return c;
+}
+
+}  // namespace
+
+Evaluation Evaluator::AnalyseProblem(Problem p) const {
+  const OptimizeSettings& o = *space_.base().optimize;
+  const OptimizeConstraints& oc = o.constraints;
+  Evaluation e;
+  ApplyBrittleFactor(&p);
+  // Geometric constraints first: they need no analysis.
+  WallRows(p, o, e.constraints);
+  if (!oc.envelope.empty()) EnvelopeRows(p, space_.base(), o, e.constraints);
+  if (oc.total_length_m) {
+    ConstraintValue c = BoundRow("total_length", ConstraintKind::kLength, p.Length(), *oc.total_length_m);
     c.equality = true;
-    c.quantity = p.Length();
-    c.limit = *oc.total_length_m;
     c.value = p.Length() / *oc.total_length_m - 1.0;
     e.constraints.push_back(c);
   }
@@ -331,150 +475,52 @@ Evaluation Evaluator::AnalyseProblem(Problem p) const {
   e.mass_kg = StingMass(p);
   try {
     const BeamModel model(p);
-    // Static responses, one solution per load case used.
-    std::vector<std::string> cases;
-    for (const auto& t : o.objective)
-      if (t.kind == ObjectiveKind::kTipDeflection || t.kind == ObjectiveKind::kTipRotation)
-        cases.push_back(t.load_case);
-    std::vector<std::string> stress_cases = oc.stress_load_cases;
-    if (oc.stress && stress_cases.empty())
-      for (const auto& c : p.load_cases) stress_cases.push_back(c.name);
-    if (oc.stress) cases.insert(cases.end(), stress_cases.begin(), stress_cases.end());
-    std::vector<std::pair<std::string, StaticResult>> statics;
-    auto static_of = [&](const std::string& name) -> const StaticResult& {
-      for (const auto& [n, r] : statics)
-        if (n == name) return r;
-      statics.emplace_back(name, SolveLoadCase(p, model, FindCase(p, name)));
-      return statics.back().second;
-    };
-    for (const auto& name : cases) static_of(name);
-    if (oc.stress)
-      for (const auto& name : stress_cases) {
-        const StaticResult& r = static_of(name);
-        for (const StressExtreme& s : r.section_max) {
-          ConstraintValue c;
-          c.name = fmt::format("stress[{}, section {}]", name, s.section);
-          c.kind = ConstraintKind::kStress;
-          c.quantity = s.stress_Pa;
-          c.limit = s.allowable_Pa;
-          c.value = s.stress_Pa / s.allowable_Pa - 1.0;
-          c.at_x_m = s.x_m;
-          c.section = s.section;
-          c.load_case = name;
-          e.constraints.push_back(c);
-        }
-      }
+    StaticSolutions statics(p, model);
+    StressRows(p, o, statics, e.constraints);
     for (FailureConstraintRow& row : FailureProbabilityConstraint(p, model, oc))
       e.constraints.push_back(std::move(row.value));
-    // Frequencies.
-    bool need_lumped = oc.min_frequency_Hz && oc.frequency_model == FrequencyModel::kLumped;
-    bool need_reference = oc.min_frequency_Hz && oc.frequency_model == FrequencyModel::kReference;
-    for (const auto& t : o.objective)
-      if (t.kind == ObjectiveKind::kFrequency)
-        (t.frequency_model == FrequencyModel::kLumped ? need_lumped : need_reference) = true;
-    double f_lumped = 0.0, f_reference = 0.0;
-    if (need_lumped) f_lumped = LumpedModes(p, model, 1).frequencies_Hz.at(0);
-    if (need_reference) {
-      ReferenceOptions ro;
-      ro.count = 1;
-      const ReferenceModes ref = ConvergedReference(p, model, ro);
-      if (!ref.converged) throw NumericalError("the finite-element reference did not converge");
-      f_reference = ref.solution.frequencies_Hz.at(0);
-    }
-    e.frequency_Hz = need_lumped ? f_lumped : f_reference;
+    const FirstFrequencies f = SolveFirstFrequencies(p, model, o);
+    e.frequency_Hz = f.lumped ? f.lumped_Hz : f.reference_Hz;
     if (oc.min_frequency_Hz) {
-      ConstraintValue c;
-      c.name = "frequency";
-      c.kind = ConstraintKind::kFrequency;
-      c.quantity = oc.frequency_model == FrequencyModel::kLumped ? f_lumped : f_reference;
-      c.limit = *oc.min_frequency_Hz;
+      ConstraintValue c =
+          BoundRow("frequency", ConstraintKind::kFrequency, f.Of(oc.frequency_model), *oc.min_frequency_Hz);
       c.value = 1.0 - c.quantity / c.limit;
       e.constraints.push_back(c);
     }
     if (oc.max_mass_kg) {
-      ConstraintValue c;
-      c.name = "mass";
-      c.kind = ConstraintKind::kMass;
-      c.quantity = e.mass_kg;
-      c.limit = *oc.max_mass_kg;
+      ConstraintValue c = BoundRow("mass", ConstraintKind::kMass, e.mass_kg, *oc.max_mass_kg);
       c.value = e.mass_kg / *oc.max_mass_kg - 1.0;
       e.constraints.push_back(c);
     }
-    // Divergence: g = (1 + margin_min) q_max / q_D - 1, smooth in 1/q_D
-    // (the eigenvalue of C A) and -1 when the sting cannot diverge.
-    if (oc.min_divergence_margin) {
-      const std::vector<Lump> lumps = BuildLumps(p, model);
-      std::vector<double> stations;
-      for (const auto& l : lumps) stations.push_back(l.x_m);
-      const InfluenceResult inf = ComputeInfluence(model, stations);
-      const AeroSystem sys = BuildAeroSystem(p, model, lumps, inf.K);
-      const Aerodynamics& a = *p.aerodynamics;
-      const DivergenceResult d =
-          SolveDivergence(sys, inf.C, inf.K, a.flow.alpha_p.Value(0.0), a.q_max_Pa);
-      ConstraintValue c;
-      c.name = "divergence_margin";
-      c.kind = ConstraintKind::kDivergence;
-      c.quantity = d.margin;
-      c.limit = *oc.min_divergence_margin;
-      const double inv_qd = d.diverges ? 1.0 / d.q_divergence_Pa : 0.0;
-      c.value = (1.0 + *oc.min_divergence_margin) * a.q_max_Pa * inv_qd - 1.0;
-      if (d.diverges) e.q_divergence_Pa = d.q_divergence_Pa;
-      e.constraints.push_back(c);
-    }
+    if (oc.min_divergence_margin) e.constraints.push_back(DivergenceRow(p, model, *oc.min_divergence_margin, e));
     // The transient.
     bool need_transient = oc.settle_before_window || oc.transient_stress;
     for (const auto& t : o.objective)
       need_transient = need_transient || t.kind == ObjectiveKind::kTransientPeak ||
                        t.kind == ObjectiveKind::kSettlingTime;
     std::optional<TransientResult> tr;
-    if (need_transient) tr = TransientModel(p, model, *p.simulation).Simulate();
-    const SimulationSettings* sim = p.simulation ? &*p.simulation : nullptr;
-    auto settling = [&]() {
-      // Not settled by the end: the end plus the run (worse than any time).
-      const double span = sim->t_end_s - sim->t_start_s;
-      if (tr->diverged) return sim->t_end_s + 2.0 * span;
-      return std::isnan(tr->theta_1.settling_time) ? sim->t_end_s + span
-                                                   : tr->theta_1.settling_time;
-    };
-    if (oc.settle_before_window) {
-      ConstraintValue c;
-      c.name = "settle_before_window";
-      c.kind = ConstraintKind::kSettling;
-      c.quantity = settling();
-      c.limit = tr->window.first;
-      c.value = (c.quantity - c.limit) / (sim->t_end_s - sim->t_start_s);
-      e.constraints.push_back(c);
-    }
-    if (oc.transient_stress) {
-      ConstraintValue c;
-      c.name = "transient_stress";
-      c.kind = ConstraintKind::kTransientStress;
-      // At the point of least margin: the allowable there, and the stress.
-      c.limit = model.AllowableStress(tr->min_margin_section);
-      c.quantity = c.limit / (1.0 + tr->min_margin);
-      c.value = tr->diverged ? 10.0 : 1.0 / (1.0 + tr->min_margin) - 1.0;
-      e.constraints.push_back(c);
+    if (need_transient) {
+      tr = TransientModel(p, model, *p.simulation).Simulate();
+      TransientRows(*tr, *p.simulation, model, oc, e.constraints);
     }
     // The objective.
     for (const auto& t : o.objective) {
       double v = 0.0;
       switch (t.kind) {
         case ObjectiveKind::kTipDeflection:
-          v = std::fabs(static_of(t.load_case).tip_deflection_m);
+          v = std::fabs(statics.Of(t.load_case).tip_deflection_m);
           e.tip_deflection_m = v;
           break;
         case ObjectiveKind::kTipRotation:
-          v = std::fabs(static_of(t.load_case).tip_rotation_rad);
+          v = std::fabs(statics.Of(t.load_case).tip_rotation_rad);
           e.tip_rotation_rad = v;
           break;
-        case ObjectiveKind::kFrequency:
-          v = t.frequency_model == FrequencyModel::kLumped ? f_lumped : f_reference;
-          break;
+        case ObjectiveKind::kFrequency: v = f.Of(t.frequency_model); break;
         case ObjectiveKind::kMass: v = e.mass_kg; break;
         case ObjectiveKind::kTransientPeak:
-          v = tr->diverged ? 10.0 * sim->stop_rotation_rad : std::fabs(tr->theta_1.peak);
+          v = tr->diverged ? 10.0 * p.simulation->stop_rotation_rad : std::fabs(tr->theta_1.peak);
           break;
-        case ObjectiveKind::kSettlingTime: v = settling(); break;
+        case ObjectiveKind::kSettlingTime: v = SettlingTime(*tr, *p.simulation); break;
       }
       e.terms.push_back(v);
     }
@@ -483,6 +529,12 @@ Evaluation Evaluator::AnalyseProblem(Problem p) const {
     e.error = ex.what();
     return e;
   }
+  Summarize(e);
+  return e;
+}
+
+void Evaluator::Summarize(Evaluation& e) const {
+  const OptimizeSettings& o = *space_.base().optimize;
   const auto nt = static_cast<std::size_t>(o.objective.size());
   double f = 0.0;
   for (std::size_t k = 0; k < nt; ++k) {
@@ -502,7 +554,6 @@ Evaluation Evaluator::AnalyseProblem(Problem p) const {
     e.ok = false;
     e.error = "the objective is not finite";
   }
-  return e;
 }
 
 Evaluation Evaluator::Evaluate(const Eigen::VectorXd& x) {
@@ -519,14 +570,23 @@ Evaluation Evaluator::Evaluate(const Eigen::VectorXd& x) {
 
 void Evaluator::Gradients(const Eigen::VectorXd& x, const Evaluation& at_x,
                           Eigen::VectorXd* grad, Eigen::MatrixXd* jacobian) {
+  Gradients(x, at_x, grad, jacobian, space_.base().optimize->solver.analytic_gradients);
+}
+
+void Evaluator::FiniteDifferenceGradients(const Eigen::VectorXd& x, const Evaluation& at_x,
+                                          Eigen::VectorXd* grad, Eigen::MatrixXd* jacobian) {
+  Gradients(x, at_x, grad, jacobian, false);
+}
+
+void Evaluator::Gradients(const Eigen::VectorXd& x, const Evaluation& at_x, Eigen::VectorXd* grad,
+                          Eigen::MatrixXd* jacobian, bool analytic) {
   const auto n = x.size();
   const auto m = static_cast<Eigen::Index>(at_x.constraints.size());
   grad->setZero(n);
   jacobian->setZero(m, n);
   std::vector<std::vector<char>> done(static_cast<std::size_t>(n),
                                       std::vector<char>(static_cast<std::size_t>(m + 1), 0));
-  if (space_.base().optimize->solver.analytic_gradients)
-    AnalyticGradients(x, at_x, grad, jacobian, &done);
+  if (analytic) AnalyticGradients(x, at_x, grad, jacobian, &done);
   for (Eigen::Index i = 0; i < n; ++i) {
     const auto& d = done[static_cast<std::size_t>(i)];
     if (std::all_of(d.begin(), d.end(), [](char c) { return c != 0; })) continue;
@@ -539,20 +599,6 @@ void Evaluator::Gradients(const Eigen::VectorXd& x, const Evaluation& at_x,
   }
 }
 
-void Evaluator::FiniteDifferenceGradients(const Eigen::VectorXd& x, const Evaluation& at_x,
-                                          Eigen::VectorXd* grad, Eigen::MatrixXd* jacobian) {
-  const auto n = x.size();
-  const auto m = static_cast<Eigen::Index>(at_x.constraints.size());
-  grad->setZero(n);
-  jacobian->setZero(m, n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    Eigen::VectorXd g;
-    Eigen::MatrixXd J;
-    Difference(x, at_x, i, &g, &J);
-    (*grad)(i) = g(0);
-    jacobian->col(i) = J.col(0);
-  }
-}
 
 void Evaluator::Difference(const Eigen::VectorXd& x, const Evaluation& at_x, Eigen::Index i,
                            Eigen::VectorXd* grad, Eigen::MatrixXd* jacobian) {

@@ -157,6 +157,13 @@ class Evaluator {
 
  private:
   Evaluation Analyse(const Eigen::VectorXd& x) const;
+  // The gradients with the analytic sensitivities or without them: the
+  // entries these do not give by central differences.
+  void Gradients(const Eigen::VectorXd& x, const Evaluation& at_x, Eigen::VectorXd* grad,
+                 Eigen::MatrixXd* jacobian, bool analytic);
+  // The weighted objective, the largest violation, and whether every value
+  // is finite (ok = false with the reason when one is not).
+  void Summarize(Evaluation& e) const;
   // Column i of the gradients by a central difference (one-sided at a bound).
   void Difference(const Eigen::VectorXd& x, const Evaluation& at_x, Eigen::Index i,
                   Eigen::VectorXd* grad, Eigen::MatrixXd* jacobian);

@@ -38,7 +38,9 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <functional>
 #include <numbers>
+#include <optional>
 
 #include "sting/aero/aero_system.h"
 #include "sting/aero/static_aeroelastic.h"
@@ -167,35 +169,55 @@ bool GeometricRow(const ConstraintValue& c, const Problem& p, const OptimizeCons
   }
 }
 
-}  // namespace
+using Fields = std::vector<std::pair<int, DesignField>>;
+using InvEIWeight = std::function<double(int section, double x, double inv_EI)>;
 
-void Evaluator::AnalyticGradients(const Eigen::VectorXd& x, const Evaluation& e,
-                                  Eigen::VectorXd* grad, Eigen::MatrixXd* J,
-                                  std::vector<std::vector<char>>* done) const {
-  const OptimizeSettings& o = *space_.base().optimize;
-  const OptimizeConstraints& oc = o.constraints;
-  Problem p = space_.Apply(x);
-  // The analyses kept a wall where a hole reached its radius: there the
-  // responses no longer follow the design smoothly; differences decide.
-  for (const Section& s : p.sections)
-    if (s.r_hole_m >= (1.0 - 1e-3) * std::min(s.r_start_m, s.r_end_m)) return;
-  const BeamModel model(p);
-  const int n = space_.size();
-  const std::size_t m = e.constraints.size();
-
-  // The tip responses' flexibility rows, per load case used.
-  struct Tip {
-    std::string name;
-    std::vector<double> stations;
-    Eigen::VectorXd loads;
-    double z = 0.0, theta = 0.0;
-    bool ok = false;
+// d(1/EI)/dp along the sting, for a variable that drives `fields`.
+InvEIWeight InvEIDerivative(const BeamModel& model, const Fields& fields) {
+  return [&model, &fields](int section, double xx, double inv_EI) {
+    double dI = 0.0;
+    for (const auto& [k, f] : fields)
+      if (k == section) dI += AtX(model, k, f, xx).dI;
+    return -inv_EI * inv_EI * model.section(section).material.youngs_modulus_Pa * dI;
   };
-  std::vector<Tip> tips;
+}
+
+// The design moved by -h and +h in variable i, h = 1e-6 of its range.
+struct Perturbed {
+  double h;
+  Problem plus, minus;
+};
+
+Perturbed Perturb(const DesignSpace& space, const Eigen::VectorXd& x, int i) {
+  const double h = 1e-6 * (space.upper()(i) - space.lower()(i));
+  Eigen::VectorXd xp = x, xm = x;
+  xp(i) += h;
+  xm(i) -= h;
+  return {h, space.Apply(xp), space.Apply(xm)};
+}
+
+std::vector<double> Stations(const std::vector<Lump>& lumps) {
+  std::vector<double> s;
+  for (const auto& l : lumps) s.push_back(l.x_m);
+  return s;
+}
+
+// A tip objective term's flexibility row: the tip response under fixed
+// loads is C(0 or n, .) loads, with its derivative dC(0 or n, .) loads.
+struct TipRow {
+  std::vector<double> stations;
+  Eigen::VectorXd loads;
+  double z = 0.0, theta = 0.0;
+  bool ok = false;  // the loads are fixed and the numbers those of the statics
+};
+
+// One row per tip objective term, in the terms' order.
+std::vector<TipRow> TipRows(const Problem& p, const BeamModel& model, const OptimizeSettings& o,
+                            const Evaluation& e) {
+  std::vector<TipRow> tips;
   for (const auto& t : o.objective) {
     if (t.kind != ObjectiveKind::kTipDeflection && t.kind != ObjectiveKind::kTipRotation) continue;
-    Tip tip;
-    tip.name = t.load_case;
+    TipRow tip;
     const LoadCase* lc = FindLoadCase(p, t.load_case);
     if (lc && TipLoads(p, *lc, &tip.stations, &tip.loads)) {
       const Eigen::MatrixXd C = FlexibilityMatrix(model, tip.stations);
@@ -212,189 +234,204 @@ void Evaluator::AnalyticGradients(const Eigen::VectorXd& x, const Evaluation& e,
     }
     tips.push_back(tip);
   }
-  // The lumped first mode, when a frequency is asked of the lumped model.
+  return tips;
+}
+
+// The lumped first frequency f = sqrt(lambda)/(2 pi) and its derivative
+// (the header's d lambda formula).
+class LumpedFrequencySensitivity {
+ public:
+  // Solves the mode when `asked`; ok() when it matches the evaluation's.
+  LumpedFrequencySensitivity(const Problem& p, const BeamModel& model, const Evaluation& e, bool asked) {
+    if (!asked) return;
+    const std::vector<Lump> lumps = BuildLumps(p, model);
+    stations_ = Stations(lumps);
+    const Eigen::MatrixXd M = LumpedMassMatrix(lumps);
+    const ModalResult modes = SolveLumpedModes(FlexibilityMatrix(model, stations_), M, stations_, 1);
+    if (modes.frequencies_Hz.empty()) return;
+    phi_ = modes.shapes.col(0);
+    Mphi_ = M * phi_;
+    modal_mass_ = phi_.dot(Mphi_);
+    const double w = 2.0 * kPi * modes.frequencies_Hz[0];
+    lambda_ = w * w;
+    ok_ = modal_mass_ > 0.0 && std::fabs(modes.frequencies_Hz[0] - e.frequency_Hz) <= 1e-9 * e.frequency_Hz;
+  }
+
+  // df/dx_i, or nothing where the lumping changes its number of DOFs.
+  std::optional<double> Derivative(const DesignSpace& space, const Eigen::VectorXd& x, int i,
+                                   const BeamModel& model, const InvEIWeight& weight) const {
+    if (!ok_) return std::nullopt;
+    Eigen::MatrixXd dC = WeightedFlexibility(model, stations_, weight);
+    // dM, and the lumps' stations (each segment's mass centre) moving with
+    // the radii, by central differences of the lumping alone.
+    const Perturbed d = Perturb(space, x, i);
+    const std::vector<Lump> lp = BuildLumps(d.plus, BeamModel(d.plus)), lm = BuildLumps(d.minus, BeamModel(d.minus));
+    const Eigen::MatrixXd Mp = LumpedMassMatrix(lp), Mm = LumpedMassMatrix(lm);
+    if (Mp.rows() != phi_.size() || Mm.rows() != phi_.size()) return std::nullopt;
+    const Eigen::MatrixXd dM = (Mp - Mm) / (2.0 * d.h);
+    const std::vector<double> sp = Stations(lp), sm = Stations(lm);
+    if (sp != stations_ || sm != stations_)
+      dC += (FlexibilityMatrix(model, sp) - FlexibilityMatrix(model, sm)) / (2.0 * d.h);
+    const double dlambda = (-lambda_ * lambda_ * Mphi_.dot(dC * Mphi_) - lambda_ * phi_.dot(dM * phi_)) / modal_mass_;
+    return dlambda / (4.0 * kPi * std::sqrt(lambda_));
+  }
+
+ private:
+  bool ok_ = false;
+  std::vector<double> stations_;
+  Eigen::VectorXd phi_, Mphi_;
+  double lambda_ = 0.0, modal_mass_ = 0.0;
+};
+
+// The divergence eigenvalue mu = 1/q_D of C A (right eigenvector phi_D,
+// left psi_D): d mu = psi^T (dC A + C dA) phi / psi^T phi.
+class DivergenceSensitivity {
+ public:
+  DivergenceSensitivity(const Problem& p, const BeamModel& model, bool asked) {
+    if (!asked) return;
+    const std::vector<Lump> lumps = BuildLumps(p, model);
+    stations_ = Stations(lumps);
+    const InfluenceResult inf = ComputeInfluence(model, stations_);
+    const AeroSystem sys = BuildAeroSystem(p, model, lumps, inf.K);
+    alpha_p_ = p.aerodynamics->flow.alpha_p.Value(0.0);
+    const DivergenceResult d = SolveDivergence(sys, inf.C, inf.K, alpha_p_, p.aerodynamics->q_max_Pa);
+    diverges_ = d.diverges;
+    ok_ = !d.diverges;  // no divergence: g = -1 whatever the design
+    if (!d.diverges) return;
+    C_ = inf.C;
+    A_ = d.A;
+    phi_ = d.shape;
+    const double mu = 1.0 / d.q_divergence_Pa;
+    const Eigen::MatrixXd CA = inf.C * d.A;
+    const Eigen::EigenSolver<Eigen::MatrixXd> es(CA.transpose(), true);
+    if (es.info() != Eigen::Success) return;
+    Eigen::Index best = 0;
+    for (Eigen::Index k = 1; k < es.eigenvalues().size(); ++k)
+      if (std::abs(es.eigenvalues()(k) - mu) < std::abs(es.eigenvalues()(best) - mu)) best = k;
+    const std::complex<double> lam = es.eigenvalues()(best);
+    const Eigen::VectorXcd v = es.eigenvectors().col(best);
+    if (std::abs(lam - mu) <= 1e-8 * std::abs(mu) && v.imag().norm() <= 1e-10 * v.norm()) {
+      psi_ = v.real();
+      denominator_ = psi_.dot(phi_);
+      ok_ = std::fabs(denominator_) > 1e-8 * psi_.norm() * phi_.norm();
+    }
+  }
+
+  // dmu/dx_i: dC analytic (with the lumps' station motion), dA by
+  // differences of the aerodynamic matrix alone; 0 without divergence.
+  std::optional<double> Derivative(const DesignSpace& space, const Eigen::VectorXd& x, int i,
+                                   const BeamModel& model, const InvEIWeight& weight) const {
+    if (!ok_) return std::nullopt;
+    if (!diverges_) return 0.0;
+    const Perturbed d = Perturb(space, x, i);
+    const BeamModel bp(d.plus), bm(d.minus);
+    const std::vector<Lump> lp = BuildLumps(d.plus, bp), lm = BuildLumps(d.minus, bm);
+    const std::vector<double> sp = Stations(lp), sm = Stations(lm);
+    if (sp.size() != stations_.size() || sm.size() != stations_.size()) return std::nullopt;
+    Eigen::MatrixXd dC = WeightedFlexibility(model, stations_, weight);
+    if (sp != stations_ || sm != stations_)
+      dC += (FlexibilityMatrix(model, sp) - FlexibilityMatrix(model, sm)) / (2.0 * d.h);
+    const InfluenceResult ip = ComputeInfluence(bp, sp), im = ComputeInfluence(bm, sm);
+    const AeroSystem ap = BuildAeroSystem(d.plus, bp, lp, ip.K), am = BuildAeroSystem(d.minus, bm, lm, im.K);
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(A_.rows());
+    const Eigen::MatrixXd dA =
+        (EvaluateStaticAero(ap, 1.0, alpha_p_, zero).dQdq - EvaluateStaticAero(am, 1.0, alpha_p_, zero).dQdq) /
+        (2.0 * d.h);
+    return psi_.dot((dC * A_ + C_ * dA) * phi_) / denominator_;
+  }
+
+ private:
+  bool ok_ = false, diverges_ = false;
+  std::vector<double> stations_;
+  Eigen::MatrixXd C_, A_;
+  Eigen::VectorXd phi_, psi_;
+  double denominator_ = 0.0, alpha_p_ = 0.0;
+};
+
+// The derivatives one variable gives the families that need an analysis.
+struct VariableDerivatives {
+  double mass = 0.0;
+  std::optional<double> frequency;   // the lumped first frequency's
+  std::optional<double> divergence;  // of mu = 1/q_D
+};
+
+// The weighted objective's derivative, or nothing where a term has none
+// analytically.
+std::optional<double> ObjectiveDerivative(const OptimizeSettings& o, const std::vector<double>& scales,
+                                          const std::vector<TipRow>& tips, const BeamModel& model,
+                                          const InvEIWeight& weight, const VariableDerivatives& d) {
+  double dJ = 0.0;
+  std::size_t tip_index = 0;
+  for (std::size_t k = 0; k < o.objective.size(); ++k) {
+    const ObjectiveTerm& t = o.objective[k];
+    const double c = t.weight / scales[k];
+    switch (t.kind) {
+      case ObjectiveKind::kTipDeflection:
+      case ObjectiveKind::kTipRotation: {
+        const TipRow& tip = tips[tip_index++];
+        if (!tip.ok) return std::nullopt;
+        const Eigen::MatrixXd dC = WeightedFlexibility(model, tip.stations, weight);
+        const auto ns = static_cast<Eigen::Index>(tip.stations.size());
+        const bool is_z = t.kind == ObjectiveKind::kTipDeflection;
+        const double v = is_z ? tip.z : tip.theta;
+        const double dv = dC.row(is_z ? 0 : ns).dot(tip.loads);
+        dJ += c * (v < 0 ? -dv : dv);
+        break;
+      }
+      case ObjectiveKind::kMass: dJ += c * d.mass; break;
+      case ObjectiveKind::kFrequency:
+        if (t.frequency_model != FrequencyModel::kLumped || !d.frequency) return std::nullopt;
+        dJ -= c * *d.frequency;
+        break;
+      default: return std::nullopt;
+    }
+  }
+  return dJ;
+}
+
+}  // namespace
+
+void Evaluator::AnalyticGradients(const Eigen::VectorXd& x, const Evaluation& e,
+                                  Eigen::VectorXd* grad, Eigen::MatrixXd* J,
+                                  std::vector<std::vector<char>>* done) const {
+  const OptimizeSettings& o = *space_.base().optimize;
+  const OptimizeConstraints& oc = o.constraints;
+  Problem p = space_.Apply(x);
+  // The analyses kept a wall where a hole reached its radius: there the
+  // responses no longer follow the design smoothly; differences decide.
+  for (const Section& s : p.sections)
+    if (s.r_hole_m >= (1.0 - 1e-3) * std::min(s.r_start_m, s.r_end_m)) return;
+  const BeamModel model(p);
+  const int n = space_.size();
+  const std::size_t m = e.constraints.size();
+
+  const std::vector<TipRow> tips = TipRows(p, model, o, e);
   const bool lumped_frequency =
       (oc.min_frequency_Hz && oc.frequency_model == FrequencyModel::kLumped) ||
       std::any_of(o.objective.begin(), o.objective.end(), [](const ObjectiveTerm& t) {
         return t.kind == ObjectiveKind::kFrequency && t.frequency_model == FrequencyModel::kLumped;
       });
-  std::vector<double> lump_stations;
-  Eigen::VectorXd phi, Mphi;
-  double lambda = 0.0, modal_mass = 0.0;
-  bool frequency_ok = false;
-  if (lumped_frequency) {
-    const std::vector<Lump> lumps = BuildLumps(p, model);
-    for (const auto& l : lumps) lump_stations.push_back(l.x_m);
-    const Eigen::MatrixXd M = LumpedMassMatrix(lumps);
-    const ModalResult modes = SolveLumpedModes(FlexibilityMatrix(model, lump_stations), M,
-                                               lump_stations, 1);
-    if (!modes.frequencies_Hz.empty()) {
-      phi = modes.shapes.col(0);
-      Mphi = M * phi;
-      modal_mass = phi.dot(Mphi);
-      const double w = 2.0 * kPi * modes.frequencies_Hz[0];
-      lambda = w * w;
-      frequency_ok = modal_mass > 0.0 &&
-                     std::fabs(modes.frequencies_Hz[0] - e.frequency_Hz) <= 1e-9 * e.frequency_Hz;
-    }
-  }
-
-  // The divergence eigenvalue mu = 1/q_D of C A (right eigenvector phi_D,
-  // left psi_D): d mu = psi^T (dC A + C dA) phi / psi^T phi.
-  struct Divergence {
-    bool ok = false, diverges = false;
-    std::vector<double> stations;
-    Eigen::MatrixXd C, A;
-    Eigen::VectorXd phi, psi;
-    double denominator = 0.0, alpha_p = 0.0;
-  } dvg;
-  if (oc.min_divergence_margin && p.aerodynamics) {
-    const std::vector<Lump> lumps = BuildLumps(p, model);
-    for (const auto& l : lumps) dvg.stations.push_back(l.x_m);
-    const InfluenceResult inf = ComputeInfluence(model, dvg.stations);
-    const AeroSystem sys = BuildAeroSystem(p, model, lumps, inf.K);
-    dvg.alpha_p = p.aerodynamics->flow.alpha_p.Value(0.0);
-    const DivergenceResult d = SolveDivergence(sys, inf.C, inf.K, dvg.alpha_p, p.aerodynamics->q_max_Pa);
-    dvg.diverges = d.diverges;
-    dvg.ok = !d.diverges;  // no divergence: g = -1 whatever the design
-    if (d.diverges) {
-      dvg.C = inf.C;
-      dvg.A = d.A;
-      dvg.phi = d.shape;
-      const double mu = 1.0 / d.q_divergence_Pa;
-      const Eigen::MatrixXd CA = inf.C * d.A;
-      const Eigen::EigenSolver<Eigen::MatrixXd> es(CA.transpose(), true);
-      if (es.info() == Eigen::Success) {
-        Eigen::Index best = 0;
-        for (Eigen::Index k = 1; k < es.eigenvalues().size(); ++k)
-          if (std::abs(es.eigenvalues()(k) - mu) < std::abs(es.eigenvalues()(best) - mu)) best = k;
-        const std::complex<double> lam = es.eigenvalues()(best);
-        const Eigen::VectorXcd v = es.eigenvectors().col(best);
-        if (std::abs(lam - mu) <= 1e-8 * std::abs(mu) && v.imag().norm() <= 1e-10 * v.norm()) {
-          dvg.psi = v.real();
-          dvg.denominator = dvg.psi.dot(dvg.phi);
-          dvg.ok = std::fabs(dvg.denominator) > 1e-8 * dvg.psi.norm() * dvg.phi.norm();
-        }
-      }
-    }
-  }
-
+  const LumpedFrequencySensitivity frequency(p, model, e, lumped_frequency);
+  const DivergenceSensitivity divergence(p, model, oc.min_divergence_margin && p.aerodynamics);
   // The failure-probability rows, value and gradient together.
-  std::vector<std::vector<std::pair<int, DesignField>>> driven;
+  std::vector<Fields> driven;
   for (int i = 0; i < n; ++i) driven.push_back(space_.driven(i));
-  const std::vector<FailureConstraintRow> failure =
-      FailureProbabilityConstraint(p, model, oc, &driven);
+  const std::vector<FailureConstraintRow> failure = FailureProbabilityConstraint(p, model, oc, &driven);
 
   for (int i = 0; i < n; ++i) {
-    const auto& fields = space_.driven(i);
-    if (std::any_of(fields.begin(), fields.end(),
-                    [](const auto& f) { return f.second == DesignField::kLength; }))
+    const Fields& fields = space_.driven(i);
+    if (std::any_of(fields.begin(), fields.end(), [](const auto& f) { return f.second == DesignField::kLength; }))
       continue;
     auto& d = (*done)[static_cast<std::size_t>(i)];
-    // d(1/EI)/dp along the sting.
-    auto weight = [&](int section, double xx, double inv_EI) {
-      double dI = 0.0;
-      for (const auto& [k, f] : fields)
-        if (k == section) dI += AtX(model, k, f, xx).dI;
-      return -inv_EI * inv_EI * model.section(section).material.youngs_modulus_Pa * dI;
-    };
-    double dmass = 0.0;
-    for (const auto& [k, f] : fields) dmass += MassDerivative(p.sections[static_cast<std::size_t>(k)], f);
-    // The frequency's derivative.
-    double dfreq = 0.0;
-    bool dfreq_ok = false;
-    if (frequency_ok) {
-      Eigen::MatrixXd dC = WeightedFlexibility(model, lump_stations, weight);
-      // dM, and the lumps' stations (each segment's mass centre) moving with
-      // the radii, by central differences of the lumping alone.
-      const double h = 1e-6 * (space_.upper()(i) - space_.lower()(i));
-      Eigen::VectorXd xp = x, xm = x;
-      xp(i) += h;
-      xm(i) -= h;
-      const Problem pp = space_.Apply(xp), pm = space_.Apply(xm);
-      const std::vector<Lump> lp = BuildLumps(pp, BeamModel(pp)), lm = BuildLumps(pm, BeamModel(pm));
-      const Eigen::MatrixXd Mp = LumpedMassMatrix(lp), Mm = LumpedMassMatrix(lm);
-      if (Mp.rows() == phi.size() && Mm.rows() == phi.size()) {
-        const Eigen::MatrixXd dM = (Mp - Mm) / (2.0 * h);
-        std::vector<double> sp, sm;
-        for (const auto& l : lp) sp.push_back(l.x_m);
-        for (const auto& l : lm) sm.push_back(l.x_m);
-        if (sp != lump_stations || sm != lump_stations)
-          dC += (FlexibilityMatrix(model, sp) - FlexibilityMatrix(model, sm)) / (2.0 * h);
-        const double dlambda =
-            (-lambda * lambda * Mphi.dot(dC * Mphi) - lambda * phi.dot(dM * phi)) / modal_mass;
-        dfreq = dlambda / (4.0 * kPi * std::sqrt(lambda));
-        dfreq_ok = true;
-      }
+    const InvEIWeight weight = InvEIDerivative(model, fields);
+    VariableDerivatives dv;
+    for (const auto& [k, f] : fields) dv.mass += MassDerivative(p.sections[static_cast<std::size_t>(k)], f);
+    dv.frequency = frequency.Derivative(space_, x, i, model, weight);
+    dv.divergence = divergence.Derivative(space_, x, i, model, weight);
+    if (const auto dJ = ObjectiveDerivative(o, scales_, tips, model, weight, dv)) {
+      (*grad)(i) = *dJ;
+      d[0] = 1;
     }
-    // The divergence eigenvalue's derivative: dC analytic (with the lumps'
-    // station motion), dA by differences of the aerodynamic matrix alone.
-    double dmu = 0.0;
-    bool dmu_ok = dvg.ok;
-    if (dvg.ok && dvg.diverges) {
-      const double h = 1e-6 * (space_.upper()(i) - space_.lower()(i));
-      Eigen::VectorXd xp = x, xm = x;
-      xp(i) += h;
-      xm(i) -= h;
-      const Problem pp = space_.Apply(xp), pm = space_.Apply(xm);
-      const BeamModel bp(pp), bm(pm);
-      const std::vector<Lump> lp = BuildLumps(pp, bp), lm = BuildLumps(pm, bm);
-      std::vector<double> sp, sm;
-      for (const auto& l : lp) sp.push_back(l.x_m);
-      for (const auto& l : lm) sm.push_back(l.x_m);
-      if (sp.size() == dvg.stations.size() && sm.size() == dvg.stations.size()) {
-        Eigen::MatrixXd dC = WeightedFlexibility(model, dvg.stations, weight);
-        if (sp != dvg.stations || sm != dvg.stations)
-          dC += (FlexibilityMatrix(model, sp) - FlexibilityMatrix(model, sm)) / (2.0 * h);
-        const InfluenceResult ip = ComputeInfluence(bp, sp), im = ComputeInfluence(bm, sm);
-        const AeroSystem ap = BuildAeroSystem(pp, bp, lp, ip.K), am = BuildAeroSystem(pm, bm, lm, im.K);
-        const Eigen::VectorXd zero = Eigen::VectorXd::Zero(dvg.A.rows());
-        const Eigen::MatrixXd dA = (EvaluateStaticAero(ap, 1.0, dvg.alpha_p, zero).dQdq -
-                                    EvaluateStaticAero(am, 1.0, dvg.alpha_p, zero).dQdq) /
-                                   (2.0 * h);
-        dmu = dvg.psi.dot((dC * dvg.A + dvg.C * dA) * dvg.phi) / dvg.denominator;
-      } else {
-        dmu_ok = false;
-      }
-    }
-    // Objective.
-    {
-      double dJ = 0.0;
-      bool ok = true;
-      std::size_t tip_index = 0;
-      for (std::size_t k = 0; k < o.objective.size() && ok; ++k) {
-        const ObjectiveTerm& t = o.objective[k];
-        const double c = t.weight / scales_[k];
-        switch (t.kind) {
-          case ObjectiveKind::kTipDeflection:
-          case ObjectiveKind::kTipRotation: {
-            const Tip& tip = tips[tip_index++];
-            if (!tip.ok) {
-              ok = false;
-              break;
-            }
-            const Eigen::MatrixXd dC = WeightedFlexibility(model, tip.stations, weight);
-            const auto ns = static_cast<Eigen::Index>(tip.stations.size());
-            const bool is_z = t.kind == ObjectiveKind::kTipDeflection;
-            const double v = is_z ? tip.z : tip.theta;
-            const double dv = dC.row(is_z ? 0 : ns).dot(tip.loads);
-            dJ += c * (v < 0 ? -dv : dv);
-            break;
-          }
-          case ObjectiveKind::kMass: dJ += c * dmass; break;
-          case ObjectiveKind::kFrequency:
-            if (t.frequency_model != FrequencyModel::kLumped || !dfreq_ok) ok = false;
-            dJ -= c * dfreq;
-            break;
-          default: ok = false;
-        }
-      }
-      if (ok) {
-        (*grad)(i) = dJ;
-        d[0] = 1;
-      }
-    }
-    // Constraints.
     for (std::size_t j = 0; j < m; ++j) {
       const ConstraintValue& c = e.constraints[j];
       double v = 0.0;
@@ -412,15 +449,15 @@ void Evaluator::AnalyticGradients(const Eigen::VectorXd& x, const Evaluation& e,
           if (ok) v = row->gradient[static_cast<std::size_t>(i)];
           break;
         }
-        case ConstraintKind::kMass: v = dmass / c.limit; break;
+        case ConstraintKind::kMass: v = dv.mass / c.limit; break;
         case ConstraintKind::kDivergence:
-          ok = dmu_ok;
-          v = (1.0 + *oc.min_divergence_margin) * p.aerodynamics->q_max_Pa * dmu;
+          ok = dv.divergence.has_value();
+          if (ok) v = (1.0 + *oc.min_divergence_margin) * p.aerodynamics->q_max_Pa * *dv.divergence;
           break;
         case ConstraintKind::kFrequency:
           // Analytic for the lumped frequency; the reference's by differences.
-          ok = oc.frequency_model == FrequencyModel::kLumped && dfreq_ok;
-          v = -dfreq / c.limit;
+          ok = oc.frequency_model == FrequencyModel::kLumped && dv.frequency.has_value();
+          if (ok) v = -*dv.frequency / c.limit;
           break;
         case ConstraintKind::kSettling:
         case ConstraintKind::kTransientStress:
