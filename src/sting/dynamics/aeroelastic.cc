@@ -362,6 +362,113 @@ double Bisect(double lo, double hi, const std::function<bool(double)>& bad) {
   return hi;
 }
 
+// The tracking grid from q = 0: it holds every output pressure, with at
+// most 40 steps between outputs.
+std::vector<double> TrackingGrid(const std::vector<double>& outputs) {
+  std::vector<double> grid = {0.0};
+  for (double q : outputs) {
+    const double last = grid.back();
+    const int steps =
+        q > last ? std::max(1, static_cast<int>(std::ceil(40.0 * (q - last) / std::max(q, 1e-300)))) : 0;
+    for (int k = 1; k <= steps; ++k) grid.push_back(last + (q - last) * k / steps);
+  }
+  return grid;
+}
+
+// One output pressure's roots of the first `count` tracked modes: the
+// damped and undamped frequencies and damping ratio of a complex pair, or
+// of two real roots (omega_n^2 = la lb, zeta = -(la + lb) / (2 omega_n)).
+void RecordModes(double q, const Linear& lin, const std::vector<Track>& t, std::size_t count,
+                 AeroelasticResult& res) {
+  res.q_Pa.push_back(q);
+  res.trimmed.push_back(lin.trimmed);
+  res.equilibrium_residual.push_back(lin.trimmed ? lin.residual : kNaN);
+  const std::size_t before = res.q_Pa.size() - 1;
+  for (std::size_t k = 0; k < std::min(count, t.size()); ++k) {
+    const Track& tr = t[k];
+    if (k == res.modes.size()) {  // a mode that came in at a higher q
+      AeroelasticMode fresh;
+      fresh.structural_frequency_Hz = kNaN;
+      fresh.frequency_Hz.assign(before, kNaN);
+      fresh.undamped_frequency_Hz.assign(before, kNaN);
+      fresh.damping_ratio.assign(before, kNaN);
+      fresh.real_part.assign(before, kNaN);
+      fresh.overdamped.assign(before, false);
+      fresh.roots.assign(before, {cd(kNaN), cd(kNaN)});
+      res.modes.push_back(fresh);
+    }
+    AeroelasticMode& m = res.modes[k];
+    m.roots.emplace_back(tr.a.lambda, tr.b.lambda);
+    m.overdamped.push_back(!tr.complex && !tr.single);
+    if (tr.single) {
+      m.frequency_Hz.push_back(0.0);
+      m.undamped_frequency_Hz.push_back(kNaN);
+      m.damping_ratio.push_back(kNaN);
+      m.real_part.push_back(tr.a.lambda.real());
+    } else if (tr.complex) {
+      const double wn = std::abs(tr.a.lambda);
+      m.frequency_Hz.push_back(std::fabs(tr.a.lambda.imag()) / kTwoPi);
+      m.undamped_frequency_Hz.push_back(wn / kTwoPi);
+      m.damping_ratio.push_back(-tr.a.lambda.real() / wn);
+      m.real_part.push_back(tr.a.lambda.real());
+    } else {
+      const double la = tr.a.lambda.real(), lb = tr.b.lambda.real();
+      // A root within roundoff of zero (at q_D itself) is zero: omega_n = 0
+      // and no damping ratio, rather than the ratio of two roundoffs.
+      const double small = std::min(std::fabs(la), std::fabs(lb));
+      const double p = small <= 1e-7 * std::max(std::fabs(la), std::fabs(lb)) ? 0.0 : la * lb;
+      m.frequency_Hz.push_back(0.0);
+      m.undamped_frequency_Hz.push_back(p > 0.0 ? std::sqrt(p) / kTwoPi : p == 0.0 ? 0.0 : kNaN);
+      m.damping_ratio.push_back(p > 0.0 ? -(la + lb) / (2.0 * std::sqrt(p)) : kNaN);
+      m.real_part.push_back(std::max(la, lb));
+    }
+  }
+}
+
+// Follows the tracks from q0 to q1, halving the step (at most kMaxHalvings
+// times) where the roots cannot be matched; `lin` and `sp` end as q1's.
+std::vector<Track> AdvanceTracks(const FrozenFlow& flow, const Eigen::MatrixXd& K, double q0,
+                                 const std::vector<Track>& t0, double q1, int depth, Linear* lin, Spectrum* sp,
+                                 int& evaluations) {
+  *lin = flow.At(q1);
+  ++evaluations;
+  *sp = Solve(*lin);
+  std::vector<Track> t1;
+  if (Match(t0, *sp, K, depth >= kMaxHalvings, &t1)) return t1;
+  if (depth >= kMaxHalvings)
+    throw NumericalError(fmt::format("the modes could not be followed from q = {:.6g} to "
+                                     "{:.6g} Pa (fewer finite roots: the mass matrix with the "
+                                     "aerodynamic acceleration terms may turn singular)",
+                                     q0, q1));
+  const double mid = 0.5 * (q0 + q1);
+  Linear lm;
+  Spectrum sm;
+  const std::vector<Track> tm = AdvanceTracks(flow, K, q0, t0, mid, depth + 1, &lm, &sm, evaluations);
+  return AdvanceTracks(flow, K, mid, tm, q1, depth + 1, lin, sp, evaluations);
+}
+
+// Divergence: the first sign change of det(-F_q) on [0, q_search], found
+// on 64 intervals and bisected.
+void FindDivergence(const FrozenFlow& flow, double q_search, AeroelasticResult& res) {
+  res.q_search_Pa = q_search;
+  if (!(q_search > 0.0)) return;
+  auto diverged = [&](double q) { return DetSign(flow.At(q, false).Fq) < 0; };
+  constexpr int kScan = 64;
+  if (diverged(0.0)) {
+    res.q_divergence_Pa = 0.0;
+    return;
+  }
+  double lo = 0.0;
+  for (int k = 1; k <= kScan; ++k) {
+    const double q = q_search * k / kScan;
+    if (diverged(q)) {
+      res.q_divergence_Pa = Bisect(lo, q, diverged);
+      return;
+    }
+    lo = q;
+  }
+}
+
 }  // namespace
 
 AeroelasticResult SolveAeroelastic(const Problem& problem, const BeamModel& model,
@@ -375,23 +482,11 @@ AeroelasticResult SolveAeroelastic(const Problem& problem, const BeamModel& mode
                          d.coulomb_moment.Any();
   const FrozenFlow flow(problem, model, system, C, request);
   const Eigen::MatrixXd K = C.inverse();
-  auto spectrum = [&](double q, Linear* L) {
-    *L = flow.At(q);
-    ++res.tracking_points;
-    return Solve(*L);
-  };
 
-  // Tracking from q = 0 over a grid that holds every output pressure, with
-  // at most 40 steps between outputs.
-  std::vector<double> grid = {0.0};
-  for (double q : request.q_Pa) {
-    const double last = grid.back();
-    const int steps = q > last ? std::max(1, static_cast<int>(std::ceil(40.0 * (q - last) /
-                                                                       std::max(q, 1e-300)))) : 0;
-    for (int k = 1; k <= steps; ++k) grid.push_back(last + (q - last) * k / steps);
-  }
-  Linear L;
-  Spectrum s = spectrum(0.0, &L);
+  const std::vector<double> grid = TrackingGrid(request.q_Pa);
+  Linear L = flow.At(0.0);
+  ++res.tracking_points;
+  Spectrum s = Solve(L);
   res.generalized = s.generalized;
   res.infinite_roots = s.infinite;
   std::vector<Track> tracks = InitialTracks(s, K);
@@ -401,84 +496,22 @@ AeroelasticResult SolveAeroelastic(const Problem& problem, const BeamModel& mode
     res.modes.emplace_back();
     res.modes.back().structural_frequency_Hz = NaturalFrequency(tracks[k]) / kTwoPi;
   }
-  auto record = [&](double q, const Linear& lin, const std::vector<Track>& t) {
-    res.q_Pa.push_back(q);
-    res.trimmed.push_back(lin.trimmed);
-    res.equilibrium_residual.push_back(lin.trimmed ? lin.residual : kNaN);
-    const std::size_t before = res.q_Pa.size() - 1;
-    for (std::size_t k = 0; k < std::min(count, t.size()); ++k) {
-      const Track& tr = t[k];
-      if (k == res.modes.size()) {  // a mode that came in at a higher q
-        AeroelasticMode fresh;
-        fresh.structural_frequency_Hz = kNaN;
-        fresh.frequency_Hz.assign(before, kNaN);
-        fresh.undamped_frequency_Hz.assign(before, kNaN);
-        fresh.damping_ratio.assign(before, kNaN);
-        fresh.real_part.assign(before, kNaN);
-        fresh.overdamped.assign(before, false);
-        fresh.roots.assign(before, {cd(kNaN), cd(kNaN)});
-        res.modes.push_back(fresh);
-      }
-      AeroelasticMode& m = res.modes[k];
-      m.roots.emplace_back(tr.a.lambda, tr.b.lambda);
-      m.overdamped.push_back(!tr.complex && !tr.single);
-      if (tr.single) {
-        m.frequency_Hz.push_back(0.0);
-        m.undamped_frequency_Hz.push_back(kNaN);
-        m.damping_ratio.push_back(kNaN);
-        m.real_part.push_back(tr.a.lambda.real());
-      } else if (tr.complex) {
-        const double wn = std::abs(tr.a.lambda);
-        m.frequency_Hz.push_back(std::fabs(tr.a.lambda.imag()) / kTwoPi);
-        m.undamped_frequency_Hz.push_back(wn / kTwoPi);
-        m.damping_ratio.push_back(-tr.a.lambda.real() / wn);
-        m.real_part.push_back(tr.a.lambda.real());
-      } else {
-        const double la = tr.a.lambda.real(), lb = tr.b.lambda.real();
-        // A root within roundoff of zero (at q_D itself) is zero: omega_n = 0
-        // and no damping ratio, rather than the ratio of two roundoffs.
-        const double small = std::min(std::fabs(la), std::fabs(lb));
-        const double p = small <= 1e-7 * std::max(std::fabs(la), std::fabs(lb)) ? 0.0 : la * lb;
-        m.frequency_Hz.push_back(0.0);
-        m.undamped_frequency_Hz.push_back(p > 0.0 ? std::sqrt(p) / kTwoPi : p == 0.0 ? 0.0 : kNaN);
-        m.damping_ratio.push_back(p > 0.0 ? -(la + lb) / (2.0 * std::sqrt(p)) : kNaN);
-        m.real_part.push_back(std::max(la, lb));
-      }
-    }
-  };
   auto is_output = [&](double q) {
     return std::find(request.q_Pa.begin(), request.q_Pa.end(), q) != request.q_Pa.end();
   };
   // The state's theta_1 is that of the model lump (the first body's).
   const int model_dof = system.n + (system.bodies.empty() ? 0 : system.bodies.front().lump);
   auto record_point = [&](double q, const Linear& lin, const std::vector<Track>& t) {
-    record(q, lin, t);
+    RecordModes(q, lin, t, count, res);
     res.theta_1_rad.push_back(lin.x(model_dof));
   };
   if (is_output(0.0)) record_point(0.0, L, tracks);
-  std::function<std::vector<Track>(double, const std::vector<Track>&, double, int, Linear*,
-                                   Spectrum*)>
-      advance = [&](double q0, const std::vector<Track>& t0, double q1, int depth, Linear* lin,
-                    Spectrum* sp) -> std::vector<Track> {
-    *sp = spectrum(q1, lin);
-    std::vector<Track> t1;
-    if (Match(t0, *sp, K, depth >= kMaxHalvings, &t1)) return t1;
-    if (depth >= kMaxHalvings)
-      throw NumericalError(fmt::format("the modes could not be followed from q = {:.6g} to "
-                                       "{:.6g} Pa (fewer finite roots: the mass matrix with the "
-                                       "aerodynamic acceleration terms may turn singular)",
-                                       q0, q1));
-    const double mid = 0.5 * (q0 + q1);
-    Linear lm;
-    Spectrum sm;
-    const std::vector<Track> tm = advance(q0, t0, mid, depth + 1, &lm, &sm);
-    return advance(mid, tm, q1, depth + 1, lin, sp);
-  };
   bool flutter_found = false;
   for (std::size_t g = 1; g < grid.size(); ++g) {
     Linear lin;
     Spectrum sp;
-    const std::vector<Track> next = advance(grid[g - 1], tracks, grid[g], 0, &lin, &sp);
+    const std::vector<Track> next =
+        AdvanceTracks(flow, K, grid[g - 1], tracks, grid[g], 0, &lin, &sp, res.tracking_points);
     if (!flutter_found && Flutters(sp)) {
       flutter_found = true;
       res.q_flutter_Pa = Bisect(grid[g - 1], grid[g], [&](double q) {
@@ -497,26 +530,7 @@ AeroelasticResult SolveAeroelastic(const Problem& problem, const BeamModel& mode
     if (is_output(grid[g])) record_point(grid[g], lin, tracks);
   }
   res.finite_modes = static_cast<int>(tracks.size());
-
-  // Divergence: the first sign change of det(-F_q) on [0, q_search].
-  res.q_search_Pa = request.q_search_Pa;
-  if (request.q_search_Pa > 0.0) {
-    auto diverged = [&](double q) { return DetSign(flow.At(q, false).Fq) < 0; };
-    constexpr int kScan = 64;
-    double lo = 0.0;
-    if (!diverged(0.0)) {
-      for (int k = 1; k <= kScan; ++k) {
-        const double q = request.q_search_Pa * k / kScan;
-        if (diverged(q)) {
-          res.q_divergence_Pa = Bisect(lo, q, diverged);
-          break;
-        }
-        lo = q;
-      }
-    } else {
-      res.q_divergence_Pa = 0.0;
-    }
-  }
+  FindDivergence(flow, request.q_search_Pa, res);
   return res;
 }
 

@@ -127,16 +127,35 @@ TransientModel::TransientModel(const Problem& problem, const BeamModel& model,
   // are those of the stiffness condensation -K_mm^-1 K_ms q_s.
   for (int k = 0; k < N; ++k)
     if (M0_(k, k) == 0.0) massless_.push_back(k);
+  if (modes.frequencies_Hz.empty()) throw NumericalError("the lumped system has no mass: no motion to simulate");
+  RetainModes(modes);
+  BuildDamping(modes);
+  BuildFriction();
+  // Aerodynamics.
+  aero_ = BuildAeroSystem(problem, model, lumps_, K_);
+  if (!aero_.bodies.empty()) model_lump_ = aero_.bodies.front().lump;
+  if (problem.aerodynamics && !problem.aerodynamics->bodies.empty()) {
+    const AeroBody& b = problem.aerodynamics->bodies.front();
+    coupled_ = aero_.sum_C != 0.0 && (b.CN_alphadot != 0.0) &&
+               !problem.aerodynamics->measured_normal.has_value();
+  }
+  if (!massless_.empty()) CheckMassless(settings.damping);
+  BuildStressMaps(stations);
+}
+
+// All finite modes, or the first modal_count, or those up to the cutoff
+// (at least one); a reduced model runs in their basis.
+void TransientModel::RetainModes(const ModalResult& modes) {
+  const int N = 2 * n_;
   const int finite = static_cast<int>(modes.frequencies_Hz.size());
-  if (finite == 0) throw NumericalError("the lumped system has no mass: no motion to simulate");
   f_min_ = modes.frequencies_Hz.front();
   f_max_ = modes.frequencies_Hz.back();
   int retained = finite;
-  if (settings.modal_count > 0) retained = std::min(settings.modal_count, finite);
-  if (settings.modal_cutoff_Hz > 0.0) {
+  if (settings_.modal_count > 0) retained = std::min(settings_.modal_count, finite);
+  if (settings_.modal_cutoff_Hz > 0.0) {
     retained = 0;
     while (retained < finite &&
-           modes.frequencies_Hz[static_cast<std::size_t>(retained)] <= settings.modal_cutoff_Hz)
+           modes.frequencies_Hz[static_cast<std::size_t>(retained)] <= settings_.modal_cutoff_Hz)
       ++retained;
     retained = std::max(retained, 1);
   }
@@ -144,30 +163,37 @@ TransientModel::TransientModel(const Problem& problem, const BeamModel& model,
   basis_ = reduced_ ? Eigen::MatrixXd(modes.shapes.leftCols(retained))
                     : Eigen::MatrixXd(Eigen::MatrixXd::Identity(N, N));
   f_retained_ = modes.frequencies_Hz[static_cast<std::size_t>(retained - 1)];
-  // Viscous damping: Rayleigh a M + b K, and modal M Phi diag(2 zeta w) Phi^T M
-  // (Phi mass-normalised), which gives mode k exactly the ratio zeta_k.
-  const DampingSettings& d = settings.damping;
+}
+
+// Viscous damping: Rayleigh a M + b K, and modal M Phi diag(2 zeta w) Phi^T M
+// (Phi mass-normalised), which gives mode k exactly the ratio zeta_k.
+void TransientModel::BuildDamping(const ModalResult& modes) {
+  const DampingSettings& d = settings_.damping;
   damping_ = d.rayleigh_mass * M0_ + d.rayleigh_stiffness * K_;
-  if (!d.modal_ratios.empty()) {
-    Eigen::VectorXd g(finite);
-    for (int k = 0; k < finite; ++k) {
-      const double zeta = d.modal_ratios[std::min<std::size_t>(static_cast<std::size_t>(k),
-                                                               d.modal_ratios.size() - 1)];
-      g(k) = 2.0 * zeta * 2.0 * std::numbers::pi * modes.frequencies_Hz[static_cast<std::size_t>(k)];
-    }
-    const Eigen::MatrixXd MP = M0_ * modes.shapes;
-    damping_ += MP * g.asDiagonal() * MP.transpose();
+  if (d.modal_ratios.empty()) return;
+  const int finite = static_cast<int>(modes.frequencies_Hz.size());
+  Eigen::VectorXd g(finite);
+  for (int k = 0; k < finite; ++k) {
+    const double zeta =
+        d.modal_ratios[std::min<std::size_t>(static_cast<std::size_t>(k), d.modal_ratios.size() - 1)];
+    g(k) = 2.0 * zeta * 2.0 * std::numbers::pi * modes.frequencies_Hz[static_cast<std::size_t>(k)];
   }
-  // Friction per DOF.
+  const Eigen::MatrixXd MP = M0_ * modes.shapes;
+  damping_ += MP * g.asDiagonal() * MP.transpose();
+}
+
+// Friction per DOF: a constant level (kind 1) or a fraction of the
+// internal load (kind 2, the report's FCOF/FCOM), never both on one kind.
+void TransientModel::BuildFriction() {
+  const DampingSettings& d = settings_.damping;
+  const int N = 2 * n_;
   friction_kind_.assign(static_cast<std::size_t>(N), 0);
   friction_value_.assign(static_cast<std::size_t>(N), 0.0);
-  auto set = [&](const PerLump& constant, const PerLump& fraction, int offset,
-                 const char* names) {
+  auto set = [&](const PerLump& constant, const PerLump& fraction, int offset, const char* names) {
     if (constant.Any() && fraction.Any())
-      throw InputError(problem.file, fraction.pointer,
-                       fmt::format("give either {}, not both", names));
-    const auto c = Expand(constant, n_, problem.file);
-    const auto f = Expand(fraction, n_, problem.file);
+      throw InputError(problem_.file, fraction.pointer, fmt::format("give either {}, not both", names));
+    const auto c = Expand(constant, n_, problem_.file);
+    const auto f = Expand(fraction, n_, problem_.file);
     for (int i = 0; i < n_; ++i) {
       const auto k = static_cast<std::size_t>(offset + i);
       if (c[static_cast<std::size_t>(i)] > 0.0) {
@@ -181,17 +207,15 @@ TransientModel::TransientModel(const Problem& problem, const BeamModel& model,
   };
   set(d.coulomb_force, d.fcof, 0, "coulomb_force or fcof");
   set(d.coulomb_moment, d.fcom, n_, "coulomb_moment or fcom");
-  // Aerodynamics.
-  aero_ = BuildAeroSystem(problem, model, lumps_, K_);
-  if (!aero_.bodies.empty()) model_lump_ = aero_.bodies.front().lump;
-  if (problem.aerodynamics && !problem.aerodynamics->bodies.empty()) {
-    const AeroBody& b = problem.aerodynamics->bodies.front();
-    coupled_ = aero_.sum_C != 0.0 && (b.CN_alphadot != 0.0) &&
-               !problem.aerodynamics->measured_normal.has_value();
-  }
-  if (!massless_.empty()) CheckMassless(d);
-  // Stress samples: lump stations, section ends (both sides) and three
-  // interior points of every interval between them.
+}
+
+// Stress samples: lump stations, section ends (both sides) and three
+// interior points of every interval between them; the bending moment there
+// is a row of S K q (S the lever arms of the lumps outboard), the root's of
+// root K q.
+void TransientModel::BuildStressMaps(const std::vector<double>& stations) {
+  const BeamModel& model = model_;
+  const int N = 2 * n_;
   std::vector<double> breaks = {0.0, length_};
   for (int k = 1; k < model.section_count(); ++k) breaks.push_back(model.section_start(k));
   for (double a : stations)

@@ -67,6 +67,8 @@
 
 namespace sting {
 
+struct ModalResult;  // beam/modes.h
+
 struct SeriesSummary {
   double peak = 0.0;          // the value of largest magnitude
   double time_of_peak = 0.0;
@@ -248,6 +250,13 @@ class TransientModel {
   void Assemble(TransientWorkspace& w, double t, const Eigen::VectorXd& q,
                 const Eigen::VectorXd& v, const std::vector<int>& modes, Eigen::VectorXd* f,
                 std::vector<Eigen::Matrix2d>* block, Eigen::MatrixXd* coupling) const;
+  // The construction's steps: the retained modes and basis, the viscous
+  // damping matrix, the friction law of each DOF, the stress samples and
+  // their maps from q.
+  void RetainModes(const ModalResult& modes);
+  void BuildDamping(const ModalResult& modes);
+  void BuildFriction();
+  void BuildStressMaps(const std::vector<double>& stations);
   void CheckMassless(const DampingSettings& d);
   void CondenseMassless(TransientWorkspace& w, double t, Eigen::VectorXd& q,
                         const Eigen::VectorXd& v, const std::vector<int>& modes) const;

@@ -190,6 +190,109 @@ std::vector<std::string> ReferencedFiles(const nlohmann::json& problem, const st
   return files;
 }
 
+namespace {
+
+nlohmann::json ObjectiveTermsJson(const OptimizeSettings& o, const Evaluation& e, const UnitConverter& u) {
+  nlohmann::json terms = nlohmann::json::array();
+  for (std::size_t k = 0; k < o.objective.size(); ++k) {
+    const ObjectiveTerm& t = o.objective[k];
+    const QK kind = ObjectiveKindUnit(t.kind);
+    nlohmann::json tj = {{"type", ObjectiveName(t.kind)}, {"weight", t.weight}};
+    if (k < e.terms.size()) tj["value"] = NumberOrNull(u(e.terms[k], kind));
+    tj["unit"] = u.label(kind);
+    if (!t.load_case.empty()) tj["load_case"] = t.load_case;
+    terms.push_back(tj);
+  }
+  return terms;
+}
+
+nlohmann::json VariablesJson(const OptimizeSettings& o, const Eigen::VectorXd& x_opt, const UnitConverter& u) {
+  nlohmann::json vars = nlohmann::json::array();
+  for (std::size_t i = 0; i < o.variables.size(); ++i) {
+    const DesignVariable& v = o.variables[i];
+    const double x = x_opt(static_cast<Eigen::Index>(i));
+    const double range = v.upper - v.lower;
+    vars.push_back({{"section", v.section},
+                    {"field", ToString(v.field)},
+                    {"value", u(x, QK::kLength)},
+                    {"lower", u(v.lower, QK::kLength)},
+                    {"upper", u(v.upper, QK::kLength)},
+                    {"at_bound", x <= v.lower + 1e-6 * range   ? "lower"
+                                 : x >= v.upper - 1e-6 * range ? "upper"
+                                                               : "none"}});
+  }
+  return vars;
+}
+
+nlohmann::json ConstraintsJson(const Recheck& recheck, const std::vector<double>& multipliers,
+                               const UnitConverter& u) {
+  nlohmann::json cons = nlohmann::json::array();
+  const auto& ce = recheck.evaluation.constraints;
+  for (std::size_t k = 0; k < ce.size(); ++k) {
+    const ConstraintValue& c = ce[k];
+    const QK kind = KindOf(c);
+    nlohmann::json cj = {{"name", c.name},
+                         {"kind", ToString(c.kind)},
+                         {"g", NumberOrNull(c.value)},
+                         {"equality", c.equality},
+                         {"quantity", NumberOrNull(u(c.quantity, kind))},
+                         {"limit", NumberOrNull(u(c.limit, kind))},
+                         {"unit", kind == QK::kDimensionless ? "" : u.label(kind)},
+                         {"satisfied", c.equality ? std::fabs(c.value) <= 1e-6 : c.value <= 1e-6},
+                         {"active", std::find(recheck.active.begin(), recheck.active.end(),
+                                              c.name) != recheck.active.end()}};
+    cj["multiplier"] = k < multipliers.size() ? NumberOrNull(multipliers[k]) : nlohmann::json();
+    cons.push_back(cj);
+  }
+  return cons;
+}
+
+nlohmann::json CandidatesJson(const std::vector<CandidateResult>& candidates) {
+  nlohmann::json cands = nlohmann::json::array();
+  for (const CandidateResult& c : candidates) {
+    nlohmann::json cj = {{"materials", c.material_names},
+                         {"objective", c.evaluation.ok ? NumberOrNull(c.evaluation.objective)
+                                                       : nlohmann::json()},
+                         {"feasible", c.feasible},
+                         {"max_violation", c.evaluation.ok ? NumberOrNull(c.evaluation.max_violation)
+                                                           : nlohmann::json()},
+                         {"status", c.status},
+                         {"evaluations", c.evaluations},
+                         {"active_constraints", ActiveConstraints(c.evaluation)},
+                         {"interrupted", c.interrupted}};
+    if (!c.error.empty()) cj["error"] = c.error;
+    cands.push_back(cj);
+  }
+  return cands;
+}
+
+nlohmann::json ResponsesJson(const OptimizeSettings& o, const Evaluation& e, const UnitConverter& u) {
+  nlohmann::json r = {{"mass", u(e.mass_kg, QK::kMass)}};
+  for (const ObjectiveTerm& t : o.objective) {
+    if (t.kind == ObjectiveKind::kTipDeflection) r["tip_deflection"] = u(e.tip_deflection_m, QK::kLength);
+    if (t.kind == ObjectiveKind::kTipRotation) r["tip_rotation"] = u(e.tip_rotation_rad, QK::kAngle);
+  }
+  if (e.frequency_Hz > 0) r["frequency"] = e.frequency_Hz;
+  if (e.q_divergence_Pa) r["q_divergence"] = u(*e.q_divergence_Pa, QK::kStress);
+  return r;
+}
+
+// What the run found, in a sentence.
+std::string OutcomeMessage(const OptimizeResult& result, const CandidateResult& w, const Recheck& recheck) {
+  if (result.interrupted)
+    return std::string("interrupted: the best design so far, ") + (recheck.feasible ? "feasible" : "not feasible");
+  if (recheck.feasible && !w.solver_success)
+    return "the design satisfies every constraint, but the solver did not converge (" + w.status +
+           "): it is not shown optimal";
+  if (recheck.feasible) return "the design satisfies every constraint";
+  std::vector<std::string> violated;
+  for (const auto& c : recheck.evaluation.constraints)
+    if ((c.equality ? std::fabs(c.value) : c.value) > 1e-6) violated.push_back(c.name);
+  return "no feasible design: violated " + fmt::format("{}", fmt::join(violated, ", "));
+}
+
+}  // namespace
+
 nlohmann::json OptimizeJson(const Problem& problem, const OptimizeResult& result,
                             const nlohmann::json& design, const Recheck& recheck) {
   const UnitConverter u{problem.units};
@@ -211,73 +314,15 @@ nlohmann::json OptimizeJson(const Problem& problem, const OptimizeResult& result
   }());
   j["method"] = result.method;
   j["interrupted"] = result.interrupted;
-  j["solver"] = {{"library", o.solver.library == OptimizerLibrary::kIpopt ? "ipopt" : "nlopt"},
+  j["solver"] = {{"library", NameOf(kOptimizerLibraryNames, o.solver.library)},
                  {"algorithm", o.solver.library == OptimizerLibrary::kIpopt ? "ipopt" : o.solver.algorithm},
                  {"tolerance", o.solver.tolerance},
                  {"multistart", o.solver.multistart}};
   j["seconds"] = result.seconds;
-  nlohmann::json terms = nlohmann::json::array();
-  for (std::size_t k = 0; k < o.objective.size(); ++k) {
-    const ObjectiveTerm& t = o.objective[k];
-    const QK kind = ObjectiveKindUnit(t.kind);
-    nlohmann::json tj = {{"type", ObjectiveName(t.kind)}, {"weight", t.weight}};
-    if (k < recheck.evaluation.terms.size())
-      tj["value"] = NumberOrNull(u(recheck.evaluation.terms[k], kind));
-    tj["unit"] = u.label(kind);
-    if (!t.load_case.empty()) tj["load_case"] = t.load_case;
-    terms.push_back(tj);
-  }
-  j["objective_terms"] = terms;
-  nlohmann::json vars = nlohmann::json::array();
-  for (std::size_t i = 0; i < o.variables.size(); ++i) {
-    const DesignVariable& v = o.variables[i];
-    const double x = w.x(static_cast<Eigen::Index>(i));
-    const double range = v.upper - v.lower;
-    vars.push_back({{"section", v.section},
-                    {"field", ToString(v.field)},
-                    {"value", u(x, QK::kLength)},
-                    {"lower", u(v.lower, QK::kLength)},
-                    {"upper", u(v.upper, QK::kLength)},
-                    {"at_bound", x <= v.lower + 1e-6 * range   ? "lower"
-                                 : x >= v.upper - 1e-6 * range ? "upper"
-                                                               : "none"}});
-  }
-  j["variables"] = vars;
-  nlohmann::json cons = nlohmann::json::array();
-  const auto& ce = recheck.evaluation.constraints;
-  for (std::size_t k = 0; k < ce.size(); ++k) {
-    const ConstraintValue& c = ce[k];
-    const QK kind = KindOf(c);
-    nlohmann::json cj = {{"name", c.name},
-                         {"kind", ToString(c.kind)},
-                         {"g", NumberOrNull(c.value)},
-                         {"equality", c.equality},
-                         {"quantity", NumberOrNull(u(c.quantity, kind))},
-                         {"limit", NumberOrNull(u(c.limit, kind))},
-                         {"unit", kind == QK::kDimensionless ? "" : u.label(kind)},
-                         {"satisfied", c.equality ? std::fabs(c.value) <= 1e-6 : c.value <= 1e-6},
-                         {"active", std::find(recheck.active.begin(), recheck.active.end(),
-                                              c.name) != recheck.active.end()}};
-    cj["multiplier"] = k < w.multipliers.size() ? NumberOrNull(w.multipliers[k]) : nlohmann::json();
-    cons.push_back(cj);
-  }
-  j["constraints"] = cons;
-  nlohmann::json cands = nlohmann::json::array();
-  for (const CandidateResult& c : result.candidates) {
-    nlohmann::json cj = {{"materials", c.material_names},
-                         {"objective", c.evaluation.ok ? NumberOrNull(c.evaluation.objective)
-                                                       : nlohmann::json()},
-                         {"feasible", c.feasible},
-                         {"max_violation", c.evaluation.ok ? NumberOrNull(c.evaluation.max_violation)
-                                                           : nlohmann::json()},
-                         {"status", c.status},
-                         {"evaluations", c.evaluations},
-                         {"active_constraints", ActiveConstraints(c.evaluation)},
-                         {"interrupted", c.interrupted}};
-    if (!c.error.empty()) cj["error"] = c.error;
-    cands.push_back(cj);
-  }
-  j["candidates"] = cands;
+  j["objective_terms"] = ObjectiveTermsJson(o, recheck.evaluation, u);
+  j["variables"] = VariablesJson(o, w.x, u);
+  j["constraints"] = ConstraintsJson(recheck, w.multipliers, u);
+  j["candidates"] = CandidatesJson(result.candidates);
   j["winner"] = result.winner;
   nlohmann::json history = nlohmann::json::array();
   for (double f : w.history) history.push_back(NumberOrNull(f));
@@ -285,33 +330,8 @@ nlohmann::json OptimizeJson(const Problem& problem, const OptimizeResult& result
   if (result.gradient_check)
     j["gradient_check"] = {{"max_relative_difference", result.gradient_check->max_relative_difference},
                            {"worst", result.gradient_check->worst}};
-  j["responses"] = {{"mass", u(recheck.evaluation.mass_kg, QK::kMass)}};
-  for (const ObjectiveTerm& t : o.objective) {
-    if (t.kind == ObjectiveKind::kTipDeflection)
-      j["responses"]["tip_deflection"] = u(recheck.evaluation.tip_deflection_m, QK::kLength);
-    if (t.kind == ObjectiveKind::kTipRotation)
-      j["responses"]["tip_rotation"] = u(recheck.evaluation.tip_rotation_rad, QK::kAngle);
-  }
-  if (recheck.evaluation.frequency_Hz > 0)
-    j["responses"]["frequency"] = recheck.evaluation.frequency_Hz;
-  if (recheck.evaluation.q_divergence_Pa)
-    j["responses"]["q_divergence"] = u(*recheck.evaluation.q_divergence_Pa, QK::kStress);
-  std::string message;
-  if (result.interrupted) {
-    message = std::string("interrupted: the best design so far, ") +
-              (recheck.feasible ? "feasible" : "not feasible");
-  } else if (recheck.feasible && !w.solver_success) {
-    message = "the design satisfies every constraint, but the solver did not converge (" +
-              w.status + "): it is not shown optimal";
-  } else if (recheck.feasible) {
-    message = "the design satisfies every constraint";
-  } else {
-    std::vector<std::string> violated;
-    for (const auto& c : ce)
-      if ((c.equality ? std::fabs(c.value) : c.value) > 1e-6) violated.push_back(c.name);
-    message = "no feasible design: violated " + fmt::format("{}", fmt::join(violated, ", "));
-  }
-  j["message"] = message;
+  j["responses"] = ResponsesJson(o, recheck.evaluation, u);
+  j["message"] = OutcomeMessage(result, w, recheck);
   j["design"] = design;
   j["units"] = UnitsJson(problem.units);
   return j;
