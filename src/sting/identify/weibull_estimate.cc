@@ -183,12 +183,22 @@ WeibullEstimate BoundEstimate(const WeibullFit& fit, const PivotDistribution& pi
   return e;
 }
 
-std::vector<int> SuspendedRanks(const std::vector<double>& strengths,
-                                const std::vector<bool>& suspended) {
+namespace {
+
+// The specimens' indices from the weakest up (ties in the given order).
+std::vector<std::size_t> AscendingOrder(const std::vector<double>& strengths) {
   std::vector<std::size_t> order(strengths.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return strengths[a] < strengths[b]; });
+  return order;
+}
+
+}  // namespace
+
+std::vector<int> SuspendedRanks(const std::vector<double>& strengths,
+                                const std::vector<bool>& suspended) {
+  const std::vector<std::size_t> order = AscendingOrder(strengths);
   std::vector<int> ranks;
   for (std::size_t r = 0; r < order.size(); ++r)
     if (!suspended.empty() && suspended[order[r]]) ranks.push_back(static_cast<int>(r));
@@ -243,10 +253,7 @@ double EffectiveArea(const Specimen& s, double m) {
 
 std::vector<PlotPosition> PlotPositions(const std::vector<double>& strengths,
                                         const std::vector<bool>& suspended) {
-  std::vector<std::size_t> order(strengths.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return strengths[a] < strengths[b]; });
+  const std::vector<std::size_t> order = AscendingOrder(strengths);
   const double n = static_cast<double>(strengths.size());
   std::vector<PlotPosition> out;
   double rank = 0.0;

@@ -335,28 +335,19 @@ std::vector<LoadCase> ReadLoadCases(const JsonNode& node, double length) {
                          c.name));
     }
     if (auto sw = e.Find("self_weight")) c.self_weight = sw->Bool();
-    if (auto forces = e.Find("forces")) {
-      for (const JsonNode& f : forces->Elements()) {
-        f.ExpectObject({"x", "fz"});
-        PointForce pf;
-        const JsonNode xn = f.At("x");
-        pf.x_m = Coordinate(xn);
-        CheckStation(xn, pf.x_m, length, "the force");
-        pf.fz_N = f.At("fz").Quantity(QK::kForce);
-        c.forces.push_back(pf);
-      }
-    }
-    if (auto moments = e.Find("moments")) {
-      for (const JsonNode& m : moments->Elements()) {
-        m.ExpectObject({"x", "my"});
-        PointMoment pm;
-        const JsonNode xn = m.At("x");
-        pm.x_m = Coordinate(xn);
-        CheckStation(xn, pm.x_m, length, "the moment");
-        pm.my_Nm = m.At("my").Quantity(QK::kMoment);
-        c.moments.push_back(pm);
-      }
-    }
+    // Point loads: a station on the sting and a value each.
+    auto point_loads = [&](const char* key, const char* value_key, QK kind, const char* what, auto& out) {
+      if (auto list = e.Find(key))
+        for (const JsonNode& f : list->Elements()) {
+          f.ExpectObject({"x", value_key});
+          const JsonNode xn = f.At("x");
+          const double x = Coordinate(xn);
+          CheckStation(xn, x, length, what);
+          out.push_back({x, f.At(value_key).Quantity(kind)});
+        }
+    };
+    point_loads("forces", "fz", QK::kForce, "the force", c.forces);
+    point_loads("moments", "my", QK::kMoment, "the moment", c.moments);
     cases.push_back(c);
   }
   return cases;

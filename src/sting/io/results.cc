@@ -38,6 +38,19 @@ void FindNonFinite(const nlohmann::json& j, const std::string& path, double x,
   }
 }
 
+// The lumps (x, m, Iy about the station and about the cg, cg offsets).
+nlohmann::json LumpsJson(const std::vector<Lump>& lumps, const UnitConverter& o) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& l : lumps)
+    list.push_back({{"x", o(l.x_m, QK::kLength)},
+                    {"mass", o(l.mass_kg, QK::kMass)},
+                    {"Iy", o(l.inertia_station_kgm2, QK::kMassInertia)},
+                    {"Iy_cg", o(l.InertiaAboutCg(), QK::kMassInertia)},
+                    {"cg", {o(l.cg_dx_m, QK::kLength), o(l.cg_dz_m, QK::kLength)}},
+                    {"label", l.label}});
+  return list;
+}
+
 }  // namespace
 
 nlohmann::json NumberOrNull(double v) {
@@ -190,14 +203,7 @@ nlohmann::json CheckJson(const Problem& problem, const BeamModel& model,
                       {"Iy_cg", o(m.inertia_cg_kgm2, QK::kMassInertia)},
                       {"Iy", o(m.InertiaAboutStation(), QK::kMassInertia)},
                       {"cg", {o(m.cg_dx_m, QK::kLength), o(m.cg_dz_m, QK::kLength)}}});
-  nlohmann::json lump_json = nlohmann::json::array();
-  for (const auto& l : lumps)
-    lump_json.push_back({{"x", o(l.x_m, QK::kLength)},
-                         {"mass", o(l.mass_kg, QK::kMass)},
-                         {"Iy", o(l.inertia_station_kgm2, QK::kMassInertia)},
-                         {"Iy_cg", o(l.InertiaAboutCg(), QK::kMassInertia)},
-                         {"cg", {o(l.cg_dx_m, QK::kLength), o(l.cg_dz_m, QK::kLength)}},
-                         {"label", l.label}});
+  const nlohmann::json lump_json = LumpsJson(lumps, o);
   nlohmann::json cases = nlohmann::json::array();
   for (const auto& c : problem.load_cases)
     cases.push_back({{"name", c.name},
@@ -516,15 +522,7 @@ nlohmann::json InfluenceJson(const Problem& problem, const InfluenceResult& r,
                       {"identity_error", r.identity_error},
                       {"rcond", r.rcond}};
   if (!lumps.empty()) {
-    nlohmann::json lj = nlohmann::json::array();
-    for (const auto& l : lumps)
-      lj.push_back({{"x", o(l.x_m, QK::kLength)},
-                    {"mass", o(l.mass_kg, QK::kMass)},
-                    {"Iy", o(l.inertia_station_kgm2, QK::kMassInertia)},
-                    {"Iy_cg", o(l.InertiaAboutCg(), QK::kMassInertia)},
-                    {"cg", {o(l.cg_dx_m, QK::kLength), o(l.cg_dz_m, QK::kLength)}},
-                    {"label", l.label}});
-    j["lumps"] = lj;
+    j["lumps"] = LumpsJson(lumps, o);
   }
   return j;
 }
