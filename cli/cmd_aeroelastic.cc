@@ -20,8 +20,8 @@
 namespace sting::cli {
 namespace {
 
-struct AeroelasticCommandOptions {
-  std::string problem, json, csv, plot, q, q_max, alpha_p;
+struct AeroelasticCommandOptions : CommonOptions {
+  std::string q, q_max, alpha_p;
   int q_points = 41;
   int count = 4;
 };
@@ -32,10 +32,7 @@ int RunAeroelastic(const AeroelasticCommandOptions& options) {
                      fmt::format("{} is not between 2 and 2001", options.q_points));
   if (options.count < 1)
     throw InputError("", "--count", fmt::format("{} is not a positive count", options.count));
-  const auto c = LoadAeroContext(options.problem, "aeroelastic",
-                                 {{"--json", options.json},
-                                  {"--csv", options.csv},
-                                  {"--plot", options.plot, Output::Kind::kFolder}});
+  const auto c = LoadAeroContext(options.problem, "aeroelastic", options.Outputs());
   const Problem& problem = c->problem;
   const Aerodynamics& aero = *problem.aerodynamics;
   AeroelasticContext context;
@@ -113,12 +110,9 @@ int RunAeroelastic(const AeroelasticCommandOptions& options) {
     r.q_divergence_Pa = std::numeric_limits<double>::infinity();
   }
   const nlohmann::json json = AeroelasticJson(problem, context, r);
-  std::vector<std::pair<std::string, std::string>> outputs;
-  if (!options.json.empty()) outputs.emplace_back(options.json, json.dump(2) + "\n");
-  if (!options.csv.empty()) outputs.emplace_back(options.csv, AeroelasticCsv(problem, r));
-  if (options.json != "-" && options.csv != "-")
-    outputs.emplace_back("-", AeroelasticTable(problem, context, r));
-  WriteOutputs(outputs);
+  Report(options.json, json)
+      .File(options.csv, [&] { return AeroelasticCsv(problem, r); })
+      .Write([&] { return AeroelasticTable(problem, context, r); });
   if (!options.plot.empty())
     for (const PlotOutcome& p : PlotAeroelastic(options.plot, problem, r, context.q_max_Pa))
       if (!p.message.empty()) fmt::print(stderr, "note: {}\n", p.message);
@@ -142,13 +136,14 @@ int RunAeroelastic(const AeroelasticCommandOptions& options) {
 
 void SetupAeroelastic(CLI::App& app, Runner* runner) {
   auto options = std::make_shared<AeroelasticCommandOptions>();
-  CLI::App* sub = app.add_subcommand(
-      "aeroelastic",
+  CLI::App* sub = AddCommand(
+      app, "aeroelastic",
       "Aeroelastic frequencies and damping ratios against the dynamic pressure: the transient "
       "linearised about the static trim, its eigenvalues, the divergence and flutter pressures "
-      "and the V-g plots. Exit 1 if the system is unstable at or below q_max.");
-  sub->add_option("problem", options->problem, "Problem JSON file with an aerodynamics block")
-      ->required();
+      "and the V-g plots. Exit 1 if the system is unstable at or below q_max.",
+      options.get(), "Problem JSON file with an aerodynamics block");
+  AddCsv(sub, options.get(), "the table");
+  AddPlot(sub, options.get(), "Write frequency and damping ratio against q (CSV, PNG, SVG) into DIR");
   auto* q = sub->add_option("--q", options->q,
                             "One dynamic pressure, in the file's unit or with one (instead of "
                             "the sweep)");
@@ -162,11 +157,7 @@ void SetupAeroelastic(CLI::App& app, Runner* runner) {
   sub->add_option("--alpha-p", options->alpha_p,
                   "Sting pitch to trim at, deg or with a unit (default: alpha_p where q(t) peaks)");
   sub->add_option("--count", options->count, "Modes reported, lowest first (default 4)");
-  sub->add_option("--json", options->json, "Write the results as JSON to FILE ('-': stdout)");
-  sub->add_option("--csv", options->csv, "Write the table as CSV to FILE ('-': stdout)");
-  sub->add_option("--plot", options->plot,
-                  "Write frequency and damping ratio against q (CSV, PNG, SVG) into DIR");
-  sub->callback([options, runner] { *runner = [options] { return RunAeroelastic(*options); }; });
+  OnRun(sub, runner, options, &RunAeroelastic);
 }
 
 }  // namespace sting::cli

@@ -12,21 +12,15 @@
 namespace sting::cli {
 namespace {
 
-struct CheckOptions {
-  std::string problem;
-  std::string json;
-};
+struct CheckOptions : CommonOptions {};
 
 int RunCheck(const CheckOptions& options) {
-  const Problem problem = ReadProblemChecked(options.problem, {{"--json", options.json}});
+  const Problem problem = ReadProblemChecked(options.problem, options.Outputs());
   const BeamModel model(problem);
   const std::vector<Lump> lumps = BuildLumps(problem, model);
   const nlohmann::json json = CheckJson(problem, model, lumps);
   CheckFinite(json, "check", problem);
-  std::vector<std::pair<std::string, std::string>> outputs;
-  if (!options.json.empty()) outputs.emplace_back(options.json, json.dump(2) + "\n");
-  if (options.json != "-") outputs.emplace_back("-", CheckTable(problem, model, lumps) + "\nOK: the problem is valid.\n");
-  WriteOutputs(outputs);
+  Report(options.json, json).Write([&] { return CheckTable(problem, model, lumps) + "\nOK: the problem is valid.\n"; });
   return 0;
 }
 
@@ -34,12 +28,11 @@ int RunCheck(const CheckOptions& options) {
 
 void SetupCheck(CLI::App& app, Runner* runner) {
   auto options = std::make_shared<CheckOptions>();
-  CLI::App* sub = app.add_subcommand(
-      "check", "Validate a problem file and print a summary of the parsed model "
-               "(sections, lengths, masses, materials, lumps) without analysing.");
-  sub->add_option("problem", options->problem, "Problem JSON file")->required();
-  sub->add_option("--json", options->json, "Write the summary as JSON to FILE ('-': stdout)");
-  sub->callback([options, runner] { *runner = [options] { return RunCheck(*options); }; });
+  CLI::App* sub = AddCommand(app, "check",
+                             "Validate a problem file and print a summary of the parsed model "
+                             "(sections, lengths, masses, materials, lumps) without analysing.",
+                             options.get(), "Problem JSON file", "the summary");
+  OnRun(sub, runner, options, &RunCheck);
 }
 
 }  // namespace sting::cli

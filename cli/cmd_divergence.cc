@@ -19,16 +19,14 @@
 namespace sting::cli {
 namespace {
 
-struct DivergenceCommandOptions {
-  std::string problem;
-  std::string json;
+struct DivergenceCommandOptions : CommonOptions {
   std::string alpha_p;
   std::string q_max;
   bool full = false;
 };
 
 int RunDivergence(const DivergenceCommandOptions& options) {
-  const auto c = LoadAeroContext(options.problem, "divergence", {{"--json", options.json}});
+  const auto c = LoadAeroContext(options.problem, "divergence", options.Outputs());
   const Aerodynamics& aero = *c->problem.aerodynamics;
   double alpha_p = aero.flow.alpha_p.Value(0.0);
   if (!options.alpha_p.empty())
@@ -43,11 +41,7 @@ int RunDivergence(const DivergenceCommandOptions& options) {
                                                     c->influence, alpha_p, q_max, options.full);
   const nlohmann::json json = DivergenceJson(c->problem, c->lumps, c->system, d);
   CheckFinite(json, "divergence", c->problem);
-  std::vector<std::pair<std::string, std::string>> outputs;
-  if (!options.json.empty()) outputs.emplace_back(options.json, json.dump(2) + "\n");
-  if (options.json != "-")
-    outputs.emplace_back("-", DivergenceTable(c->problem, c->lumps, c->system, d));
-  WriteOutputs(outputs);
+  Report(options.json, json).Write([&] { return DivergenceTable(c->problem, c->lumps, c->system, d); });
   if (d.diverges && d.margin < 0.0) {
     fmt::print(stderr, "check failed: the sting diverges at q = {:.6g}, below q_max\n",
                d.q_divergence_Pa / SystemUnit(c->problem.units, QuantityKind::kStress).to_si);
@@ -60,12 +54,10 @@ int RunDivergence(const DivergenceCommandOptions& options) {
 
 void SetupDivergence(CLI::App& app, Runner* runner) {
   auto options = std::make_shared<DivergenceCommandOptions>();
-  CLI::App* sub = app.add_subcommand(
-      "divergence", "Static divergence of the sting-model system: q_D from K x = q_D A x, "
-                    "the margin q_D/q_max - 1 and the divergent shape. Exit 1 if q_D < q_max.");
-  sub->add_option("problem", options->problem, "Problem JSON file with an aerodynamics block")
-      ->required();
-  sub->add_option("--json", options->json, "Write the results as JSON to FILE ('-': stdout)");
+  CLI::App* sub = AddCommand(app, "divergence",
+                             "Static divergence of the sting-model system: q_D from K x = q_D A x, "
+                             "the margin q_D/q_max - 1 and the divergent shape. Exit 1 if q_D < q_max.",
+                             options.get(), "Problem JSON file with an aerodynamics block");
   sub->add_option("--alpha-p", options->alpha_p,
                   "Sting pitch to linearise about, deg or with a unit (default: alpha_p(0))");
   sub->add_option("--q-max", options->q_max,
@@ -73,7 +65,7 @@ void SetupDivergence(CLI::App& app, Runner* runner) {
                   "(default: aerodynamics.q_max or the largest q(t))");
   sub->add_flag("--full", options->full,
                 "Solve the full 2n eigenproblem instead of its reduction to the loaded rotations");
-  sub->callback([options, runner] { *runner = [options] { return RunDivergence(*options); }; });
+  OnRun(sub, runner, options, &RunDivergence);
 }
 
 }  // namespace sting::cli

@@ -21,8 +21,8 @@ namespace sting::cli {
 namespace {
 
 
-struct IdentifyCommandOptions {
-  std::string problem, json, out_problem, plot;
+struct IdentifyCommandOptions : CommonOptions {
+  std::string out_problem;
   std::vector<std::string> traces;
   int starts = -1, threads = -1;
 };
@@ -45,10 +45,7 @@ int RunIdentify(const IdentifyCommandOptions& options) {
   }
   Problem problem = ReadProblem(source, options.problem);
   // Before the fit: an output it could not write would lose it.
-  CheckOutputs({{"--json", options.json},
-                {"--out-problem", options.out_problem},
-                {"--plot", options.plot, Output::Kind::kFolder}},
-               ProblemInputs(source, options.problem));
+  CheckOutputs(options.Outputs({{"--out-problem", options.out_problem}}), ProblemInputs(source, options.problem));
   if (!problem.identify)
     throw InputError(problem.file, "/identify",
                      "`sting identify` needs an identify block (see README.md, \"sting identify\")");
@@ -75,12 +72,9 @@ int RunIdentify(const IdentifyCommandOptions& options) {
   }
   const nlohmann::json json = IdentifyJson(problem, result);
   CheckFinite(json, "identify", problem);
-  std::vector<std::pair<std::string, std::string>> outputs;
-  if (!options.json.empty()) outputs.emplace_back(options.json, json.dump(2) + "\n");
-  if (!options.out_problem.empty()) outputs.emplace_back(options.out_problem, fitted.dump(2) + "\n");
-  if (options.json != "-" && options.out_problem != "-")
-    outputs.emplace_back("-", IdentifyTable(problem, result));
-  WriteOutputs(outputs);
+  Report(options.json, json)
+      .File(options.out_problem, [&] { return fitted.dump(2) + "\n"; })
+      .Write([&] { return IdentifyTable(problem, result); });
   if (!options.plot.empty())
     for (const PlotOutcome& p : PlotIdentify(options.plot, problem, result))
       if (!p.message.empty()) fmt::print(stderr, "note: {}\n", p.message);
@@ -101,24 +95,22 @@ int RunIdentify(const IdentifyCommandOptions& options) {
 
 void SetupIdentify(CLI::App& app, Runner* runner) {
   auto options = std::make_shared<IdentifyCommandOptions>();
-  CLI::App* sub = app.add_subcommand(
-      "identify", "Fit damping (FCOF, FCOM, Coulomb, viscous) and stiffness constants to measured "
-                  "traces, calibration points and frequencies (the problem's identify block). "
-                  "Exit 1 if the fit did not converge or was interrupted (Ctrl-C: the best fit so "
-                  "far is written).");
-  sub->add_option("problem", options->problem, "Problem JSON file with an identify block")->required();
+  CLI::App* sub = AddCommand(app, "identify",
+                             "Fit damping (FCOF, FCOM, Coulomb, viscous) and stiffness constants to measured "
+                             "traces, calibration points and frequencies (the problem's identify block). "
+                             "Exit 1 if the fit did not converge or was interrupted (Ctrl-C: the best fit so "
+                             "far is written).",
+                             options.get(), "Problem JSON file with an identify block");
   sub->add_option("--trace", options->traces,
                   "CSV trace replacing the file of run 1, 2, ... in order (repeat the option)");
-  sub->add_option("--json", options->json, "Write the results as JSON to FILE ('-': stdout)");
   sub->add_option("--out-problem", options->out_problem,
                   "Write the problem with the fitted constants to FILE ('-': stdout)");
-  sub->add_option("--plot", options->plot,
-                  "Write measured against fitted traces and the residuals (CSV, PNG, SVG) into DIR");
+  AddPlot(sub, options.get(), "Write measured against fitted traces and the residuals (CSV, PNG, SVG) into DIR");
   sub->add_option("--starts", options->starts, "Starting points of the fit (overrides fit.starts)")
       ->check(CLI::Range(1, 1000));
   sub->add_option("--threads", options->threads, "Starts in parallel (0: all cores)")
       ->check(CLI::Range(0, 256));
-  sub->callback([options, runner] { *runner = [options] { return RunIdentify(*options); }; });
+  OnRun(sub, runner, options, &RunIdentify);
 }
 
 }  // namespace sting::cli

@@ -15,16 +15,13 @@
 namespace sting::cli {
 namespace {
 
-struct InfluenceCommandOptions {
-  std::string problem;
-  std::string json;
-  std::string csv;
+struct InfluenceCommandOptions : CommonOptions {
   std::string stations;
 };
 
 int RunInfluence(const InfluenceCommandOptions& options) {
   const Problem problem =
-      ReadProblemChecked(options.problem, {{"--json", options.json}, {"--csv", options.csv}});
+      ReadProblemChecked(options.problem, options.Outputs());
   const BeamModel model(problem);
   std::vector<Lump> lumps;
   std::vector<double> stations;
@@ -45,13 +42,9 @@ int RunInfluence(const InfluenceCommandOptions& options) {
   const InfluenceResult influence = ComputeInfluence(model, stations);
   const nlohmann::json json = InfluenceJson(problem, influence, lumps);
   CheckFinite(json, "influence", problem);
-  std::vector<std::pair<std::string, std::string>> outputs;
-  if (!options.json.empty()) outputs.emplace_back(options.json, json.dump(2) + "\n");
-  if (!options.csv.empty())
-    outputs.emplace_back(options.csv, InfluenceCsv(problem, influence, lumps));
-  if (options.json != "-" && options.csv != "-")
-    outputs.emplace_back("-", InfluenceTable(problem, influence, lumps));
-  WriteOutputs(outputs);
+  Report(options.json, json)
+      .File(options.csv, [&] { return InfluenceCsv(problem, influence, lumps); })
+      .Write([&] { return InfluenceTable(problem, influence, lumps); });
   return 0;
 }
 
@@ -59,15 +52,14 @@ int RunInfluence(const InfluenceCommandOptions& options) {
 
 void SetupInfluence(CLI::App& app, Runner* runner) {
   auto options = std::make_shared<InfluenceCommandOptions>();
-  CLI::App* sub = app.add_subcommand(
-      "influence", "Flexibility influence coefficients C (CTF, CTM, CAF, CAM) and "
-                   "stiffness K = C^-1 at the lump stations or chosen stations.");
-  sub->add_option("problem", options->problem, "Problem JSON file")->required();
-  sub->add_option("--json", options->json, "Write C, K and the checks as JSON to FILE ('-': stdout)");
-  sub->add_option("--csv", options->csv, "Write the station table as CSV to FILE ('-': stdout)");
+  CLI::App* sub = AddCommand(app, "influence",
+                             "Flexibility influence coefficients C (CTF, CTM, CAF, CAM) and "
+                             "stiffness K = C^-1 at the lump stations or chosen stations.",
+                             options.get(), "Problem JSON file", "C, K and the checks");
+  AddCsv(sub, options.get(), "the station table");
   sub->add_option("--stations", options->stations,
                   "Stations x1,x2,... in this order (default: the lump stations)");
-  sub->callback([options, runner] { *runner = [options] { return RunInfluence(*options); }; });
+  OnRun(sub, runner, options, &RunInfluence);
 }
 
 }  // namespace sting::cli

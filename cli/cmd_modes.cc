@@ -17,10 +17,8 @@
 namespace sting::cli {
 namespace {
 
-struct ModesCommandOptions {
-  std::string problem;
+struct ModesCommandOptions : CommonOptions {
   int count = 6;
-  std::string json, csv, plot;
   std::string theory = "rayleigh";
   double tolerance = 1e-6;
 };
@@ -38,10 +36,7 @@ int RunModes(const ModesCommandOptions& options) {
   } catch (const std::invalid_argument& e) {
     throw InputError("", "--theory", e.what());
   }
-  const Problem problem = ReadProblemChecked(
-      options.problem, {{"--json", options.json},
-                        {"--csv", options.csv},
-                        {"--plot", options.plot, Output::Kind::kFolder}});
+  const Problem problem = ReadProblemChecked(options.problem, options.Outputs());
   const BeamModel model(problem);
   ModesSettings settings;
   settings.count = options.count;
@@ -50,12 +45,9 @@ int RunModes(const ModesCommandOptions& options) {
   const ModesReport report = ComputeModes(problem, model, settings);
   const nlohmann::json json = ModesJson(problem, report);
   CheckFinite(json, "modes", problem);
-  std::vector<std::pair<std::string, std::string>> outputs;
-  if (!options.json.empty()) outputs.emplace_back(options.json, json.dump(2) + "\n");
-  if (!options.csv.empty()) outputs.emplace_back(options.csv, ModesCsv(problem, report));
-  if (options.json != "-" && options.csv != "-")
-    outputs.emplace_back("-", ModesTable(problem, report));
-  WriteOutputs(outputs);
+  Report(options.json, json)
+      .File(options.csv, [&] { return ModesCsv(problem, report); })
+      .Write([&] { return ModesTable(problem, report); });
   if (!options.plot.empty()) {
     const PlotOutcome plot = PlotModeShapes(options.plot, problem, report);
     if (!plot.message.empty()) fmt::print(stderr, "note: {}\n", plot.message);
@@ -78,20 +70,19 @@ int RunModes(const ModesCommandOptions& options) {
 
 void SetupModes(CLI::App& app, Runner* runner) {
   auto options = std::make_shared<ModesCommandOptions>();
-  CLI::App* sub = app.add_subcommand(
-      "modes", "Natural frequencies and mode shapes: lumped 2n-DOF model, the report's "
-               "Eq. 11 form and a converged finite-element reference, with their errors.");
-  sub->add_option("problem", options->problem, "Problem JSON file")->required();
+  CLI::App* sub = AddCommand(app, "modes",
+                             "Natural frequencies and mode shapes: lumped 2n-DOF model, the report's "
+                             "Eq. 11 form and a converged finite-element reference, with their errors.",
+                             options.get(), "Problem JSON file");
+  AddCsv(sub, options.get(), "the mode table");
+  AddPlot(sub, options.get(), "Write mode-shape plots (CSV, PNG, SVG) into DIR");
   sub->add_option("--count", options->count, "Number of modes (1 to 12, default 6)");
-  sub->add_option("--json", options->json, "Write the results as JSON to FILE ('-': stdout)");
-  sub->add_option("--csv", options->csv, "Write the mode table as CSV to FILE ('-': stdout)");
-  sub->add_option("--plot", options->plot, "Write mode-shape plots (CSV, PNG, SVG) into DIR");
   sub->add_option("--theory", options->theory,
                   "Reference beam theory: rayleigh (bending + rotary inertia, default), "
                   "euler-bernoulli or timoshenko (with shear deformation)");
   sub->add_option("--tolerance", options->tolerance,
                   "Reference convergence: relative change of every frequency (default 1e-6)");
-  sub->callback([options, runner] { *runner = [options] { return RunModes(*options); }; });
+  OnRun(sub, runner, options, &RunModes);
 }
 
 }  // namespace sting::cli

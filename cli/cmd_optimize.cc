@@ -23,19 +23,16 @@ namespace sting::cli {
 namespace {
 
 
-struct OptimizeCommandOptions {
-  std::string problem, json, out_problem, plot, library, algorithm;
+struct OptimizeCommandOptions : CommonOptions {
+  std::string out_problem, library, algorithm;
   int multistart = -1, threads = -1, max_evaluations = -1;
   bool gradient_check = false;
 };
 
 int RunOptimize(const OptimizeCommandOptions& options) {
   nlohmann::json source;
-  Problem problem = ReadProblemChecked(options.problem,
-                                       {{"--json", options.json},
-                                        {"--out-problem", options.out_problem},
-                                        {"--plot", options.plot, Output::Kind::kFolder}},
-                                       &source);
+  Problem problem =
+      ReadProblemChecked(options.problem, options.Outputs({{"--out-problem", options.out_problem}}), &source);
   if (!problem.optimize)
     throw InputError(problem.file, "/optimize",
                      "`sting optimize` needs an optimize block (see README.md, \"sting optimize\")");
@@ -86,13 +83,9 @@ int RunOptimize(const OptimizeCommandOptions& options) {
   const Recheck& recheck = outcome.recheck;
   const nlohmann::json& json = outcome.json;
   CheckFinite(json, "optimize", problem);
-  std::vector<std::pair<std::string, std::string>> outputs;
-  if (!options.json.empty()) outputs.emplace_back(options.json, json.dump(2) + "\n");
-  if (!options.out_problem.empty())
-    outputs.emplace_back(options.out_problem, design_json.dump(2) + "\n");
-  if (options.json != "-" && options.out_problem != "-")
-    outputs.emplace_back("-", OptimizeTable(problem, result, recheck));
-  WriteOutputs(outputs);
+  Report(options.json, json)
+      .File(options.out_problem, [&] { return design_json.dump(2) + "\n"; })
+      .Write([&] { return OptimizeTable(problem, result, recheck); });
   if (!options.plot.empty())
     for (const PlotOutcome& p : PlotOptimum(options.plot, design))
       if (!p.message.empty()) fmt::print(stderr, "note: {}\n", p.message);
@@ -123,17 +116,14 @@ int RunOptimize(const OptimizeCommandOptions& options) {
 
 void SetupOptimize(CLI::App& app, Runner* runner) {
   auto options = std::make_shared<OptimizeCommandOptions>();
-  CLI::App* sub = app.add_subcommand(
-      "optimize", "Size the sting (radii, lengths, materials) under the problem's optimize "
-                  "block. Exit 1 if no design satisfies every constraint, the solver did not "
-                  "converge, or the run was interrupted (Ctrl-C: the results so far are written).");
-  sub->add_option("problem", options->problem, "Problem JSON file with an optimize block")
-      ->required();
-  sub->add_option("--json", options->json, "Write the results as JSON to FILE ('-': stdout)");
+  CLI::App* sub = AddCommand(app, "optimize",
+                             "Size the sting (radii, lengths, materials) under the problem's optimize "
+                             "block. Exit 1 if no design satisfies every constraint, the solver did not "
+                             "converge, or the run was interrupted (Ctrl-C: the results so far are written).",
+                             options.get(), "Problem JSON file with an optimize block");
   sub->add_option("--out-problem", options->out_problem,
                   "Write the optimal design as a problem file to FILE ('-': stdout)");
-  sub->add_option("--plot", options->plot,
-                  "Write the radius profile and stress plots (CSV, PNG, SVG) into DIR");
+  AddPlot(sub, options.get(), "Write the radius profile and stress plots (CSV, PNG, SVG) into DIR");
   sub->add_option("--library", options->library, "nlopt or ipopt (overrides solver.library)");
   sub->add_option("--algorithm", options->algorithm,
                   "NLopt algorithm: LD_SLSQP, LD_MMA, LD_CCSAQ, LN_COBYLA, GN_ISRES");
@@ -146,7 +136,7 @@ void SetupOptimize(CLI::App& app, Runner* runner) {
       ->check(CLI::Range(1, 10000000));
   sub->add_flag("--gradient-check", options->gradient_check,
                 "Compare the finite-difference gradients with a fourth-order stencil first");
-  sub->callback([options, runner] { *runner = [options] { return RunOptimize(*options); }; });
+  OnRun(sub, runner, options, &RunOptimize);
 }
 
 }  // namespace sting::cli

@@ -18,14 +18,12 @@
 namespace sting::cli {
 namespace {
 
-struct SimulateCommandOptions {
-  std::string problem, json, csv, plot, t_end, integrator, tolerance, alpha_p;
+struct SimulateCommandOptions : CommonOptions {
+  std::string t_end, integrator, tolerance, alpha_p;
 };
 
 int RunSimulate(const SimulateCommandOptions& options) {
-  Problem problem = ReadProblemChecked(options.problem, {{"--json", options.json},
-                                                        {"--csv", options.csv},
-                                                        {"--plot", options.plot, Output::Kind::kFolder}});
+  Problem problem = ReadProblemChecked(options.problem, options.Outputs());
   if (!options.alpha_p.empty()) {
     if (!problem.aerodynamics)
       throw InputError(problem.file, "/aerodynamics", "--alpha-p needs an aerodynamics block");
@@ -68,12 +66,9 @@ int RunSimulate(const SimulateCommandOptions& options) {
   const TransientResult r = system.Simulate();
   const nlohmann::json json = SimulateJson(problem, model, system, settings, r);
   CheckFinite(json, "simulate", problem);
-  std::vector<std::pair<std::string, std::string>> outputs;
-  if (!options.json.empty()) outputs.emplace_back(options.json, json.dump(2) + "\n");
-  if (!options.csv.empty()) outputs.emplace_back(options.csv, SimulateCsv(problem, r));
-  if (options.json != "-" && options.csv != "-")
-    outputs.emplace_back("-", SimulateTable(problem, model, system, settings, r));
-  WriteOutputs(outputs);
+  Report(options.json, json)
+      .File(options.csv, [&] { return SimulateCsv(problem, r); })
+      .Write([&] { return SimulateTable(problem, model, system, settings, r); });
   if (!options.plot.empty())
     for (const PlotOutcome& p : PlotSimulation(options.plot, problem, r))
       if (!p.message.empty()) fmt::print(stderr, "note: {}\n", p.message);
@@ -88,20 +83,18 @@ int RunSimulate(const SimulateCommandOptions& options) {
 
 void SetupSimulate(CLI::App& app, Runner* runner) {
   auto options = std::make_shared<SimulateCommandOptions>();
-  CLI::App* sub = app.add_subcommand(
-      "simulate", "Transient sting-model motion (SMD2NDOF) over the problem's simulation "
-                  "block. Exit 1 if the sting diverges.");
-  sub->add_option("problem", options->problem, "Problem JSON file with a simulation block")
-      ->required();
-  sub->add_option("--json", options->json, "Write the summary as JSON to FILE ('-': stdout)");
-  sub->add_option("--csv", options->csv, "Write the time history as CSV to FILE ('-': stdout)");
-  sub->add_option("--plot", options->plot, "Write theta_1 and z_1 plots (CSV, PNG, SVG) into DIR");
+  CLI::App* sub = AddCommand(app, "simulate",
+                             "Transient sting-model motion (SMD2NDOF) over the problem's simulation "
+                             "block. Exit 1 if the sting diverges.",
+                             options.get(), "Problem JSON file with a simulation block", "the summary");
+  AddCsv(sub, options.get(), "the time history");
+  AddPlot(sub, options.get(), "Write theta_1 and z_1 plots (CSV, PNG, SVG) into DIR");
   sub->add_option("--t-end", options->t_end, "End of the run, s (overrides simulation.t_end)");
   sub->add_option("--integrator", options->integrator, "dopri5 (default) or rk4");
   sub->add_option("--alpha-p", options->alpha_p,
                   "A constant sting preset angle, deg or with a unit (replaces flow.alpha_p)");
   sub->add_option("--tolerance", options->tolerance, "Relative tolerance of dopri5, 1e-13 to 1e-2");
-  sub->callback([options, runner] { *runner = [options] { return RunSimulate(*options); }; });
+  OnRun(sub, runner, options, &RunSimulate);
 }
 
 }  // namespace sting::cli

@@ -15,17 +15,14 @@
 namespace sting::cli {
 namespace {
 
-struct StaticCommandOptions {
-  std::string problem;
-  std::string json;
-  std::string csv;
+struct StaticCommandOptions : CommonOptions {
   std::string stations;
   std::vector<std::string> cases;
 };
 
 int RunStatic(const StaticCommandOptions& options) {
   const Problem problem =
-      ReadProblemChecked(options.problem, {{"--json", options.json}, {"--csv", options.csv}});
+      ReadProblemChecked(options.problem, options.Outputs());
   const BeamModel model(problem);
   StaticOptions static_options;
   if (!options.stations.empty()) {
@@ -68,12 +65,9 @@ int RunStatic(const StaticCommandOptions& options) {
   const RayleighResult rayleigh = RayleighFrequency(problem, model);
   const nlohmann::json json = StaticJson(problem, model, results, rayleigh);
   CheckFinite(json, "static", problem);
-  std::vector<std::pair<std::string, std::string>> outputs;
-  if (!options.json.empty()) outputs.emplace_back(options.json, json.dump(2) + "\n");
-  if (!options.csv.empty()) outputs.emplace_back(options.csv, StaticCsv(problem, model, results));
-  if (options.json != "-" && options.csv != "-")
-    outputs.emplace_back("-", StaticTable(problem, model, results, rayleigh));
-  WriteOutputs(outputs);
+  Report(options.json, json)
+      .File(options.csv, [&] { return StaticCsv(problem, model, results); })
+      .Write([&] { return StaticTable(problem, model, results, rayleigh); });
   return 0;
 }
 
@@ -81,16 +75,15 @@ int RunStatic(const StaticCommandOptions& options) {
 
 void SetupStatic(CLI::App& app, Runner* runner) {
   auto options = std::make_shared<StaticCommandOptions>();
-  CLI::App* sub = app.add_subcommand(
-      "static", "Static deflection, rotation, bending moment, stress and strain of "
-                "each load case, and Rayleigh's first frequency.");
-  sub->add_option("problem", options->problem, "Problem JSON file")->required();
-  sub->add_option("--json", options->json, "Write the results as JSON to FILE ('-': stdout)");
-  sub->add_option("--csv", options->csv, "Write the station table as CSV to FILE ('-': stdout)");
+  CLI::App* sub = AddCommand(app, "static",
+                             "Static deflection, rotation, bending moment, stress and strain of "
+                             "each load case, and Rayleigh's first frequency.",
+                             options.get(), "Problem JSON file");
+  AddCsv(sub, options.get(), "the station table");
   sub->add_option("--stations", options->stations,
                   "Extra stations x1,x2,... (file length unit, or with units: '10 in,0.5 m')");
   sub->add_option("--case", options->cases, "Analyse only the named load case (repeatable)");
-  sub->callback([options, runner] { *runner = [options] { return RunStatic(*options); }; });
+  OnRun(sub, runner, options, &RunStatic);
 }
 
 }  // namespace sting::cli

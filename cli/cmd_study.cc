@@ -78,39 +78,95 @@ nlohmann::json WriteResults(const Study& study, const std::vector<CaseRecord>& r
   return json;
 }
 
-int RunStudyCommand(const StudyCommandOptions& options) {
-  int shard = 1, shards = 1;
-  if (!options.shard.empty()) {
-    const std::string& s = options.shard;
-    const std::size_t slash = s.find('/');
-    auto digits = [](const std::string& t) {
-      return !t.empty() && t.size() <= 6 &&
-             std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; });
-    };
-    if (slash == std::string::npos || !digits(s.substr(0, slash)) || !digits(s.substr(slash + 1)))
-      throw InputError("", "--shard", fmt::format("'{}' is not K/N with 1 <= K <= N", EchoInput(s)));
-    shard = std::stoi(s.substr(0, slash));
-    shards = std::stoi(s.substr(slash + 1));
-    if (shards < 1 || shard < 1 || shard > shards)
-      throw InputError("", "--shard", fmt::format("'{}' is not K/N with 1 <= K <= N", EchoInput(s)));
+// "K/N" of --shard: shard K of N, 1 <= K <= N (1/1 when not given).
+std::pair<int, int> ParseShard(const std::string& s) {
+  if (s.empty()) return {1, 1};
+  const std::size_t slash = s.find('/');
+  auto digits = [](const std::string& t) {
+    return !t.empty() && t.size() <= 6 &&
+           std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  if (slash == std::string::npos || !digits(s.substr(0, slash)) || !digits(s.substr(slash + 1)))
+    throw InputError("", "--shard", fmt::format("'{}' is not K/N with 1 <= K <= N", EchoInput(s)));
+  const int shard = std::stoi(s.substr(0, slash));
+  const int shards = std::stoi(s.substr(slash + 1));
+  if (shards < 1 || shard < 1 || shard > shards)
+    throw InputError("", "--shard", fmt::format("'{}' is not K/N with 1 <= K <= N", EchoInput(s)));
+  return {shard, shards};
+}
+
+// --case-problem K: case K's problem file, its relative paths (material
+// library, traces) rebased to the folder it is written to (the working
+// folder for standard output).
+int WriteCaseProblem(const Study& study, const StudyCommandOptions& options) {
+  if (options.case_problem >= static_cast<long>(study.cases.size()))
+    throw InputError("", "--case-problem", fmt::format("the study has cases 0 to {}", study.cases.size() - 1));
+  const std::string target = options.out.empty() ? "-" : options.out;
+  CheckOutputs({{"--out", target}}, StudyInputs(study));
+  nlohmann::json doc = CaseProblem(study, study.cases[static_cast<std::size_t>(options.case_problem)]);
+  RebasePaths(&doc, study.base_file, target == "-" ? "" : target);
+  WriteOutputs({{target, DumpJson(doc, 2) + "\n"}});
+  return 0;
+}
+
+// --merge: the finished folders' cases joined into `out`; exit 1 when a
+// case is in none of them.
+int MergeFolders(const Study& study, const StudyCommandOptions& options, const std::string& out) {
+  // A folder that holds another study's results is not merged into:
+  // empty, new, or this study's own (a shard's, an earlier merge's).
+  if (fs::exists(out) &&
+      !CheckSameStudy(study, out, "; merge into a new or empty folder, or one of this study's")) {
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(out, ec))
+      if (entry.path().filename() != ".lock")
+        throw InputError(out, "",
+                         fmt::format("holds '{}' but no study.json: it is no folder of this study; merge into a "
+                                     "new or empty folder, or one of this study's",
+                                     entry.path().filename().string()));
   }
+  std::map<long, CaseRecord> all;
+  for (const auto& dir : options.merge) {
+    for (auto& r : ReadStudyRecords(study, dir, ": it cannot be merged into this one"))
+      all.emplace(r.index, std::move(r));
+  }
+  std::vector<CaseRecord> records;
+  for (auto& [i, r] : all) records.push_back(std::move(r));
+  const long expected = static_cast<long>(study.cases.size());
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec || !fs::is_directory(out)) throw OutputError(fmt::format("{}: cannot create the output folder", out));
+  const FolderLock lock(out);
+  if (!lock.warning().empty()) fmt::print(stderr, "warning: {}\n", lock.warning());
+  const nlohmann::json summary = WriteResults(study, records, expected, out, "merged", options.plot, true);
+  if (!options.quiet) fmt::print("{}", StudyTable(study, summary));
+  const long missing = expected - static_cast<long>(records.size());
+  if (missing > 0) {
+    fmt::print(stderr, "check failed: {} of {} cases are in none of the merged folders\n", missing, expected);
+    return 1;
+  }
+  return 0;
+}
+
+// Before any case: every response resolved in the base problem's results,
+// and each level read alone into the base.
+void CheckOnBase(const Study& study) {
+  try {
+    for (const std::string& note : CheckResponsesOnBase(study)) fmt::print(stderr, "note: {}\n", note);
+  } catch (const InterruptedError&) {
+    throw NumericalError("interrupted before any case ran: nothing written");
+  }
+  const std::vector<std::string> warnings = CheckLevelsOnBase(study);
+  for (std::size_t i = 0; i < std::min<std::size_t>(warnings.size(), 10); ++i)
+    fmt::print(stderr, "warning: {}\n", warnings[i]);
+  if (warnings.size() > 10) fmt::print(stderr, "warning: ... and {} more levels\n", warnings.size() - 10);
+}
+
+int RunStudyCommand(const StudyCommandOptions& options) {
+  const auto [shard, shards] = ParseShard(options.shard);
   if (!options.merge.empty() && (options.resume || !options.shard.empty()))
     throw InputError("", "--merge", "--merge joins finished folders: it takes no --resume or --shard");
   const Study study = ReadStudyFile(options.study);
-  if (options.case_problem >= 0) {
-    if (options.case_problem >= static_cast<long>(study.cases.size()))
-      throw InputError("", "--case-problem",
-                       fmt::format("the study has cases 0 to {}", study.cases.size() - 1));
-    const std::string target = options.out.empty() ? "-" : options.out;
-    CheckOutputs({{"--out", target}}, StudyInputs(study));
-    // Its relative paths (material library, traces) from the folder it is
-    // written to (the working folder for standard output), as they were
-    // from the base problem's.
-    nlohmann::json doc = CaseProblem(study, study.cases[static_cast<std::size_t>(options.case_problem)]);
-    RebasePaths(&doc, study.base_file, target == "-" ? "" : target);
-    WriteOutputs({{target, DumpJson(doc, 2) + "\n"}});
-    return 0;
-  }
+  if (options.case_problem >= 0) return WriteCaseProblem(study, options);
   std::string out = options.out;
   if (out.empty()) {
     std::string stem = fs::path(options.study).stem().string();
@@ -121,42 +177,7 @@ int RunStudyCommand(const StudyCommandOptions& options) {
   // What a run or a merge writes into its folder.
   const std::vector<std::string> contents = {"study.json", "cases.jsonl", "results.csv", "results.json"};
   CheckOutputs({{"--out", out, Output::Kind::kFolderTree, contents}}, StudyInputs(study));
-
-  if (!options.merge.empty()) {
-    // A folder that holds another study's results is not merged into:
-    // empty, new, or this study's own (a shard's, an earlier merge's).
-    if (fs::exists(out) &&
-        !CheckSameStudy(study, out, "; merge into a new or empty folder, or one of this study's")) {
-      std::error_code ec;
-      for (const auto& entry : fs::directory_iterator(out, ec))
-        if (entry.path().filename() != ".lock")
-          throw InputError(out, "",
-                           fmt::format("holds '{}' but no study.json: it is no folder of this study; merge into a "
-                                       "new or empty folder, or one of this study's",
-                                       entry.path().filename().string()));
-    }
-    std::map<long, CaseRecord> all;
-    for (const auto& dir : options.merge) {
-      for (auto& r : ReadStudyRecords(study, dir, ": it cannot be merged into this one"))
-        all.emplace(r.index, std::move(r));
-    }
-    std::vector<CaseRecord> records;
-    for (auto& [i, r] : all) records.push_back(std::move(r));
-    const long expected = static_cast<long>(study.cases.size());
-    std::error_code ec;
-    fs::create_directories(out, ec);
-    if (ec || !fs::is_directory(out)) throw OutputError(fmt::format("{}: cannot create the output folder", out));
-    const FolderLock lock(out);
-    if (!lock.warning().empty()) fmt::print(stderr, "warning: {}\n", lock.warning());
-    const nlohmann::json summary = WriteResults(study, records, expected, out, "merged", options.plot, true);
-    if (!options.quiet) fmt::print("{}", StudyTable(study, summary));
-    const long missing = expected - static_cast<long>(records.size());
-    if (missing > 0) {
-      fmt::print(stderr, "check failed: {} of {} cases are in none of the merged folders\n", missing, expected);
-      return 1;
-    }
-    return 0;
-  }
+  if (!options.merge.empty()) return MergeFolders(study, options, out);
 
   StudyRunOptions run;
   run.out_dir = out;
@@ -166,31 +187,18 @@ int RunStudyCommand(const StudyCommandOptions& options) {
   run.resume = options.resume;
   run.progress = !options.quiet;
   std::vector<CaseRecord> records;
-  StudyRunSummary summary;
   // Ctrl-C or SIGTERM: no more cases are handed out; the finished ones stay.
   const InterruptScope interrupt;
   // A folder that exists is locked and checked first (another run in it, a
   // different study, --resume missing); a new one is made only once the
-  // study has passed the checks below, so a refused study writes nothing.
+  // study has passed the checks on the base, so a refused study writes
+  // nothing (a resume that has cases does not check again).
   std::unique_ptr<StudyFolder> folder;
   if (fs::exists(out)) folder = std::make_unique<StudyFolder>(study, run);
-  // Before any case: every response resolved in the base problem's results,
-  // and each level read alone into the base (not again on a resume that
-  // has cases).
-  if (!folder || folder->records().empty()) {
-    try {
-      for (const std::string& note : CheckResponsesOnBase(study)) fmt::print(stderr, "note: {}\n", note);
-    } catch (const InterruptedError&) {
-      throw NumericalError("interrupted before any case ran: nothing written");
-    }
-    const std::vector<std::string> warnings = CheckLevelsOnBase(study);
-    for (std::size_t i = 0; i < std::min<std::size_t>(warnings.size(), 10); ++i)
-      fmt::print(stderr, "warning: {}\n", warnings[i]);
-    if (warnings.size() > 10) fmt::print(stderr, "warning: ... and {} more levels\n", warnings.size() - 10);
-  }
+  if (!folder || folder->records().empty()) CheckOnBase(study);
   if (!folder) folder = std::make_unique<StudyFolder>(study, run);
   if (!folder->warning().empty()) fmt::print(stderr, "warning: {}\n", folder->warning());
-  summary = RunStudy(study, run, *folder, &records);
+  const StudyRunSummary summary = RunStudy(study, run, *folder, &records);
   // The tables are written while the folder is still locked.
   const nlohmann::json results =
       WriteResults(study, records, summary.in_shard, out, fmt::format("{}/{}", shard, shards), options.plot);
@@ -228,7 +236,7 @@ void SetupStudy(CLI::App& app, Runner* runner) {
                   "Write the problem of case K (to --out or stdout) and stop")
       ->check(CLI::Range(0L, 100000000L));
   sub->add_flag("--quiet", options->quiet, "No progress bar and no summary table");
-  sub->callback([options, runner] { *runner = [options] { return RunStudyCommand(*options); }; });
+  OnRun(sub, runner, options, &RunStudyCommand);
 }
 
 }  // namespace sting::cli

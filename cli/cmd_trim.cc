@@ -19,10 +19,7 @@
 namespace sting::cli {
 namespace {
 
-struct TrimCommandOptions {
-  std::string problem;
-  std::string json;
-  std::string csv;
+struct TrimCommandOptions : CommonOptions {
   std::string alpha_p;
   std::string target;
   std::string q;
@@ -33,7 +30,7 @@ int RunTrim(const TrimCommandOptions& options) {
   if (!options.alpha_p.empty() && !options.target.empty())
     throw InputError("", "--target-alpha", "give --alpha-p or --target-alpha, not both");
   const auto c =
-      LoadAeroContext(options.problem, "trim", {{"--json", options.json}, {"--csv", options.csv}});
+      LoadAeroContext(options.problem, "trim", options.Outputs());
   const UnitSystem units = c->problem.units;
   const Aerodynamics& aero = *c->problem.aerodynamics;
   TrimRequest request;
@@ -60,12 +57,9 @@ int RunTrim(const TrimCommandOptions& options) {
   const DivergenceResult& d = report.divergence;
   const nlohmann::json json = TrimJson(c->problem, *c->model, c->lumps, c->system, t, d);
   CheckFinite(json, "trim", c->problem);
-  std::vector<std::pair<std::string, std::string>> outputs;
-  if (!options.json.empty()) outputs.emplace_back(options.json, json.dump(2) + "\n");
-  if (!options.csv.empty()) outputs.emplace_back(options.csv, TrimCsv(c->problem, c->lumps, t));
-  if (options.json != "-" && options.csv != "-")
-    outputs.emplace_back("-", TrimTable(c->problem, *c->model, c->lumps, c->system, t, d));
-  WriteOutputs(outputs);
+  Report(options.json, json)
+      .File(options.csv, [&] { return TrimCsv(c->problem, c->lumps, t); })
+      .Write([&] { return TrimTable(c->problem, *c->model, c->lumps, c->system, t, d); });
   if (t.structure.min_margin.margin < 0.0) {
     fmt::print(stderr, "check failed: the stress exceeds the allowable (margin {:+.4f})\n",
                t.structure.min_margin.margin);
@@ -78,13 +72,11 @@ int RunTrim(const TrimCommandOptions& options) {
 
 void SetupTrim(CLI::App& app, Runner* runner) {
   auto options = std::make_shared<TrimCommandOptions>();
-  CLI::App* sub = app.add_subcommand(
-      "trim", "Static aeroelastic equilibrium at q and alpha_p, or the alpha_p that gives "
-              "a target model angle of attack. Exit 1 if the stress exceeds the allowable.");
-  sub->add_option("problem", options->problem, "Problem JSON file with an aerodynamics block")
-      ->required();
-  sub->add_option("--json", options->json, "Write the results as JSON to FILE ('-': stdout)");
-  sub->add_option("--csv", options->csv, "Write the lump table as CSV to FILE ('-': stdout)");
+  CLI::App* sub = AddCommand(app, "trim",
+                             "Static aeroelastic equilibrium at q and alpha_p, or the alpha_p that gives "
+                             "a target model angle of attack. Exit 1 if the stress exceeds the allowable.",
+                             options.get(), "Problem JSON file with an aerodynamics block");
+  AddCsv(sub, options.get(), "the lump table");
   sub->add_option("--alpha-p", options->alpha_p,
                   "Sting preset angle, deg or with a unit (default: alpha_p(0) of the flow)");
   sub->add_option("--target-alpha", options->target,
@@ -93,7 +85,7 @@ void SetupTrim(CLI::App& app, Runner* runner) {
                   "Dynamic pressure, in the file's unit or with one (default: q_max)");
   sub->add_flag("--self-weight", options->self_weight,
                 "Include the weight of the sting and the masses (pitched by alpha_p)");
-  sub->callback([options, runner] { *runner = [options] { return RunTrim(*options); }; });
+  OnRun(sub, runner, options, &RunTrim);
 }
 
 }  // namespace sting::cli

@@ -146,12 +146,9 @@ int RunWeibull(const WeibullCommandOptions& o) {
                          report.estimate.strength_lower, report.estimate.strength_upper})
     if (!std::isfinite(v) || !(v > 0.0))
       throw NumericalError("weibull: an estimate or bound is not a positive finite number");
-  std::vector<std::pair<std::string, std::string>> outputs;
-  if (!o.json.empty()) outputs.emplace_back(o.json, json.dump(2) + "\n");
-  if (!o.out_material.empty())
-    outputs.emplace_back(o.out_material, nlohmann::json{{"weibull", WeibullBlockJson(report)}}.dump(2) + "\n");
-  if (o.json != "-" && o.out_material != "-") outputs.emplace_back("-", WeibullTable(report));
-  WriteOutputs(outputs);
+  Report(o.json, json)
+      .File(o.out_material, [&] { return nlohmann::json{{"weibull", WeibullBlockJson(report)}}.dump(2) + "\n"; })
+      .Write([&] { return WeibullTable(report); });
   if (!o.plot.empty()) {
     const PlotOutcome p = WritePlot(o.plot, WeibullPlot(report));
     if (!p.message.empty()) fmt::print(stderr, "note: {}\n", p.message);
@@ -198,7 +195,7 @@ void SetupWeibull(CLI::App& app, Runner* runner) {
   sub->add_option("--plot", o->plot, "Write the Weibull plot (CSV, PNG, SVG) into DIR");
   sub->add_option("--out-material", o->out_material,
                   "Write {\"weibull\": {...}}, the block of a material, to FILE ('-': stdout)");
-  sub->callback([o, runner] { *runner = [o] { return RunWeibull(*o); }; });
+  OnRun(sub, runner, o, &RunWeibull);
 }
 
 }  // namespace sting::cli

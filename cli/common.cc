@@ -179,6 +179,38 @@ std::unique_ptr<AeroContext> LoadAeroContext(const std::string& path, const std:
   return BuildAeroContext(ReadProblemChecked(path, outputs), command);
 }
 
+Report::Report(const std::string& json_path, const nlohmann::json& json) {
+  if (!json_path.empty()) outputs_.emplace_back(json_path, json.dump(2) + "\n");
+  stdout_taken_ = json_path == "-";
+}
+
+Report& Report::File(const std::string& path, const std::function<std::string()>& content) {
+  if (!path.empty()) outputs_.emplace_back(path, content());
+  stdout_taken_ = stdout_taken_ || path == "-";
+  return *this;
+}
+
+void Report::Write(const std::function<std::string()>& table) {
+  if (!stdout_taken_) outputs_.emplace_back("-", table());
+  WriteOutputs(outputs_);
+}
+
+CLI::App* AddCommand(CLI::App& app, const std::string& name, const std::string& description,
+                     CommonOptions* options, const std::string& input_help, const std::string& json_what) {
+  CLI::App* sub = app.add_subcommand(name, description);
+  sub->add_option("problem", options->problem, input_help)->required();
+  sub->add_option("--json", options->json, "Write " + json_what + " as JSON to FILE ('-': stdout)");
+  return sub;
+}
+
+void AddCsv(CLI::App* sub, CommonOptions* options, const std::string& what) {
+  sub->add_option("--csv", options->csv, "Write " + what + " as CSV to FILE ('-': stdout)");
+}
+
+void AddPlot(CLI::App* sub, CommonOptions* options, const std::string& help) {
+  sub->add_option("--plot", options->plot, help);
+}
+
 void WriteOutputs(const std::vector<std::pair<std::string, std::string>>& outputs) {
   std::vector<std::pair<std::string, std::string>> chosen;
   for (const auto& o : outputs)

@@ -4,11 +4,11 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <memory>
 
 #include "sting/aero/aero_system.h"
 #include "sting/app/analyses.h"
@@ -82,6 +82,51 @@ struct Output {
   // The files written into a folder (compared with the inputs).
   std::vector<std::string> contents = {};
 };
+
+// A command's outputs, written in one pass once every result is computed:
+// the JSON document to `json_path`, then each file added (a CSV, a written
+// problem), then `table` to standard output unless one of them went there
+// ("-"). Empty paths are skipped; a file's content is made only when it is
+// written.
+//   Report(options.json, json).File(options.csv, [&] { return Csv(...); })
+//       .Write([&] { return Table(...); });
+class Report {
+ public:
+  Report(const std::string& json_path, const nlohmann::json& json);
+  Report& File(const std::string& path, const std::function<std::string()>& content);
+  void Write(const std::function<std::string()>& table);
+
+ private:
+  std::vector<std::pair<std::string, std::string>> outputs_;
+  bool stdout_taken_ = false;
+};
+
+// The options of a subcommand that every analysis shares: its input file
+// (required) and --json; --csv and --plot where the command writes them.
+struct CommonOptions {
+  std::string problem, json, csv, plot;
+  // --json, --csv and --plot (and the command's `more`) as CheckOutputs
+  // takes them.
+  std::vector<Output> Outputs(std::vector<Output> more = {}) const {
+    more.insert(more.begin(), {{"--json", json}, {"--csv", csv}, {"--plot", plot, Output::Kind::kFolder}});
+    return more;
+  }
+};
+
+// Registers the subcommand `name` with its input and --json (`json_what`:
+// "the results", "the summary", ...). `input_help` describes the input.
+CLI::App* AddCommand(CLI::App& app, const std::string& name, const std::string& description,
+                     CommonOptions* options, const std::string& input_help,
+                     const std::string& json_what = "the results");
+// --csv FILE (`what`: "the station table", ...) and --plot DIR (`help`).
+void AddCsv(CLI::App* sub, CommonOptions* options, const std::string& what);
+void AddPlot(CLI::App* sub, CommonOptions* options, const std::string& help);
+
+// The chosen subcommand runs `run(*options)` once the whole line is parsed.
+template <class Options>
+void OnRun(CLI::App* sub, Runner* runner, std::shared_ptr<Options> options, int (*run)(const Options&)) {
+  sub->callback([options, runner, run] { *runner = [options, run] { return run(*options); }; });
+}
 
 // The check of every command, once its inputs are read and before anything
 // is analysed, so that no run is lost to an output it cannot write: outputs

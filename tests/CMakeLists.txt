@@ -45,11 +45,9 @@ foreach(target problem_reader units csv identify study)
 endforeach()
 
 # The architecture: no include goes up the layers (the build runs the same
-# check), and no function in src/ is longer than 120 lines, except those in
-# tests/tools/long_functions.txt, which may not grow.
+# check), and no function in src/ or cli/ is longer than 120 lines.
 add_test(NAME layers
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR})
 add_test(NAME function_lengths
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/function_lengths.py --max 120
-                 --allow ${CMAKE_CURRENT_SOURCE_DIR}/tools/long_functions.txt src
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/function_lengths.py --max 120 src cli
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
