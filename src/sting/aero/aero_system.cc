@@ -8,12 +8,11 @@
 
 #include "sting/beam/influence.h"
 #include "sting/beam/quadrature.h"
+#include "sting/core/constants.h"
 #include "sting/core/errors.h"
 
 namespace sting {
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // The shortening matrix H = int_{x_b}^{L} r(x) r(x)^T dx of a body at x_b:
 // 8-point Gauss on every interval between lump stations, section ends and

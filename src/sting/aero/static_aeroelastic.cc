@@ -9,13 +9,13 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "sting/core/constants.h"
 #include "sting/core/errors.h"
 #include "sting/core/station.h"
 
 namespace sting {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kMaxTrimRotation = 45.0 * kDeg;
 

@@ -5,11 +5,11 @@
 #include <numbers>
 
 #include "sting/beam/quadrature.h"
+#include "sting/core/constants.h"
 #include "sting/core/station.h"
 
 namespace sting {
 namespace {
-constexpr double kPi = std::numbers::pi;
 
 // Linear radius, evaluated from the nearer end so that r - r_hole keeps its
 // digits at a thin-walled end.

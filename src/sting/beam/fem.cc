@@ -9,13 +9,13 @@
 #include <stdexcept>
 
 #include "sting/beam/quadrature.h"
+#include "sting/core/constants.h"
 #include "sting/core/errors.h"
 #include "sting/core/station.h"
 
 namespace sting {
 namespace {
 
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
 using Triplets = std::vector<Eigen::Triplet<double>>;
 
 struct NodeDofs {

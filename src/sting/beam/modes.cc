@@ -5,12 +5,11 @@
 #include <numbers>
 
 #include "sting/beam/influence.h"
+#include "sting/core/constants.h"
 #include "sting/core/errors.h"
 
 namespace sting {
 namespace {
-
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 // Normalises columns to phi^T M phi = 1 with the largest |z| positive, and
 // fills participation and effective mass for the translation vector r.

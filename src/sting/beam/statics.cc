@@ -8,12 +8,11 @@
 #include <stdexcept>
 
 #include "sting/beam/quadrature.h"
+#include "sting/core/constants.h"
 #include "sting/core/station.h"
 
 namespace sting {
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 // Bending moment and shear of a load set along the sting, in closed form.
 //

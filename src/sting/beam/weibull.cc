@@ -6,11 +6,11 @@
 
 #include "sting/beam/quadrature.h"
 #include "sting/beam/statics.h"
+#include "sting/core/constants.h"
 
 namespace sting {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 constexpr int kOrder = 16;
 
 // Levels of the geometric grading toward a root of M: 2^-K(m+1) <= 2^-52.

@@ -9,14 +9,13 @@
 #include <numbers>
 
 #include "sting/aero/static_aeroelastic.h"
+#include "sting/core/constants.h"
 #include "sting/core/errors.h"
 #include "sting/dynamics/transient.h"
 
 namespace sting {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kMinMac = 0.8;
 constexpr int kMaxHalvings = 8;
 using cd = std::complex<double>;

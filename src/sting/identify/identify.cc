@@ -16,6 +16,7 @@
 #include "sting/beam/lumping.h"
 #include "sting/beam/modes.h"
 #include "sting/beam/statics.h"
+#include "sting/core/constants.h"
 #include "sting/core/errors.h"
 #include "sting/core/parallel.h"
 #include "sting/dynamics/transient.h"
@@ -24,8 +25,6 @@
 
 namespace sting {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double ToValue(const IdentifyParameter& p, double u) {
   u = std::clamp(u, 0.0, 1.0);

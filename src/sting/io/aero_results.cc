@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 
+#include "sting/core/constants.h"
 #include "sting/io/results.h"
 #include "sting/io/weibull_results.h"
 
@@ -13,7 +14,6 @@ namespace sting {
 namespace {
 
 using QK = QuantityKind;
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 using Units = UnitConverter;
 

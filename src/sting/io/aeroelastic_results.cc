@@ -6,13 +6,13 @@
 #include <limits>
 #include <numbers>
 
+#include "sting/core/constants.h"
 #include "sting/io/results.h"
 
 namespace sting {
 namespace {
 
 using QK = QuantityKind;
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 // A table cell; "-" where undefined, and no "-0.0000" for a roundoff.
 std::string Cell(double v, const char* format = "{:.6g}") {

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "sting/core/errors.h"
+#include "sting/io/problem_reader.h"
 #include "sting/io/weibull_reader.h"
 
 namespace sting {
@@ -15,8 +16,6 @@ namespace {
 
 using QK = QuantityKind;
 
-// As for the sections: no wind-tunnel sting is longer or wider than 1000 m.
-constexpr double kMaxDimension_m = 1000.0;
 
 struct ObjectiveInfo {
   const char* name;

@@ -153,9 +153,7 @@ std::map<std::string, Material> ReadMaterials(const JsonNode& root,
   return materials;
 }
 
-// A positive sting dimension below a bound that no wind tunnel reaches, so
-// that absurd inputs (1e308) fail here rather than as overflow later.
-constexpr double kMaxDimension_m = 1000.0;
+// A positive sting dimension above a micrometre and below kMaxDimension_m.
 constexpr double kMinDimension_m = 1e-6;
 double Dimension(const JsonNode& node) {
   const double v = node.PositiveQuantity(QK::kLength);

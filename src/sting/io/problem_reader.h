@@ -26,6 +26,9 @@ Problem ReadProblem(const nlohmann::json& json, const std::string& file);
 
 // Default lumping when the file has none: 14 equal segments (the report's
 // n = 15 with the model).
+// A sting dimension no wind tunnel reaches (1000 m): larger inputs (1e308)
+// fail as implausible rather than as overflow later.
+inline constexpr double kMaxDimension_m = 1000.0;
 inline constexpr int kDefaultLumpSegments = 14;
 inline constexpr long kMaxLumpSegments = 500;
 

@@ -5,13 +5,13 @@
 #include <cmath>
 #include <numbers>
 
+#include "sting/core/constants.h"
 #include "sting/io/results.h"
 
 namespace sting {
 namespace {
 
 using QK = QuantityKind;
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 using Units = UnitConverter;
 

@@ -10,10 +10,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "sting/core/constants.h"
+
 namespace sting {
 namespace {
-
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 void RequireFinite(double v, const char* what) {
   if (!std::isfinite(v))

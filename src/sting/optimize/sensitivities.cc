@@ -49,14 +49,13 @@
 #include "sting/beam/lumping.h"
 #include "sting/beam/modes.h"
 #include "sting/beam/statics.h"
+#include "sting/core/constants.h"
 #include "sting/core/station.h"
 #include "sting/optimize/evaluator.h"
 #include "sting/optimize/failure_constraint.h"
 
 namespace sting {
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 struct FieldDerivative {
   double dr = 0.0;  // d r(x) / dp
