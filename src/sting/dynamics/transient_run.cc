@@ -15,18 +15,19 @@
 #include <string>
 
 #include "sting/aero/static_aeroelastic.h"
+#include "sting/core/constants.h"
 #include "sting/core/errors.h"
 #include "sting/dynamics/friction_events.h"
 #include "sting/dynamics/transient.h"
 
 namespace sting {
-namespace {
 
-namespace odeint = boost::numeric::odeint;
+// The steppers' interface, in a named namespace: TransientModel::Run holds
+// one, and a type with internal linkage may not be part of it.
+namespace transient_steps {
+
 using State = std::vector<double>;
 using System = std::function<void(const State&, State&, double)>;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 class Stepper {
  public:
@@ -36,6 +37,15 @@ class Stepper {
   virtual void StateAt(double t, State& y) = 0;  // within the last step
   virtual double Dt() const = 0;
 };
+
+}  // namespace transient_steps
+
+namespace {
+
+namespace odeint = boost::numeric::odeint;
+using transient_steps::State;
+using transient_steps::Stepper;
+using transient_steps::System;
 
 // The step is capped: a motion that friction has brought to rest has no
 // error to control, and its step would grow without bound.
