@@ -5,6 +5,9 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# A static library's files need not wait for the libraries it links: the
+# layers compile side by side (only the program's link waits for them).
+set(CMAKE_OPTIMIZE_DEPENDENCIES ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -15,6 +18,8 @@ option(STING_BUILD_BENCHMARKS "Build the Google Benchmark programs" OFF)
 option(STING_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(STING_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(STING_FUZZ "Build the libFuzzer targets (clang)" OFF)
+option(STING_PCH "Precompile the third-party headers most files parse (nlohmann-json, Eigen, fmt, CLI11, GoogleTest)" ON)
+option(STING_UNITY_BUILD "Compile the library and the program in batches of files (faster clean builds; off for editing)" ON)
 option(STING_CHECK_LAYERS "Fail the build on an include that goes up the layers (needs Python 3)" ON)
 
 find_package(Eigen3 3.4 CONFIG REQUIRED)
@@ -39,8 +44,10 @@ target_compile_options(sting_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshado
   # GCC 12 reports a false -Warray-bounds inside libstdc++'s red-black tree
   # wherever nlohmann::json objects are built from initializer lists (GCC PR
   # 107138), and a false -Wrestrict in std::string concatenation at -O3 (GCC
-  # PR 105329); the sanitizer build checks bounds at run time instead.
-  $<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds -Wno-restrict>)
+  # PR 105329), and a false -Wstringop-overflow in std::string's _M_replace
+  # that the precompiled header exposes; the sanitizer build checks bounds at
+  # run time instead.
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds -Wno-restrict -Wno-stringop-overflow>)
 if(STING_FUZZ)
   # Coverage instrumentation for the code under test; the fuzz targets link
   # libFuzzer itself.
@@ -71,7 +78,21 @@ function(sting_layer layer below)
     target_link_libraries(sting_${layer} PUBLIC sting::${below})
   endif()
   target_link_libraries(sting_${layer} PRIVATE sting_warnings)
+  set_target_properties(sting_${layer} PROPERTIES UNITY_BUILD ${STING_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
+  # One precompiled header serves every layer from model up (they share
+  # their flags); core, below nlohmann-json and Eigen, has two small files.
+  if(STING_PCH AND NOT layer STREQUAL "core")
+    if(layer STREQUAL "model")
+      target_precompile_headers(sting_model PRIVATE ${STING_PCH_HEADERS})
+    else()
+      target_precompile_headers(sting_${layer} REUSE_FROM sting_model)
+    endif()
+  endif()
 endfunction()
+# The heavy headers most files include, parsed once per build instead of
+# once per file.
+set(STING_PCH_HEADERS <algorithm> <cmath> <functional> <optional> <string> <vector>
+  <fmt/format.h> <nlohmann/json.hpp> <Eigen/Dense>)
 
 sting_layer(core ""
   src/sting/core/errors.cc
@@ -200,6 +221,10 @@ add_executable(sting_cli
 set_target_properties(sting_cli PROPERTIES OUTPUT_NAME sting
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(sting_cli PRIVATE sting::app CLI11::CLI11 sting_warnings)
+set_target_properties(sting_cli PROPERTIES UNITY_BUILD ${STING_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
+if(STING_PCH)
+  target_precompile_headers(sting_cli PRIVATE ${STING_PCH_HEADERS} <CLI/CLI.hpp>)
+endif()
 
 if(STING_BUILD_TESTS)
   enable_testing()
