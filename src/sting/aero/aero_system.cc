@@ -71,7 +71,7 @@ void Planform(const BeamModel& model, double a, double b, double* cylinder,
 
 CurvePoint EvaluateCurve(const CoefficientCurve& c, double alpha, const std::string& body,
                          const char* coefficient) {
-  if (!c.IsTable()) return {c.slope_per_rad * alpha, c.slope_per_rad};
+  if (!c.IsTable()) return {c.slope_per_rad * alpha, c.slope_per_rad};  // Eqs. 24, 28
   const auto& a = c.alpha_rad;
   const double tol = 1e-12 * (a.back() - a.front());
   if (!(alpha >= a.front() - tol && alpha <= a.back() + tol))
@@ -111,7 +111,7 @@ StingLoadCoefficients StingAirloadCoefficients(const Problem& problem, const Bea
         double cylinder = 0.0, cone = 0.0;
         Planform(model, lo, hi, &cylinder, &cone);
         s.planform_m2[i] += cylinder + cone;
-        s.C[i] += cylinder_weight * cylinder + cone;
+        s.C[i] += cylinder_weight * cylinder + cone;  // A_P_1 C_i (Eqs. 41a, 41b)
       }
     }
   };
@@ -131,8 +131,8 @@ StingLoadCoefficients StingAirloadCoefficients(const Problem& problem, const Bea
     // i.e. C_N = (2/3) Cp_max sin^2(alpha) on 2 r.
     const double cn_cylinder = 2.0 / 3.0 * st.cp_max * sin_a * sin_a;
     const double model_cn_planform = cn_ref * model_body.area_m2 / st.model_planform_m2;
-    exposed(cn_cylinder / model_cn_planform);
-    for (double& c : s.C) c /= st.model_planform_m2;
+    exposed(cn_cylinder / model_cn_planform);  // the C_N_i / C_N_1 of Eq. 41a
+    for (double& c : s.C) c /= st.model_planform_m2;  // over A_P_1 (Eqs. 41a, 41b)
   } else if (st.mode == StingAirloads::Mode::kPlanform) {
     // A_P_1 = sum E / sum_C: C_i = sum_C E_i / sum_j E_j.
     exposed(st.cylinder_factor);
@@ -143,7 +143,7 @@ StingLoadCoefficients StingAirloadCoefficients(const Problem& problem, const Bea
     if (!(total > 0.0))
       throw InputError(problem.file, "/aerodynamics/sting_loads/planform",
                        "no exposed sting planform carries the loads");
-    for (double& c : s.C) c *= st.sum_C / total;
+    for (double& c : s.C) c *= st.sum_C / total;  // Eq. 42: the C_i sum to sum_C
   }
   for (double c : s.C) s.sum += c;
   return s;
@@ -199,13 +199,13 @@ StaticAeroForces EvaluateStaticAero(const AeroSystem& s, double q_inf, double al
     const AeroBody& body = s.aero->bodies[static_cast<std::size_t>(on.body)];
     const int zi = on.lump, ti = n + on.lump;
     BodyLoads loads;
-    loads.alpha_T_rad = alpha_p + x(ti);
+    loads.alpha_T_rad = alpha_p + x(ti);  // Eq. 29, static part
     const CurvePoint cn = EvaluateCurve(body.normal, loads.alpha_T_rad, body.mass, "C_N");
     const CurvePoint cm = EvaluateCurve(body.pitching, loads.alpha_T_rad, body.mass, "C_m");
     const double qS = q_inf * body.area_m2;
-    loads.normal_N = qS * cn.value;
-    loads.moment_Nm = qS * body.length_m * cm.value;
-    loads.axial_N = qS * body.CA;
+    loads.normal_N = qS * cn.value;  // Eq. 22
+    loads.moment_Nm = qS * body.length_m * cm.value;  // Eq. 26
+    loads.axial_N = qS * body.CA;  // Eq. 32
     const double dN = qS * cn.slope;
     const double dM = qS * body.length_m * cm.slope + dN * on.offset_m;
     f.Q(zi) += loads.normal_N;
@@ -218,7 +218,7 @@ StaticAeroForces EvaluateStaticAero(const AeroSystem& s, double q_inf, double al
       for (int j = 0; j < n; ++j) {
         const double c = s.sting_C[static_cast<std::size_t>(j)];
         if (c == 0.0) continue;
-        f.sting_normal_N[static_cast<std::size_t>(j)] = c * loads.normal_N;
+        f.sting_normal_N[static_cast<std::size_t>(j)] = c * loads.normal_N;  // Eq. 41c
         f.Q(j) += c * loads.normal_N;
         f.dQdq(j, ti) += c * dN;
         f.dQdalpha(j) += c * dN;
@@ -227,7 +227,7 @@ StaticAeroForces EvaluateStaticAero(const AeroSystem& s, double q_inf, double al
     if (body.CA != 0.0) {
       const Eigen::MatrixXd& G = s.shortening[k];
       const double AF = loads.axial_N;
-      f.Q += AF * (G * x);
+      f.Q += AF * (G * x);  // Eq. 25's AF term, by virtual work (see the header)
       f.dQdq += AF * G;
       // The follower's transverse component -AF theta_i at x_b.
       f.Q(zi) -= AF * x(ti);

@@ -97,7 +97,7 @@ Equilibrium Solve(const AeroSystem& s, const Eigen::MatrixXd& C, double q_inf,
   Equilibrium e;
   auto residual = [&](const Eigen::VectorXd& y, StaticAeroForces* f) {
     *f = EvaluateStaticAero(s, q_inf, alpha_p, y);
-    return Eigen::VectorXd(y - C * f->Q - x_g);
+    return Eigen::VectorXd(y - C * f->Q - x_g);  // Eq. 6: x = C Q + x_g
   };
   StaticAeroForces f;
   Eigen::VectorXd F = residual(x, &f);
@@ -379,7 +379,7 @@ TrimResult SolveTrim(const Problem& problem, const BeamModel& model, const AeroS
     const Eigen::VectorXd xg0 = gravity(target);
     const StaticAeroForces f0 =
         EvaluateStaticAero(s, req.q_inf_Pa, target, Eigen::VectorXd::Zero(N));
-    const Eigen::VectorXd x0 = C * f0.Q + xg0;
+    const Eigen::VectorXd x0 = C * f0.Q + xg0;  // Eq. 6
     double alpha_p = target - x0(t1);
     Eigen::VectorXd x = x0;
     double previous_g = kInf;
@@ -390,7 +390,7 @@ TrimResult SolveTrim(const Problem& problem, const BeamModel& model, const AeroS
       const Eigen::VectorXd xg = gravity(alpha_p);
       e = Solve(s, C, req.q_inf_Pa, alpha_p, xg, x);
       x = e.x;
-      const double g = alpha_p + x(t1) - target;
+      const double g = alpha_p + x(t1) - target;  // Eq. 29, static: alpha_p + theta_1
       r.outer_iterations = it + 1;
       if (std::fabs(g) <= 1e-12 * std::max(1.0, std::fabs(target))) break;
       if (it >= 50)

@@ -92,7 +92,7 @@ Eigen::MatrixXd WeightedFlexibility(
         caf += dj * ct;
         cam += ct;
       }
-      C(i, j) = ctf;
+      C(i, j) = ctf;  // Eq. 7: C = [CTF CTM; CAF CAM]
       C(i, n + j) = ctm;
       C(n + i, j) = caf;
       C(n + i, n + j) = cam;
@@ -173,7 +173,7 @@ InfluenceResult ComputeInfluence(const BeamModel& model,
         "together, or a near-rigid sting)");
   r.rcond = llt.rcond();
   r.K = Eigen::MatrixXd::Identity(N, N);
-  llt.solveInPlace(r.K);
+  llt.solveInPlace(r.K);  // Eq. 9: K = C^-1 (scaled back below)
   for (int j = 0; j < N; ++j)
     for (int i = 0; i < N; ++i) r.K(i, j) *= s(i) * s(j);
   const double cmax = r.C.cwiseAbs().maxCoeff();
@@ -182,7 +182,7 @@ InfluenceResult ComputeInfluence(const BeamModel& model,
   r.stiffness_symmetry_error =
       (r.K - r.K.transpose()).cwiseAbs().maxCoeff() / kmax;
   Eigen::MatrixXd product(N, N);
-  product.noalias() = r.C * r.K;
+  product.noalias() = r.C * r.K;  // Eq. 10: the check C K = I
   product.diagonal().array() -= 1.0;
   r.identity_error = product.cwiseAbs().maxCoeff();
   return r;

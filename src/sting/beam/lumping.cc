@@ -49,13 +49,14 @@ Lump Merge(const std::vector<Lump>& parts, double station) {
 
 SegmentIntegrals IntegrateSegment(const BeamModel& model, double a, double b) {
   SegmentIntegrals s;
-  s.mass_kg = Integrate(model, a, b, [](const SectionProperties& p, double) {
+  s.mass_kg = Integrate(model, a, b, [](const SectionProperties& p, double) {  // m_i (Eq. 17a)
     return p.mass_per_length_kg_per_m;
   });
   s.centroid_m = Integrate(model, a, b, [](const SectionProperties& p, double x) {
                    return x * p.mass_per_length_kg_per_m;
                  }) / s.mass_kg;
   const double xc = s.centroid_m;
+  // I_y about the centroid (Eq. 17d).
   s.inertia_cg_kgm2 =
       Integrate(model, a, b, [xc](const SectionProperties& p, double x) {
         return (x - xc) * (x - xc) * p.mass_per_length_kg_per_m +

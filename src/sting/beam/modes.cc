@@ -36,9 +36,9 @@ Eigen::MatrixXd LumpedMassMatrix(const std::vector<Lump>& lumps) {
   Eigen::MatrixXd M = Eigen::MatrixXd::Zero(2 * n, 2 * n);
   for (int i = 0; i < n; ++i) {
     const Lump& l = lumps[i];
-    M(i, i) = l.mass_kg;
-    M(i, n + i) = M(n + i, i) = -l.mass_kg * l.cg_dx_m;
-    M(n + i, n + i) = l.inertia_station_kgm2;
+    M(i, i) = l.mass_kg;  // m_i (Eq. 17a)
+    M(i, n + i) = M(n + i, i) = -l.mass_kg * l.cg_dx_m;  // the first-moment coupling (Eq. 17b)
+    M(n + i, n + i) = l.inertia_station_kgm2;  // I_y_i about the station (Eq. 17d)
   }
   return M;
 }
@@ -139,7 +139,7 @@ ModalResult TranslationalModes(const Problem& problem, const BeamModel& model,
   }
   const Eigen::MatrixXd ctf = FlexibilityMatrix(model, stations).topLeftCorner(n, n);
   const Eigen::VectorXd s = m.cwiseSqrt();
-  const Eigen::MatrixXd sym = s.asDiagonal() * ctf * s.asDiagonal();
+  const Eigen::MatrixXd sym = s.asDiagonal() * ctf * s.asDiagonal();  // Eq. 11, symmetric form
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(sym);
   if (eig.info() != Eigen::Success || !(eig.eigenvalues().maxCoeff() > 0.0))
     throw NumericalError("translational modes: the eigenproblem of [CTF m] failed");
@@ -148,7 +148,7 @@ ModalResult TranslationalModes(const Problem& problem, const BeamModel& model,
   const int available = std::min(count, n);
   result.shapes.resize(n, available);
   for (int j = 0; j < available; ++j) {
-    const double lambda = eig.eigenvalues()(n - 1 - j);  // Lambda = 1/omega^2
+    const double lambda = eig.eigenvalues()(n - 1 - j);  // Lambda = 1/omega^2 (Eq. 11)
     result.frequencies_Hz.push_back(1.0 / std::sqrt(lambda) / kTwoPi);
     result.shapes.col(j) = s.cwiseInverse().asDiagonal() * eig.eigenvectors().col(n - 1 - j);
   }

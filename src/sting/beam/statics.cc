@@ -169,7 +169,7 @@ DeflectionField ComputeField(const BeamModel& model, const Loads& loads,
     for (int q = 0; q < g.n; ++q) {
       double v;
       moments.At(p.x[q], false, &m[q], &v);
-      f[q] = m[q] * p.inv_EI[q];
+      f[q] = m[q] * p.inv_EI[q];  // Eq. 1: z'' = M / EI
       i0 += p.weight[q] * f[q];
       i1 += p.weight[q] * (p.x[q] - p.a) * f[q];
     }
@@ -208,7 +208,7 @@ double StressAt(const BeamModel& model, const MomentField& moments, int k,
   double m, v;
   moments.At(x, at_or_before, &m, &v);
   const SectionProperties sp = model.PropertiesAt(k, x);
-  return std::fabs(m) * sp.outer_radius_m / sp.second_moment_m4;
+  return std::fabs(m) * sp.outer_radius_m / sp.second_moment_m4;  // Eq. 2: sigma = M c / I
 }
 
 StressExtreme Extreme(const BeamModel& model, int k, double stress, double x) {
@@ -385,8 +385,8 @@ StaticResult SolveStatic(const BeamModel& model, const Loads& loads,
       const double xc = std::min(x, L);
       s.section = model.SectionAt(xc);
       const SectionProperties sp = model.PropertiesAt(s.section, xc);
-      s.stress_Pa = std::fabs(s.moment_Nm) * sp.outer_radius_m / sp.second_moment_m4;
-      s.strain = s.stress_Pa / model.section(s.section).material.youngs_modulus_Pa;
+      s.stress_Pa = std::fabs(s.moment_Nm) * sp.outer_radius_m / sp.second_moment_m4;  // Eq. 2
+      s.strain = s.stress_Pa / model.section(s.section).material.youngs_modulus_Pa;  // Eq. 3
       s.allowable_Pa = model.AllowableStress(s.section);
     }
     result.stations.push_back(s);

@@ -184,7 +184,7 @@ NodeTerms Terms(const BeamModel& model, const WeibullNode& node, double s_m) {
   const SectionProperties sp = model.PropertiesAt(node.section, node.x);
   const double r = sp.outer_radius_m, m = w.modulus;
   NodeTerms t;
-  t.stress = node.moment * r / sp.second_moment_m4;
+  t.stress = node.moment * r / sp.second_moment_m4;  // Eq. 2 (signed)
   if (w.flaws == WeibullStrength::Flaws::kVolume) {
     const double rho = s.r_hole_m / r;
     t.geometry = s_m * r * r * (rho > 0.0 ? -std::expm1((m + 2.0) * std::log(rho)) : 1.0) / (m + 2.0);

@@ -158,8 +158,8 @@ struct Spectrum {
 Spectrum Solve(const Linear& L) {
   const auto N = L.M.rows();
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * N, 2 * N);
-  A.topRightCorner(N, N).setIdentity();
-  A.bottomLeftCorner(N, N) = L.Fq;
+  A.topRightCorner(N, N).setIdentity();  // Eq. 40a: x' = v
+  A.bottomLeftCorner(N, N) = L.Fq;  // Eq. 40b, linearised (with F_v)
   A.bottomRightCorner(N, N) = L.Fv;
   Spectrum s;
   Eigen::VectorXcd lambda;

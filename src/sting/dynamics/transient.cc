@@ -87,10 +87,10 @@ PlungeTerms Plunge(const Flow& f, PlungeKinematics kind, double s_b, double z_b,
   const double w = zb_dot - s_b * f.ad, w_dot0 = -s_b * f.add;  // w' without z_b''
   if (kind == PlungeKinematics::kReport) {
     const double Vc = f.V * f.ca;
-    p.angle = -w / Vc - f.Zd / f.V;
-    p.rate = -w_dot0 / Vc + w * (f.Vd * f.ca - f.V * f.ad * f.sa) / (Vc * Vc) - f.Zdd / f.V +
+    p.angle = -w / Vc - f.Zd / f.V;  // Eq. 29
+    p.rate = -w_dot0 / Vc + w * (f.Vd * f.ca - f.V * f.ad * f.sa) / (Vc * Vc) - f.Zdd / f.V +  // Eq. 30
              f.Zd * f.Vd / (f.V * f.V);
-    p.per_acceleration = -1.0 / Vc;
+    p.per_acceleration = -1.0 / Vc;  // Eq. 30's -q_i'' / (V cos a)
   } else {
     const double u = f.Zd + w * f.ca - z_b * f.ad * f.sa;
     const double u_dot0 = f.Zdd + w_dot0 * f.ca - w * f.ad * f.sa -
@@ -229,7 +229,7 @@ void TransientModel::BuildStressMaps(const std::vector<double>& stations) {
     Sample s;
     s.x = x;
     s.section = section;
-    s.c_over_I = sp.outer_radius_m / sp.second_moment_m4;
+    s.c_over_I = sp.outer_radius_m / sp.second_moment_m4;  // the c / I of Eq. 2
     s.allowable = model.AllowableStress(section);
     s.yield = model.section(section).material.yield_stress_Pa;
     samples_.push_back(s);
@@ -259,14 +259,14 @@ void TransientModel::BuildStressMaps(const std::vector<double>& stations) {
     root(j) = length_ - stations[static_cast<std::size_t>(j)];
     root(n_ + j) = 1.0;
   }
-  stress_map_ = S * K_;
+  stress_map_ = S * K_;  // moments of the forces K q (Eq. 8)
   root_map_ = root * K_;
 }
 
 double TransientModel::FrictionCapacity(int k, const Eigen::VectorXd& q) const {
   const auto u = static_cast<std::size_t>(k);
   if (friction_kind_[u] == 1) return friction_value_[u];
-  if (friction_kind_[u] == 2) return friction_value_[u] * std::fabs(K_.row(k).dot(q));
+  if (friction_kind_[u] == 2) return friction_value_[u] * std::fabs(K_.row(k).dot(q));  // Eq. 34 with |K q| for |K q'|
   return 0.0;
 }
 
@@ -427,7 +427,7 @@ double TransientModel::AlphaT(int i, double t, const Eigen::VectorXd& q,
   const double s = lumps_[static_cast<std::size_t>(i)].x_m - x_pc_;
   const double p = f.has_V ? Plunge(f, problem_.aerodynamics->plunge, s, q(i), v(i)).angle : 0.0;
   if (plunge) *plunge = p;
-  return f.a + q(n_ + i) + p;
+  return f.a + q(n_ + i) + p;  // Eq. 29 (Eq. 43 at the model)
 }
 
 void TransientModel::Assemble(TransientWorkspace& w, double t, const Eigen::VectorXd& q,
@@ -439,8 +439,8 @@ void TransientModel::Assemble(TransientWorkspace& w, double t, const Eigen::Vect
   const Flow fl = FlowAt(problem_, t);
   Eigen::VectorXd& f = *f_out;
   Eigen::VectorXd& Kq = w.Kq;
-  Kq.noalias() = K_ * q;
-  f = -Kq;
+  Kq.noalias() = K_ * q;  // Eq. 21: dU/dq = K q
+  f = -Kq;  // the -sum K_ij q_j of Eqs. 36c, 36f
   if (damping_.size() > 0) f.noalias() -= damping_ * v;
   // Block mass matrix (2 x 2 per lump) plus the aerodynamic coupling.
   std::vector<Eigen::Matrix2d>& block = *block_out;
@@ -451,15 +451,17 @@ void TransientModel::Assemble(TransientWorkspace& w, double t, const Eigen::Vect
     const Lump& l = lumps_[static_cast<std::size_t>(i)];
     const double m = l.mass_kg, I = l.inertia_station_kgm2;
     const double th = q(n + i), ct = std::cos(th), st = std::sin(th);
-    const double p = l.cg_dx_m * ct + l.cg_dz_m * st;
-    const double r = l.cg_dz_m * ct - l.cg_dx_m * st;
+    const double p = l.cg_dx_m * ct + l.cg_dz_m * st;  // the bracket of Eq. 36b
+    const double r = l.cg_dz_m * ct - l.cg_dx_m * st;  // the bracket of Eq. 36c
     const double s = l.x_m - x_pc_;
     const double z = q(i), zd = v(i), fd = fl.ad + v(n + i);
     const double az0 = fl.Ppz - s * fl.add - z * fl.ad * fl.ad;
     const double Ax0 = fl.Ppx + 2.0 * zd * fl.ad + z * fl.add - s * fl.ad * fl.ad;
+    // RHSF (Eq. 36c) and RHSM (Eq. 36f, corrected: the support's acceleration projected on
+    // the sting frame, as 36c has it), less m12 a'' and m22 a'' (moved here), plus the weight.
     f(i) += -m * az0 + m * p * fl.add + m * r * fd * fd - m * g * ca;
     f(n + i) += -m * r * Ax0 + m * p * az0 - I * fl.add + m * g * (r * sa + p * ca);
-    block[static_cast<std::size_t>(i)] << m, -m * p, -m * p, I;
+    block[static_cast<std::size_t>(i)] << m, -m * p, -m * p, I;  // Eqs. 36a, 36b, 36d, 36e
   }
   Eigen::MatrixXd& coupling = *coupling_out;  // dense extra mass terms across lumps
   if (coupled_) coupling.setZero(N, N);
@@ -480,25 +482,25 @@ void TransientModel::Assemble(TransientWorkspace& w, double t, const Eigen::Vect
       } else {
         const double sb = on.x_b - x_pc_;
         const double zbd = v(i) - delta * v(n + i);
-        double alpha = fl.a + th, alpha_dot = fl.ad + v(n + i), qr = fl.ad + v(n + i);
+        double alpha = fl.a + th, alpha_dot = fl.ad + v(n + i), qr = fl.ad + v(n + i);  // Eqs. 29-31
         double rate_scale = 0.0;  // d / (2 V)
         if (fl.has_V) {
           const PlungeTerms pl = Plunge(fl, aero.plunge, sb, q(i) - delta * th, zbd);
-          alpha += pl.angle;
+          alpha += pl.angle;  // Eq. 29: the plunge
           // alpha_T' without the accelerations z_b'': those go left.
-          alpha_dot += pl.rate;
-          rate_scale = body.length_m / (2.0 * fl.V);
+          alpha_dot += pl.rate;  // Eq. 30
+          rate_scale = body.length_m / (2.0 * fl.V);  // the d / (2 V) of Eqs. 23, 27
           const double qS = qS_unit * body.area_m2;
-          kN = -qS * rate_scale * body.CN_alphadot * pl.per_acceleration;
-          kM = -qS * body.length_m * rate_scale * body.Cm_alphadot * pl.per_acceleration;
+          kN = -qS * rate_scale * body.CN_alphadot * pl.per_acceleration;  // into m11 (Eq. 37a)
+          kM = -qS * body.length_m * rate_scale * body.Cm_alphadot * pl.per_acceleration;  // m21 (Eq. 37d)
         }
         const CurvePoint cn = EvaluateCurve(body.normal, alpha, body.mass, "C_N");
         const CurvePoint cm = EvaluateCurve(body.pitching, alpha, body.mass, "C_m");
-        const double CN = cn.value + rate_scale * (body.CN_alphadot * alpha_dot + body.CN_q * qr);
-        const double Cm = cm.value + rate_scale * (body.Cm_alphadot * alpha_dot + body.Cm_q * qr);
+        const double CN = cn.value + rate_scale * (body.CN_alphadot * alpha_dot + body.CN_q * qr);  // Eq. 23
+        const double Cm = cm.value + rate_scale * (body.Cm_alphadot * alpha_dot + body.Cm_q * qr);  // Eq. 27
         const double qS = qS_unit * body.area_m2;
-        Nb = qS * CN;
-        Mb = qS * body.length_m * Cm;
+        Nb = qS * CN;  // Eq. 22
+        Mb = qS * body.length_m * Cm;  // Eq. 26
       }
       f(i) += Nb;
       f(n + i) += Mb - delta * Nb;
@@ -509,8 +511,8 @@ void TransientModel::Assemble(TransientWorkspace& w, double t, const Eigen::Vect
       B(1, 0) += kM - delta * kN;
       B(1, 1) -= (kM - delta * kN) * delta;
       if (body.CA != 0.0) {
-        const double AF = qS_unit * body.area_m2 * body.CA;
-        f += AF * (aero_.shortening[k] * q);
+        const double AF = qS_unit * body.area_m2 * body.CA;  // Eq. 32
+        f += AF * (aero_.shortening[k] * q);  // Eq. 25's AF term, by virtual work (aero_system.h)
         f(i) -= AF * th;
         f(n + i) -= AF * th * on.offset_m;
       }
@@ -530,7 +532,7 @@ void TransientModel::Assemble(TransientWorkspace& w, double t, const Eigen::Vect
     for (int j = 0; j < n && aero_.sum_C != 0.0; ++j) {
       const double c = aero_.sting_C[static_cast<std::size_t>(j)];
       if (c == 0.0) continue;
-      f(j) += c * N_model;
+      f(j) += c * N_model;  // Eq. 41c: N_T_j = C_j N_T_1
       if (coupled_) {
         coupling(j, model_lump_) += c * kN_model;
         coupling(j, n + model_lump_) -= c * kN_model * delta_model;
@@ -543,7 +545,7 @@ void TransientModel::Assemble(TransientWorkspace& w, double t, const Eigen::Vect
     if (friction_kind_[u] == 0 || modes[u] == 0) continue;
     const double cap = friction_kind_[u] == 1 ? friction_value_[u]
                                               : friction_value_[u] * std::fabs(Kq(k));
-    f(k) -= modes[u] * cap;
+    f(k) -= modes[u] * cap;  // Eq. 34 (with |K q| for the printed |K q'|)
   }
 }
 
@@ -576,8 +578,8 @@ void TransientModel::Accelerations(TransientWorkspace& w, double t, const Eigen:
       double az = 0.0, at = 0.0;
       if (!sz && !st) {
         const double det = B(0, 0) * B(1, 1) - B(0, 1) * B(1, 0);
-        az = (B(1, 1) * f(i) - B(0, 1) * f(n + i)) / det;
-        at = (B(0, 0) * f(n + i) - B(1, 0) * f(i)) / det;
+        az = (B(1, 1) * f(i) - B(0, 1) * f(n + i)) / det;  // Eq. 38a
+        at = (B(0, 0) * f(n + i) - B(1, 0) * f(i)) / det;  // Eq. 38b, corrected: RHSF where the print repeats RHSM
       } else if (sz && !st) {
         at = f(n + i) / B(1, 1);
       } else if (!sz && st) {
@@ -738,7 +740,7 @@ double TransientModel::Energy(const Eigen::VectorXd& q, const Eigen::VectorXd& v
     const double th = q(n_ + i);
     const double p = l.cg_dx_m * std::cos(th) + l.cg_dz_m * std::sin(th);
     const double zd = v(i), td = v(n_ + i);
-    T += 0.5 * l.mass_kg * zd * zd - l.mass_kg * p * zd * td +
+    T += 0.5 * l.mass_kg * zd * zd - l.mass_kg * p * zd * td +  // Eq. 15 with the frame at rest
          0.5 * l.inertia_station_kgm2 * td * td;
   }
   return T + 0.5 * q.dot(K_ * q);
@@ -751,7 +753,7 @@ void TransientModel::ScanStress(TransientWorkspace& w, const Eigen::VectorXd& q,
   out->max_stress = -1.0;
   out->min_margin = std::numeric_limits<double>::infinity();
   for (std::size_t s = 0; s < samples_.size(); ++s) {
-    const double sigma = std::fabs(M(static_cast<Eigen::Index>(s))) * samples_[s].c_over_I;
+    const double sigma = std::fabs(M(static_cast<Eigen::Index>(s))) * samples_[s].c_over_I;  // Eq. 2
     if (sigma > out->max_stress) {
       out->max_stress = sigma;
       out->max_x = samples_[s].x;

@@ -128,7 +128,7 @@ std::optional<RunFailureProbability> RunFailure(const BeamModel& model,
   Eigen::VectorXd load;
   for (std::size_t k = 0; k < q.size() && k < t.size(); ++k) {
     if (!q[k].allFinite()) continue;
-    load.noalias() = K * q[k];
+    load.noalias() = K * q[k];  // Eq. 8: Q = K q
     const PointLoadMoment moment{stations, load};
     nodes.clear();
     AppendWeibullNodes(model, d, moment, MomentPart::kMagnitude, &nodes);

@@ -480,8 +480,8 @@ void TransientModel::Run::Derivative(const State& y, State& dydt, double t) {
   ++rhs_;
   dydt.resize(y.size());
   for (int k = 0; k < m_; ++k) {
-    dydt[static_cast<std::size_t>(k)] = y[static_cast<std::size_t>(m_ + k)];
-    dydt[static_cast<std::size_t>(m_ + k)] = a(k) / Scale(k);
+    dydt[static_cast<std::size_t>(k)] = y[static_cast<std::size_t>(m_ + k)];  // Eq. 40a
+    dydt[static_cast<std::size_t>(m_ + k)] = a(k) / Scale(k);  // Eq. 40b
   }
 }
 
@@ -528,7 +528,7 @@ Eigen::VectorXd TransientModel::Run::InitialCoordinates() const {
         Qg(i) = -w * std::cos(alpha);
         Qg(n_ + i) = w * (l.cg_dz_m * std::sin(alpha) + l.cg_dx_m * std::cos(alpha));
       }
-      q0 = tm_.C_ * Qg;
+      q0 = tm_.C_ * Qg;  // Eq. 6: q = C Q
     }
   }
   return q0;
@@ -543,8 +543,8 @@ void TransientModel::Run::InitialState() {
   const Eigen::VectorXd c0 = red_ ? Eigen::VectorXd(Phi.transpose() * (tm_.M0_ * q0)) : q0;
   const Eigen::VectorXd r0 = red_ ? Eigen::VectorXd(Phi.transpose() * (tm_.M0_ * v0_)) : v0_;
   for (int k = 0; k < m_; ++k) {
-    y_[static_cast<std::size_t>(k)] = c0(k) / Scale(k);
-    y_[static_cast<std::size_t>(m_ + k)] = r0(k) / Scale(k);
+    y_[static_cast<std::size_t>(k)] = c0(k) / Scale(k);  // Eq. 40c: q(t_0)
+    y_[static_cast<std::size_t>(m_ + k)] = r0(k) / Scale(k);  // Eq. 40c: q'(t_0)
   }
 }
 
@@ -686,7 +686,7 @@ bool TransientModel::Run::Record(double t, const State& ys) {
   res_.t.push_back(t);
   res_.q.Push(q);
   res_.v.Push(v);
-  res_.alpha_T1.push_back(tm_.AlphaT(0, t, q, v, &plunge));
+  res_.alpha_T1.push_back(tm_.AlphaT(0, t, q, v, &plunge));  // Eq. 43
   res_.alpha_plunge1.push_back(plunge);
   res_.z_nose.push_back(S_.nose_x_m ? q(0) - (*S_.nose_x_m - tm_.lumps_[0].x_m) * q(n_) : q(0));
   res_.root_moment.push_back(tm_.RootMoment(q));

@@ -155,7 +155,7 @@ class ResidualModel {
       if (max_force || max_moment) {
         const int n = system.lumps();
         for (std::size_t o = 0; o < result_.q.size(); ++o) {
-          const Eigen::VectorXd kq = system.K() * result_.q[o];
+          const Eigen::VectorXd kq = system.K() * result_.q[o];  // Eq. 8: the elastic forces
           for (int i = 0; i < n; ++i) {
             if (max_force) *max_force = std::max(*max_force, std::fabs(kq(i)));
             if (max_moment) *max_moment = std::max(*max_moment, std::fabs(kq(n + i)));
