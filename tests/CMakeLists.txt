@@ -9,9 +9,18 @@ function(sting_test name)
     STING_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     STING_BINARY="$<TARGET_FILE:sting_cli>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # The tests share one precompiled header (the library's heavy headers and
+  # GoogleTest), made by the first of them.
+  if(STING_PCH)
+    if(NOT TARGET units_test OR name STREQUAL "units_test")
+      target_precompile_headers(${name} PRIVATE ${STING_PCH_HEADERS} <gtest/gtest.h>)
+    else()
+      target_precompile_headers(${name} REUSE_FROM units_test)
+    endif()
+  endif()
 endfunction()
 
-sting_test(units_test model/units_test.cc)
+sting_test(units_test model/units_test.cc core/enum_names_test.cc)
 sting_test(history_test model/history_test.cc)
 sting_test(aero_test aero/aero_test.cc)
 sting_test(transient_test dynamics/transient_test.cc dynamics/massless_test.cc
