@@ -310,13 +310,17 @@ TEST(Divergence, AxialForceRootConvergesToTheBeamColumn) {
       EXPECT_LT(error, previous_error / 8) << segments;  // fourth order: 16
     }
     previous_error = error;
-    // The refinement check accepts the root and refines it.
+    // The refinement check accepts the root and refines it, down to the
+    // round-off of the refined eigenproblem: at 64 segments (2n = 128) the
+    // root comes out about 1.5e-9 from q_D (1.6e-9 on one machine, under
+    // 1.45e-9 on another), where fourth order alone would give 9e-11.
+    const double round_off = 1e-8;
     const DivergenceResult r = SolveDivergenceRefined(c.problem, *c.model, c.lumps, c.system,
                                                       c.influence, 0.0, 5e4);
     EXPECT_EQ(r.refinement.status, DivergenceRefinement::Status::kConverged) << segments;
     ASSERT_TRUE(r.diverges);
-    EXPECT_LT(Relative(r.q_divergence_Pa, q_D), std::max(1e-9, error)) << segments;
-    EXPECT_NEAR(r.refinement.levels.back().kL, kL, kL * std::max(1e-9, error));
+    EXPECT_LT(Relative(r.q_divergence_Pa, q_D), std::max(round_off, error)) << segments;
+    EXPECT_NEAR(r.refinement.levels.back().kL, kL, kL * std::max(round_off, error));
     EXPECT_NEAR(r.shape(c.system.n), 1.0 * kDeg, 1e-15);
   }
   EXPECT_LT(previous_error, 1e-6);
