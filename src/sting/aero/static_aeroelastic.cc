@@ -210,13 +210,7 @@ DivergenceResult SolveDivergence(const AeroSystem& s, const Eigen::MatrixXd& C,
 }
 
 const char* ToString(DivergenceRefinement::Status status) {
-  switch (status) {
-    case DivergenceRefinement::Status::kExact: return "exact";
-    case DivergenceRefinement::Status::kConverged: return "converged";
-    case DivergenceRefinement::Status::kNotConverged: return "not_converged";
-    case DivergenceRefinement::Status::kUnchecked: return "unchecked";
-  }
-  return "unknown";
+  return NameOf(kRefinementStatusNames, status, "unknown");
 }
 
 namespace {

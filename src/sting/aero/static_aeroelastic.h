@@ -33,6 +33,7 @@
 #include "sting/beam/influence.h"
 #include "sting/beam/lumping.h"
 #include "sting/beam/statics.h"
+#include "sting/core/enum_names.h"
 
 namespace sting {
 
@@ -67,6 +68,11 @@ struct DivergenceRefinement {
   double relative_change = 0.0;  // of the last two levels' roots (inf if one has none)
 };
 
+inline constexpr EnumName<DivergenceRefinement::Status> kRefinementStatusNames[] = {
+    {DivergenceRefinement::Status::kExact, "exact"},
+    {DivergenceRefinement::Status::kConverged, "converged"},
+    {DivergenceRefinement::Status::kNotConverged, "not_converged"},
+    {DivergenceRefinement::Status::kUnchecked, "unchecked"}};
 const char* ToString(DivergenceRefinement::Status status);
 
 struct DivergenceResult {

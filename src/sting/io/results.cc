@@ -129,15 +129,7 @@ nlohmann::json HistoryJson(const TimeHistory& h, QK kind, const Out& o) {
   return j;
 }
 
-const char* StingLoadsMode(StingAirloads::Mode m) {
-  switch (m) {
-    case StingAirloads::Mode::kNone: return "none";
-    case StingAirloads::Mode::kGiven: return "given";
-    case StingAirloads::Mode::kEstimated: return "estimated";
-    case StingAirloads::Mode::kPlanform: return "planform";
-  }
-  return "none";
-}
+const char* StingLoadsMode(StingAirloads::Mode m) { return NameOf(kStingLoadsModeNames, m, "none"); }
 
 nlohmann::json AerodynamicsJson(const Problem& problem, const BeamModel& model,
                                 const std::vector<Lump>& lumps) {

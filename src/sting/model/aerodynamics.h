@@ -94,6 +94,11 @@ struct StingAirloads {
   double sum_C = 0.0;            // by planform: the total
   double cylinder_factor = 1.0;  // by planform: C_N_cyl / C_N_1
 };
+inline constexpr EnumName<StingAirloads::Mode> kStingLoadsModeNames[] = {
+    {StingAirloads::Mode::kNone, "none"},
+    {StingAirloads::Mode::kGiven, "given"},
+    {StingAirloads::Mode::kEstimated, "estimated"},
+    {StingAirloads::Mode::kPlanform, "planform"}};
 
 // The plunge angle of a body point moving with normal velocity w = z_b' -
 // s_b alpha_p' in the pitched sting frame, the support moving with z_o'

@@ -1,11 +1,9 @@
 #include "sting/model/identify.h"
 
-#include <utility>
-
 namespace sting {
 namespace {
 
-constexpr std::pair<IdentifyKind, const char*> kIdentifyKindNames[] = {
+constexpr EnumName<IdentifyKind> kIdentifyKindNames[] = {
     {IdentifyKind::kFcof, "fcof"},
     {IdentifyKind::kFcom, "fcom"},
     {IdentifyKind::kCoulombForce, "coulomb_force"},
@@ -43,11 +41,7 @@ bool IsStiffness(IdentifyKind kind) {
 
 std::string ToString(TraceQuantity quantity) { return NameOf(kTraceQuantityNames, quantity); }
 
-std::string ToString(IdentifyKind kind) {
-  for (const auto& [k, name] : kIdentifyKindNames)
-    if (k == kind) return name;
-  return "?";
-}
+std::string ToString(IdentifyKind kind) { return NameOf(kIdentifyKindNames, kind); }
 
 std::string ToString(DampingLaw law) { return NameOf(kDampingLawNames, law); }
 
