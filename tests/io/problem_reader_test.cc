@@ -154,6 +154,50 @@ TEST(ProblemReader, ErrorsCarryFileAndPointer) {
   }
 }
 
+// Masses and load cases are named by "name", else by their place ("model",
+// "mass 2", ...; "case 1", ...); a name used twice is refused where it
+// stands: at its "name", or at the element when the default is taken.
+TEST(ProblemReader, NamesOfMassesAndLoadCasesAreUnique) {
+  const std::string sting = R"("units": "US", "sting": {"sections": [{"length": 10, "r_start": 1,
+                                "r_end": 1.5, "material": "steel"}]})";
+  const Problem p = FromText("{" + sting + R"(, "masses": [{"x": 0, "weight": 10},
+      {"x": 2, "weight": 1}, {"name": "clamp", "x": 5, "weight": 1}],
+      "load_cases": [{"forces": [{"x": 0, "fz": 5}]}, {"name": "up"}]})");
+  ASSERT_EQ(p.masses.size(), 3u);
+  EXPECT_EQ(p.masses[0].name, "model");
+  EXPECT_EQ(p.masses[1].name, "mass 2");
+  EXPECT_EQ(p.masses[2].name, "clamp");
+  ASSERT_EQ(p.load_cases.size(), 2u);
+  EXPECT_EQ(p.load_cases[0].name, "case 1");
+  EXPECT_EQ(p.load_cases[1].name, "up");
+  struct Bad {
+    const char* lists;
+    const char* pointer;
+    const char* message;
+  };
+  const Bad bad[] = {
+      {R"("masses": [{"name": "a", "x": 0, "weight": 1}, {"name": "a", "x": 1, "weight": 1}])",
+       "/masses/1/name", "two masses are named 'a'"},
+      {R"("masses": [{"name": "mass 2", "x": 0, "weight": 1}, {"x": 1, "weight": 1}])", "/masses/1",
+       "the default name 'mass 2' of this mass is already taken: give it a name"},
+      {R"("masses": [{"name": "", "x": 0, "weight": 1}])", "/masses/0/name",
+       "a name must not be empty"},
+      {R"("load_cases": [{"name": "b"}, {"name": "b"}])", "/load_cases/1/name",
+       "two load cases are named 'b'"},
+      {R"("load_cases": [{"name": "case 2"}, {}])", "/load_cases/1",
+       "the default name 'case 2' of this load case is already taken: give it a name"},
+  };
+  for (const Bad& b : bad) {
+    try {
+      FromText("{" + sting + ", " + b.lists + "}");
+      ADD_FAILURE() << "no error: " << b.lists;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.pointer(), b.pointer) << b.lists;
+      EXPECT_EQ(e.message(), b.message) << b.lists;
+    }
+  }
+}
+
 // The optimize block in SI: bounds, names of sections, links, the objective
 // terms, the constraints, the materials and the solver.
 const char* kOptimize = R"({"units": "US",

@@ -5,8 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <initializer_list>
 #include <map>
 #include <set>
+#include <string>
+#include <string_view>
+#include <utility>
 
 #include "sting/io/aero_reader.h"
 #include "sting/io/json_reader.h"
@@ -256,99 +260,114 @@ void CheckStation(const JsonNode& node, double x, double length,
                           node.Describe(length, QK::kLength)));
 }
 
-std::vector<Mass> ReadMasses(const JsonNode& node, double length) {
-  std::vector<Mass> masses;
+// The name of an element of a named list: its non-empty "name", or
+// `fallback` when it gives none; a name already in `taken` (a `singular` of
+// the list of `plural`) is refused, and the name is added to it.
+std::string UniqueName(const JsonNode& e, std::string fallback, const char* singular,
+                       const char* plural, std::set<std::string>* taken) {
+  std::string name = std::move(fallback);
+  if (auto n = e.Find("name")) {
+    name = n->String();
+    if (name.empty()) n->Fail("a name must not be empty");
+  }
+  if (!taken->insert(name).second) {
+    if (e.Has("name")) e.At("name").Fail(fmt::format("two {} are named '{}'", plural, EchoInput(name)));
+    e.Fail(fmt::format("the default name '{}' of this {} is already taken: give it a name", name,
+                       singular));
+  }
+  return name;
+}
+
+// A list of named objects with the keys `keys`: each read by read(element,
+// name) once its keys are checked and its name (UniqueName, `fallback(i)`
+// when it gives none) is settled.
+template <class T, class Fallback, class Read>
+std::vector<T> ReadNamedList(const JsonNode& node, std::initializer_list<std::string_view> keys,
+                             const char* singular, const char* plural, Fallback fallback,
+                             Read read) {
+  std::vector<T> out;
   std::set<std::string> names;
   const auto elements = node.Elements();
   for (std::size_t i = 0; i < elements.size(); ++i) {
     const JsonNode& e = elements[i];
-    e.ExpectObject({"name", "x", "weight", "mass", "Iy", "Iy_cg", "cg"});
-    Mass m;
-    if (auto n = e.Find("name")) {
-      m.name = n->String();
-      if (m.name.empty()) n->Fail("a name must not be empty");
-    } else {
-      m.name = i == 0 ? "model" : fmt::format("mass {}", i + 1);
-    }
-    if (!names.insert(m.name).second) {
-      if (e.Has("name")) e.At("name").Fail(fmt::format("two masses are named '{}'", EchoInput(m.name)));
-      e.Fail(fmt::format("the default name '{}' of this mass is already taken: give it a name",
-                         m.name));
-    }
-    const JsonNode xn = e.At("x");
-    m.x_m = Coordinate(xn);
-    CheckStation(xn, m.x_m, length, "the mass station");
-    if (e.Has("weight") && e.Has("mass"))
-      e.At("mass").Fail("give either weight or mass, not both");
-    if (auto w = e.Find("weight"))
-      m.mass_kg = w->PositiveQuantity(QK::kForce) / kStandardGravity;
-    else if (auto ms = e.Find("mass"))
-      m.mass_kg = ms->PositiveQuantity(QK::kMass);
-    else
-      e.At("weight");
-    if (auto cg = e.Find("cg")) {
-      const auto xz = cg->Elements();
-      if (xz.size() != 2) cg->Fail("cg must be [dx, dz]");
-      m.cg_dx_m = Coordinate(xz[0]);
-      m.cg_dz_m = Coordinate(xz[1]);
-      CheckStation(xz[0], m.x_m + m.cg_dx_m, length, "the mass centre");
-    }
-    if (e.Has("Iy") && e.Has("Iy_cg"))
-      e.At("Iy_cg").Fail("give either Iy (about the station) or Iy_cg, not both");
-    if (auto iy = e.Find("Iy_cg")) {
-      m.inertia_cg_kgm2 = iy->NonNegativeQuantity(QK::kMassInertia);
-    } else if (auto iys = e.Find("Iy")) {
-      const double about_station = iys->NonNegativeQuantity(QK::kMassInertia);
-      const double offset = m.mass_kg * (m.cg_dx_m * m.cg_dx_m + m.cg_dz_m * m.cg_dz_m);
-      if (about_station < offset * (1 - 1e-12))
-        iys->Fail(fmt::format(
-            "Iy about the station, {}, is less than m (dx^2 + dz^2) = {}: the "
-            "inertia about the mass centre would be negative",
-            iys->Describe(about_station, QK::kMassInertia),
-            iys->Describe(offset, QK::kMassInertia)));
-      m.inertia_cg_kgm2 = std::max(0.0, about_station - offset);
-    }
-    masses.push_back(m);
+    e.ExpectObject(keys);
+    std::string name = UniqueName(e, fallback(i), singular, plural, &names);
+    out.push_back(read(e, std::move(name)));
   }
-  return masses;
+  return out;
+}
+
+Mass ReadMass(const JsonNode& e, std::string name, double length) {
+  Mass m;
+  m.name = std::move(name);
+  const JsonNode xn = e.At("x");
+  m.x_m = Coordinate(xn);
+  CheckStation(xn, m.x_m, length, "the mass station");
+  if (e.Has("weight") && e.Has("mass"))
+    e.At("mass").Fail("give either weight or mass, not both");
+  if (auto w = e.Find("weight"))
+    m.mass_kg = w->PositiveQuantity(QK::kForce) / kStandardGravity;
+  else if (auto ms = e.Find("mass"))
+    m.mass_kg = ms->PositiveQuantity(QK::kMass);
+  else
+    e.At("weight");
+  if (auto cg = e.Find("cg")) {
+    const auto xz = cg->Elements();
+    if (xz.size() != 2) cg->Fail("cg must be [dx, dz]");
+    m.cg_dx_m = Coordinate(xz[0]);
+    m.cg_dz_m = Coordinate(xz[1]);
+    CheckStation(xz[0], m.x_m + m.cg_dx_m, length, "the mass centre");
+  }
+  if (e.Has("Iy") && e.Has("Iy_cg"))
+    e.At("Iy_cg").Fail("give either Iy (about the station) or Iy_cg, not both");
+  if (auto iy = e.Find("Iy_cg")) {
+    m.inertia_cg_kgm2 = iy->NonNegativeQuantity(QK::kMassInertia);
+  } else if (auto iys = e.Find("Iy")) {
+    const double about_station = iys->NonNegativeQuantity(QK::kMassInertia);
+    const double offset = m.mass_kg * (m.cg_dx_m * m.cg_dx_m + m.cg_dz_m * m.cg_dz_m);
+    if (about_station < offset * (1 - 1e-12))
+      iys->Fail(fmt::format(
+          "Iy about the station, {}, is less than m (dx^2 + dz^2) = {}: the "
+          "inertia about the mass centre would be negative",
+          iys->Describe(about_station, QK::kMassInertia),
+          iys->Describe(offset, QK::kMassInertia)));
+    m.inertia_cg_kgm2 = std::max(0.0, about_station - offset);
+  }
+  return m;
+}
+
+std::vector<Mass> ReadMasses(const JsonNode& node, double length) {
+  return ReadNamedList<Mass>(
+      node, {"name", "x", "weight", "mass", "Iy", "Iy_cg", "cg"}, "mass", "masses",
+      [](std::size_t i) { return i == 0 ? std::string("model") : fmt::format("mass {}", i + 1); },
+      [&](const JsonNode& e, std::string name) { return ReadMass(e, std::move(name), length); });
+}
+
+LoadCase ReadLoadCase(const JsonNode& e, std::string name, double length) {
+  LoadCase c;
+  c.name = std::move(name);
+  if (auto sw = e.Find("self_weight")) c.self_weight = sw->Bool();
+  // Point loads: a station on the sting and a value each.
+  auto point_loads = [&](const char* key, const char* value_key, QK kind, const char* what, auto& out) {
+    if (auto list = e.Find(key))
+      for (const JsonNode& f : list->Elements()) {
+        f.ExpectObject({"x", value_key});
+        const JsonNode xn = f.At("x");
+        const double x = Coordinate(xn);
+        CheckStation(xn, x, length, what);
+        out.push_back({x, f.At(value_key).Quantity(kind)});
+      }
+  };
+  point_loads("forces", "fz", QK::kForce, "the force", c.forces);
+  point_loads("moments", "my", QK::kMoment, "the moment", c.moments);
+  return c;
 }
 
 std::vector<LoadCase> ReadLoadCases(const JsonNode& node, double length) {
-  std::vector<LoadCase> cases;
-  std::set<std::string> names;
-  const auto elements = node.Elements();
-  for (std::size_t i = 0; i < elements.size(); ++i) {
-    const JsonNode& e = elements[i];
-    e.ExpectObject({"name", "self_weight", "forces", "moments"});
-    LoadCase c;
-    if (auto n = e.Find("name")) {
-      c.name = n->String();
-      if (c.name.empty()) n->Fail("a name must not be empty");
-    } else {
-      c.name = fmt::format("case {}", i + 1);
-    }
-    if (!names.insert(c.name).second) {
-      if (e.Has("name")) e.At("name").Fail(fmt::format("two load cases are named '{}'", EchoInput(c.name)));
-      e.Fail(fmt::format("the default name '{}' of this load case is already taken: give it a name",
-                         c.name));
-    }
-    if (auto sw = e.Find("self_weight")) c.self_weight = sw->Bool();
-    // Point loads: a station on the sting and a value each.
-    auto point_loads = [&](const char* key, const char* value_key, QK kind, const char* what, auto& out) {
-      if (auto list = e.Find(key))
-        for (const JsonNode& f : list->Elements()) {
-          f.ExpectObject({"x", value_key});
-          const JsonNode xn = f.At("x");
-          const double x = Coordinate(xn);
-          CheckStation(xn, x, length, what);
-          out.push_back({x, f.At(value_key).Quantity(kind)});
-        }
-    };
-    point_loads("forces", "fz", QK::kForce, "the force", c.forces);
-    point_loads("moments", "my", QK::kMoment, "the moment", c.moments);
-    cases.push_back(c);
-  }
-  return cases;
+  return ReadNamedList<LoadCase>(
+      node, {"name", "self_weight", "forces", "moments"}, "load case", "load cases",
+      [](std::size_t i) { return fmt::format("case {}", i + 1); },
+      [&](const JsonNode& e, std::string name) { return ReadLoadCase(e, std::move(name), length); });
 }
 
 std::vector<double> ReadLumping(const std::optional<JsonNode>& node,
