@@ -7,6 +7,7 @@
 #include <numbers>
 #include <random>
 #include <stdexcept>
+#include <string>
 
 #include "sting/beam/quadrature.h"
 #include "sting/core/constants.h"
@@ -213,15 +214,16 @@ int EigenvaluesBelow(const Eigen::SparseMatrix<double>& K,
 }
 
 // Subspace iteration for the `count` lowest eigenpairs of K x = mu M x,
-// with a Sturm-sequence check that none was missed.
-void Subspace(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<double>& M,
-              int count, double ritz_tolerance, Eigen::VectorXd* mu, Eigen::MatrixXd* X) {
+// with a Sturm-sequence check that none was missed. Returns why it failed,
+// or an empty string: a mesh too fine for the round-off of K is an outcome
+// the reference expects (ConvergedReference), not an exception.
+std::string Subspace(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<double>& M,
+                     int count, double ritz_tolerance, Eigen::VectorXd* mu, Eigen::MatrixXd* X) {
   const int n = static_cast<int>(K.rows());
   if (n <= 40) {  // small: dense, as M x = lambda K x (M may be singular)
     const Eigen::MatrixXd Kd(K), Md(M);
     const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(Md, Kd);
-    if (eig.info() != Eigen::Success)
-      throw NumericalError("finite-element modes: the stiffness matrix is not positive definite");
+    if (eig.info() != Eigen::Success) return "the stiffness matrix is not positive definite";
     const Eigen::VectorXd lambda = eig.eigenvalues();  // ascending
     const int available = static_cast<int>((lambda.array() > 1e-12 * lambda(n - 1)).count());
     const int m = std::min(count, available);
@@ -231,11 +233,11 @@ void Subspace(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<do
       (*mu)(k) = 1.0 / lambda(n - 1 - k);
       X->col(k) = eig.eigenvectors().col(n - 1 - k);
     }
-    return;
+    return "";
   }
   const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(K);
   if (solver.info() != Eigen::Success || (solver.vectorD().array() <= 0.0).any())
-    throw NumericalError("finite-element modes: the stiffness matrix is not positive definite");
+    return "the stiffness matrix is not positive definite";
   for (int extra = 8; extra <= 64; extra *= 2) {
     const int p = std::min(n, std::max(2 * count, count + extra));
     std::mt19937 rng(12345);
@@ -253,8 +255,7 @@ void Subspace(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<do
       kr = 0.5 * (kr + kr.transpose()).eval();
       mr = 0.5 * (mr + mr.transpose()).eval();
       const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(kr, mr);
-      if (eig.info() != Eigen::Success)
-        throw NumericalError("finite-element modes: subspace iteration broke down");
+      if (eig.info() != Eigen::Success) return "subspace iteration broke down";
       x = xb * eig.eigenvectors();
       const Eigen::VectorXd current = eig.eigenvalues();
       converged = ((current.head(count) - ritz.head(count)).array().abs() /
@@ -268,10 +269,10 @@ void Subspace(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<do
     if (EigenvaluesBelow(K, M, sigma) == count) {
       *mu = ritz.head(count);
       *X = x.leftCols(count);
-      return;
+      return "";
     }
   }
-  throw NumericalError("finite-element modes: subspace iteration did not converge to the lowest modes");
+  return "subspace iteration did not converge to the lowest modes";
 }
 
 }  // namespace
@@ -281,9 +282,12 @@ double CowperShearCoefficient(double nu, double m) {
   return 6.0 * (1.0 + nu) * q / ((7.0 + 6.0 * nu) * q + (20.0 + 12.0 * nu) * m2);
 }
 
-FiniteElementSolution SolveFiniteElement(const Problem& problem, const BeamModel& model,
-                                         double h, int count, BeamTheory theory,
-                                         double ritz_tolerance) {
+namespace {
+
+// SolveFiniteElement, with why it failed in `failure` (empty when it did not).
+FiniteElementSolution TrySolveFiniteElement(const Problem& problem, const BeamModel& model,
+                                            double h, int count, BeamTheory theory,
+                                            double ritz_tolerance, std::string* failure) {
   const Mesh mesh = BuildMesh(problem, model, h);
   Triplets kt, mt;
   for (std::size_t i = 0; i + 1 < mesh.x.size(); ++i) {
@@ -328,7 +332,8 @@ FiniteElementSolution SolveFiniteElement(const Problem& problem, const BeamModel
   const int modes = std::min(count, mesh.ndof);
   Eigen::VectorXd mu;
   Eigen::MatrixXd X;
-  Subspace(K, M, modes, ritz_tolerance, &mu, &X);
+  *failure = Subspace(K, M, modes, ritz_tolerance, &mu, &X);
+  if (!failure->empty()) return {};
   const int found = static_cast<int>(mu.size());
 
   FiniteElementSolution s;
@@ -344,7 +349,10 @@ FiniteElementSolution SolveFiniteElement(const Problem& problem, const BeamModel
   s.z_shapes.resize(static_cast<Eigen::Index>(mesh.x.size()), found);
   s.theta_shapes.resize(static_cast<Eigen::Index>(mesh.x.size()), found);
   for (int k = 0; k < found; ++k) {
-    if (!(mu(k) > 0.0)) throw NumericalError("finite-element modes: a non-positive eigenvalue");
+    if (!(mu(k) > 0.0)) {
+      *failure = "a non-positive eigenvalue";
+      return {};
+    }
     s.frequencies_Hz.push_back(std::sqrt(mu(k)) / kTwoPi);
     Eigen::VectorXd phi = X.col(k);
     phi /= std::sqrt(phi.dot(M * phi));
@@ -370,6 +378,18 @@ FiniteElementSolution SolveFiniteElement(const Problem& problem, const BeamModel
   return s;
 }
 
+}  // namespace
+
+FiniteElementSolution SolveFiniteElement(const Problem& problem, const BeamModel& model,
+                                         double h, int count, BeamTheory theory,
+                                         double ritz_tolerance) {
+  std::string failure;
+  FiniteElementSolution s =
+      TrySolveFiniteElement(problem, model, h, count, theory, ritz_tolerance, &failure);
+  if (!failure.empty()) throw NumericalError("finite-element modes: " + failure);
+  return s;
+}
+
 ReferenceModes ConvergedReference(const Problem& problem, const BeamModel& model,
                                   const ReferenceOptions& options) {
   ReferenceModes ref;
@@ -384,12 +404,10 @@ ReferenceModes ConvergedReference(const Problem& problem, const BeamModel& model
   for (;;) {
     if (previous.elements * 2 > options.max_elements) break;
     h /= 2;
-    FiniteElementSolution current;
-    try {
-      current = SolveFiniteElement(problem, model, h, options.count, options.theory, ritz);
-    } catch (const NumericalError&) {
-      break;  // the finer mesh is beyond what round-off allows: keep the last
-    }
+    std::string failure;
+    const FiniteElementSolution current =
+        TrySolveFiniteElement(problem, model, h, options.count, options.theory, ritz, &failure);
+    if (!failure.empty()) break;  // the finer mesh is beyond what round-off allows: keep the last
     ++ref.refinements;
     double change = 0.0;
     const std::size_t n = std::min(current.frequencies_Hz.size(), previous.frequencies_Hz.size());

@@ -74,7 +74,8 @@ struct FiniteElementSolution {
 };
 
 // One mesh: every interval between nodes divided into equal elements no
-// longer than max_element_length_m.
+// longer than max_element_length_m. Throws NumericalError when K is not
+// positive definite or the subspace iteration fails.
 FiniteElementSolution SolveFiniteElement(const Problem& problem, const BeamModel& model,
                                          double max_element_length_m, int count,
                                          BeamTheory theory, double ritz_tolerance = 1e-11);
