@@ -33,10 +33,10 @@ int RunAeroelastic(const AeroelasticCommandOptions& options) {
   if (options.count < 1)
     throw InputError("", "--count", fmt::format("{} is not a positive count", options.count));
   const auto c = LoadAeroContext(options.problem, "aeroelastic", options.Outputs());
-  const Problem& problem = c->problem;
+  const Problem& problem = c.problem;
   const Aerodynamics& aero = *problem.aerodynamics;
   AeroelasticContext context;
-  context.lumps = static_cast<int>(c->lumps.size());
+  context.lumps = static_cast<int>(c.lumps.size());
   context.q_max_Pa = aero.q_max_Pa;
   if (!options.q_max.empty()) {
     context.q_max_Pa =
@@ -76,8 +76,8 @@ int RunAeroelastic(const AeroelasticCommandOptions& options) {
   // With an axial force the lumped root is checked under refinement, as in
   // `divergence`: a root that does not converge is the lumping's, and the
   // eigenvalue crossing it gives is not reported either.
-  const DivergenceResult div = SolveDivergenceRefined(problem, *c->model, c->lumps, c->system,
-                                                      c->influence, request.alpha_p_rad,
+  const DivergenceResult div = SolveDivergenceRefined(problem, *c.model, c.lumps, c.system,
+                                                      c.influence, request.alpha_p_rad,
                                                       context.q_max_Pa);
   context.divergence_check = ToString(div.refinement.status);
   const double q_D = div.diverges ? div.q_divergence_Pa : std::numeric_limits<double>::infinity();
@@ -98,7 +98,7 @@ int RunAeroelastic(const AeroelasticCommandOptions& options) {
       request.q_Pa.push_back(q_D);
     }
   }
-  AeroelasticResult r = SolveAeroelastic(problem, *c->model, c->system, c->influence.C, request);
+  AeroelasticResult r = SolveAeroelastic(problem, *c.model, c.system, c.influence.C, request);
   if (div.refinement.status == DivergenceRefinement::Status::kNotConverged &&
       std::isfinite(r.q_divergence_Pa)) {
     context.divergence_note = fmt::format(
@@ -118,16 +118,15 @@ int RunAeroelastic(const AeroelasticCommandOptions& options) {
       if (!p.message.empty()) fmt::print(stderr, "note: {}\n", p.message);
   const double unit = SystemUnit(problem.units, QuantityKind::kStress).to_si;
   if (r.q_divergence_Pa <= context.q_max_Pa) {
-    fmt::print(stderr, "check failed: a real root crosses zero (divergence) at q = {:.6g}, "
-                       "below q_max\n",
-               r.q_divergence_Pa / unit);
-    return 1;
+    return Fail(Failure::kCheck,
+                fmt::format("a real root crosses zero (divergence) at q = {:.6g}, below q_max",
+                            r.q_divergence_Pa / unit));
   }
   if (r.q_flutter_Pa <= context.q_max_Pa) {
-    fmt::print(stderr, "check failed: mode {} flutters (a complex pair's real part passes zero) "
-                       "at q = {:.6g}, below q_max\n",
-               r.flutter_mode + 1, r.q_flutter_Pa / unit);
-    return 1;
+    return Fail(Failure::kCheck,
+                fmt::format("mode {} flutters (a complex pair's real part passes zero) "
+                            "at q = {:.6g}, below q_max",
+                            r.flutter_mode + 1, r.q_flutter_Pa / unit));
   }
   return 0;
 }
@@ -135,15 +134,16 @@ int RunAeroelastic(const AeroelasticCommandOptions& options) {
 }  // namespace
 
 void SetupAeroelastic(CLI::App& app, Runner* runner) {
-  auto options = std::make_shared<AeroelasticCommandOptions>();
-  CLI::App* sub = AddCommand(
-      app, "aeroelastic",
-      "Aeroelastic frequencies and damping ratios against the dynamic pressure: the transient "
-      "linearised about the static trim, its eigenvalues, the divergence and flutter pressures "
-      "and the V-g plots. Exit 1 if the system is unstable at or below q_max.",
-      options.get(), "Problem JSON file with an aerodynamics block");
-  AddCsv(sub, options.get(), "the table");
-  AddPlot(sub, options.get(), "Write frequency and damping ratio against q (CSV, PNG, SVG) into DIR");
+  auto [sub, options] = AddCommand(
+      app, runner,
+      {"aeroelastic",
+       "Aeroelastic frequencies and damping ratios against the dynamic pressure: the transient "
+       "linearised about the static trim, its eigenvalues, the divergence and flutter pressures "
+       "and the V-g plots. Exit 1 if the system is unstable at or below q_max.",
+       "Problem JSON file with an aerodynamics block"},
+      &RunAeroelastic);
+  AddCsv(sub, options, "the table");
+  AddPlot(sub, options, "Write frequency and damping ratio against q (CSV, PNG, SVG) into DIR");
   auto* q = sub->add_option("--q", options->q,
                             "One dynamic pressure, in the file's unit or with one (instead of "
                             "the sweep)");
@@ -157,7 +157,6 @@ void SetupAeroelastic(CLI::App& app, Runner* runner) {
   sub->add_option("--alpha-p", options->alpha_p,
                   "Sting pitch to trim at, deg or with a unit (default: alpha_p where q(t) peaks)");
   sub->add_option("--count", options->count, "Modes reported, lowest first (default 4)");
-  OnRun(sub, runner, options, &RunAeroelastic);
 }
 
 }  // namespace sting::cli

@@ -27,12 +27,13 @@ int RunCheck(const CheckOptions& options) {
 }  // namespace
 
 void SetupCheck(CLI::App& app, Runner* runner) {
-  auto options = std::make_shared<CheckOptions>();
-  CLI::App* sub = AddCommand(app, "check",
-                             "Validate a problem file and print a summary of the parsed model "
-                             "(sections, lengths, masses, materials, lumps) without analysing.",
-                             options.get(), "Problem JSON file", "the summary");
-  OnRun(sub, runner, options, &RunCheck);
+  AddCommand(
+      app, runner,
+      {"check",
+       "Validate a problem file and print a summary of the parsed model "
+       "(sections, lengths, masses, materials, lumps) without analysing.",
+       "Problem JSON file", "the summary"},
+      &RunCheck);
 }
 
 }  // namespace sting::cli

@@ -27,25 +27,26 @@ struct DivergenceCommandOptions : CommonOptions {
 
 int RunDivergence(const DivergenceCommandOptions& options) {
   const auto c = LoadAeroContext(options.problem, "divergence", options.Outputs());
-  const Aerodynamics& aero = *c->problem.aerodynamics;
+  const Aerodynamics& aero = *c.problem.aerodynamics;
   double alpha_p = aero.flow.alpha_p.Value(0.0);
   if (!options.alpha_p.empty())
-    alpha_p = ParseOptionQuantity(options.alpha_p, QuantityKind::kAngle, c->problem.units,
+    alpha_p = ParseOptionQuantity(options.alpha_p, QuantityKind::kAngle, c.problem.units,
                                   "--alpha-p");
   double q_max = aero.q_max_Pa;
   if (!options.q_max.empty()) {
-    q_max = ParseOptionQuantity(options.q_max, QuantityKind::kStress, c->problem.units, "--q-max");
+    q_max = ParseOptionQuantity(options.q_max, QuantityKind::kStress, c.problem.units, "--q-max");
     if (!(q_max > 0.0)) throw InputError("", "--q-max", "q_max must be positive");
   }
-  const DivergenceResult d = SolveDivergenceRefined(c->problem, *c->model, c->lumps, c->system,
-                                                    c->influence, alpha_p, q_max, options.full);
-  const nlohmann::json json = DivergenceJson(c->problem, c->lumps, c->system, d);
-  CheckFinite(json, "divergence", c->problem);
-  Report(options.json, json).Write([&] { return DivergenceTable(c->problem, c->lumps, c->system, d); });
+  const DivergenceResult d = SolveDivergenceRefined(c.problem, *c.model, c.lumps, c.system,
+                                                    c.influence, alpha_p, q_max, options.full);
+  const nlohmann::json json = DivergenceJson(c.problem, c.lumps, c.system, d);
+  CheckFinite(json, "divergence", c.problem);
+  Report(options.json, json).Write([&] { return DivergenceTable(c.problem, c.lumps, c.system, d); });
   if (d.diverges && d.margin < 0.0) {
-    fmt::print(stderr, "check failed: the sting diverges at q = {:.6g}, below q_max\n",
-               d.q_divergence_Pa / SystemUnit(c->problem.units, QuantityKind::kStress).to_si);
-    return 1;
+    return Fail(
+        Failure::kCheck,
+        fmt::format("the sting diverges at q = {:.6g}, below q_max",
+                    d.q_divergence_Pa / SystemUnit(c.problem.units, QuantityKind::kStress).to_si));
   }
   return 0;
 }
@@ -53,11 +54,13 @@ int RunDivergence(const DivergenceCommandOptions& options) {
 }  // namespace
 
 void SetupDivergence(CLI::App& app, Runner* runner) {
-  auto options = std::make_shared<DivergenceCommandOptions>();
-  CLI::App* sub = AddCommand(app, "divergence",
-                             "Static divergence of the sting-model system: q_D from K x = q_D A x, "
-                             "the margin q_D/q_max - 1 and the divergent shape. Exit 1 if q_D < q_max.",
-                             options.get(), "Problem JSON file with an aerodynamics block");
+  auto [sub, options] = AddCommand(
+      app, runner,
+      {"divergence",
+       "Static divergence of the sting-model system: q_D from K x = q_D A x, "
+       "the margin q_D/q_max - 1 and the divergent shape. Exit 1 if q_D < q_max.",
+       "Problem JSON file with an aerodynamics block"},
+      &RunDivergence);
   sub->add_option("--alpha-p", options->alpha_p,
                   "Sting pitch to linearise about, deg or with a unit (default: alpha_p(0))");
   sub->add_option("--q-max", options->q_max,
@@ -65,7 +68,6 @@ void SetupDivergence(CLI::App& app, Runner* runner) {
                   "(default: aerodynamics.q_max or the largest q(t))");
   sub->add_flag("--full", options->full,
                 "Solve the full 2n eigenproblem instead of its reduction to the loaded rotations");
-  OnRun(sub, runner, options, &RunDivergence);
 }
 
 }  // namespace sting::cli

@@ -48,7 +48,7 @@ int RunIdentify(const IdentifyCommandOptions& options) {
   CheckOutputs(options.Outputs({{"--out-problem", options.out_problem}}), ProblemInputs(source, options.problem));
   if (!problem.identify)
     throw InputError(problem.file, "/identify",
-                     "`sting identify` needs an identify block (see README.md, \"sting identify\")");
+                     "`sting identify` needs an identify block (see docs/commands.md, \"sting identify\")");
   if (options.starts > 0) problem.identify->starts = options.starts;
   if (options.threads >= 0) problem.identify->threads = options.threads;
 
@@ -80,13 +80,12 @@ int RunIdentify(const IdentifyCommandOptions& options) {
       if (!p.message.empty()) fmt::print(stderr, "note: {}\n", p.message);
   for (const std::string& w : result.warnings) fmt::print(stderr, "warning: {}\n", w);
   if (result.interrupted) {
-    fmt::print(stderr, "interrupted: the best fit so far is written\n");
-    return 1;
+    return Fail(Failure::kInterrupted, "the best fit so far is written");
   }
   if (!result.converged) {
-    fmt::print(stderr, "numerical failure: the fit did not converge ({}); the best point is written\n",
-               result.status);
-    return 1;
+    return Fail(
+        Failure::kNumerical,
+        fmt::format("the fit did not converge ({}); the best point is written", result.status));
   }
   return 0;
 }
@@ -94,23 +93,24 @@ int RunIdentify(const IdentifyCommandOptions& options) {
 }  // namespace
 
 void SetupIdentify(CLI::App& app, Runner* runner) {
-  auto options = std::make_shared<IdentifyCommandOptions>();
-  CLI::App* sub = AddCommand(app, "identify",
-                             "Fit damping (FCOF, FCOM, Coulomb, viscous) and stiffness constants to measured "
-                             "traces, calibration points and frequencies (the problem's identify block). "
-                             "Exit 1 if the fit did not converge or was interrupted (Ctrl-C: the best fit so "
-                             "far is written).",
-                             options.get(), "Problem JSON file with an identify block");
+  auto [sub, options] = AddCommand(
+      app, runner,
+      {"identify",
+       "Fit damping (FCOF, FCOM, Coulomb, viscous) and stiffness constants to measured "
+       "traces, calibration points and frequencies (the problem's identify block). "
+       "Exit 1 if the fit did not converge or was interrupted (Ctrl-C: the best fit so "
+       "far is written).",
+       "Problem JSON file with an identify block"},
+      &RunIdentify);
   sub->add_option("--trace", options->traces,
                   "CSV trace replacing the file of run 1, 2, ... in order (repeat the option)");
   sub->add_option("--out-problem", options->out_problem,
                   "Write the problem with the fitted constants to FILE ('-': stdout)");
-  AddPlot(sub, options.get(), "Write measured against fitted traces and the residuals (CSV, PNG, SVG) into DIR");
+  AddPlot(sub, options, "Write measured against fitted traces and the residuals (CSV, PNG, SVG) into DIR");
   sub->add_option("--starts", options->starts, "Starting points of the fit (overrides fit.starts)")
       ->check(CLI::Range(1, 1000));
   sub->add_option("--threads", options->threads, "Starts in parallel (0: all cores)")
       ->check(CLI::Range(0, 256));
-  OnRun(sub, runner, options, &RunIdentify);
 }
 
 }  // namespace sting::cli

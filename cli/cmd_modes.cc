@@ -56,12 +56,11 @@ int RunModes(const ModesCommandOptions& options) {
     fmt::print(stderr, "note: the Timoshenko shear estimate did not converge to {:.0e} (last change {:.2e})\n",
                options.tolerance, report.shear->relative_change);
   if (!report.reference.converged) {
-    fmt::print(stderr,
-               "numerical failure: the finite-element reference did not converge to {:.0e} "
-               "(last change {:.2e} at {} elements)\n",
-               options.tolerance, report.reference.relative_change,
-               report.reference.solution.elements);
-    return 1;
+    return Fail(Failure::kNumerical,
+                fmt::format("the finite-element reference did not converge to {:.0e} "
+                            "(last change {:.2e} at {} elements)",
+                            options.tolerance, report.reference.relative_change,
+                            report.reference.solution.elements));
   }
   return 0;
 }
@@ -69,20 +68,21 @@ int RunModes(const ModesCommandOptions& options) {
 }  // namespace
 
 void SetupModes(CLI::App& app, Runner* runner) {
-  auto options = std::make_shared<ModesCommandOptions>();
-  CLI::App* sub = AddCommand(app, "modes",
-                             "Natural frequencies and mode shapes: lumped 2n-DOF model, the report's "
-                             "Eq. 11 form and a converged finite-element reference, with their errors.",
-                             options.get(), "Problem JSON file");
-  AddCsv(sub, options.get(), "the mode table");
-  AddPlot(sub, options.get(), "Write mode-shape plots (CSV, PNG, SVG) into DIR");
+  auto [sub, options] = AddCommand(
+      app, runner,
+      {"modes",
+       "Natural frequencies and mode shapes: lumped 2n-DOF model, the report's "
+       "Eq. 11 form and a converged finite-element reference, with their errors.",
+       "Problem JSON file"},
+      &RunModes);
+  AddCsv(sub, options, "the mode table");
+  AddPlot(sub, options, "Write mode-shape plots (CSV, PNG, SVG) into DIR");
   sub->add_option("--count", options->count, "Number of modes (1 to 12, default 6)");
   sub->add_option("--theory", options->theory,
                   "Reference beam theory: rayleigh (bending + rotary inertia, default), "
                   "euler-bernoulli or timoshenko (with shear deformation)");
   sub->add_option("--tolerance", options->tolerance,
                   "Reference convergence: relative change of every frequency (default 1e-6)");
-  OnRun(sub, runner, options, &RunModes);
 }
 
 }  // namespace sting::cli

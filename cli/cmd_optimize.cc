@@ -35,7 +35,7 @@ int RunOptimize(const OptimizeCommandOptions& options) {
       ReadProblemChecked(options.problem, options.Outputs({{"--out-problem", options.out_problem}}), &source);
   if (!problem.optimize)
     throw InputError(problem.file, "/optimize",
-                     "`sting optimize` needs an optimize block (see README.md, \"sting optimize\")");
+                     "`sting optimize` needs an optimize block (see docs/commands.md, \"sting optimize\")");
   OptimizerSettings& s = problem.optimize->solver;
   if (!options.library.empty()) {
     if (options.library == "nlopt")
@@ -90,24 +90,22 @@ int RunOptimize(const OptimizeCommandOptions& options) {
     for (const PlotOutcome& p : PlotOptimum(options.plot, design))
       if (!p.message.empty()) fmt::print(stderr, "note: {}\n", p.message);
   if (result.interrupted) {
-    fmt::print(stderr,
-               "interrupted: the results so far are written ({} of {} material assignments "
-               "finished; the best design {})\n",
-               std::count_if(result.candidates.begin(), result.candidates.end(),
-                             [](const CandidateResult& c) { return !c.interrupted; }),
-               result.candidates.size(), recheck.feasible ? "is feasible" : "is not feasible");
-    return 1;
+    return Fail(Failure::kInterrupted,
+                fmt::format("the results so far are written ({} of {} material assignments "
+                            "finished; the best design {})",
+                            std::count_if(result.candidates.begin(), result.candidates.end(),
+                                          [](const CandidateResult& c) { return !c.interrupted; }),
+                            result.candidates.size(),
+                            recheck.feasible ? "is feasible" : "is not feasible"));
   }
   if (!recheck.feasible) {
-    fmt::print(stderr, "check failed: {}\n", json["message"].get<std::string>());
-    return 1;
+    return Fail(Failure::kCheck, json["message"].get<std::string>());
   }
   if (!w.solver_success) {
-    fmt::print(stderr,
-               "numerical failure: the solver did not converge on the winning assignment ({}); "
-               "the design written is feasible but not shown optimal\n",
-               w.status);
-    return 1;
+    return Fail(Failure::kNumerical,
+                fmt::format("the solver did not converge on the winning assignment ({}); "
+                            "the design written is feasible but not shown optimal",
+                            w.status));
   }
   return 0;
 }
@@ -115,15 +113,17 @@ int RunOptimize(const OptimizeCommandOptions& options) {
 }  // namespace
 
 void SetupOptimize(CLI::App& app, Runner* runner) {
-  auto options = std::make_shared<OptimizeCommandOptions>();
-  CLI::App* sub = AddCommand(app, "optimize",
-                             "Size the sting (radii, lengths, materials) under the problem's optimize "
-                             "block. Exit 1 if no design satisfies every constraint, the solver did not "
-                             "converge, or the run was interrupted (Ctrl-C: the results so far are written).",
-                             options.get(), "Problem JSON file with an optimize block");
+  auto [sub, options] = AddCommand(
+      app, runner,
+      {"optimize",
+       "Size the sting (radii, lengths, materials) under the problem's optimize "
+       "block. Exit 1 if no design satisfies every constraint, the solver did not "
+       "converge, or the run was interrupted (Ctrl-C: the results so far are written).",
+       "Problem JSON file with an optimize block"},
+      &RunOptimize);
   sub->add_option("--out-problem", options->out_problem,
                   "Write the optimal design as a problem file to FILE ('-': stdout)");
-  AddPlot(sub, options.get(), "Write the radius profile and stress plots (CSV, PNG, SVG) into DIR");
+  AddPlot(sub, options, "Write the radius profile and stress plots (CSV, PNG, SVG) into DIR");
   sub->add_option("--library", options->library, "nlopt or ipopt (overrides solver.library)");
   sub->add_option("--algorithm", options->algorithm,
                   "NLopt algorithm: LD_SLSQP, LD_MMA, LD_CCSAQ, LN_COBYLA, GN_ISRES");
@@ -136,7 +136,6 @@ void SetupOptimize(CLI::App& app, Runner* runner) {
       ->check(CLI::Range(1, 10000000));
   sub->add_flag("--gradient-check", options->gradient_check,
                 "Compare the finite-difference gradients with a fourth-order stencil first");
-  OnRun(sub, runner, options, &RunOptimize);
 }
 
 }  // namespace sting::cli

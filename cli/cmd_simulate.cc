@@ -73,8 +73,7 @@ int RunSimulate(const SimulateCommandOptions& options) {
     for (const PlotOutcome& p : PlotSimulation(options.plot, problem, r))
       if (!p.message.empty()) fmt::print(stderr, "note: {}\n", p.message);
   if (r.diverged) {
-    fmt::print(stderr, "check failed: {}\n", r.message);
-    return 1;
+    return Fail(Failure::kCheck, r.message);
   }
   return 0;
 }
@@ -82,19 +81,20 @@ int RunSimulate(const SimulateCommandOptions& options) {
 }  // namespace
 
 void SetupSimulate(CLI::App& app, Runner* runner) {
-  auto options = std::make_shared<SimulateCommandOptions>();
-  CLI::App* sub = AddCommand(app, "simulate",
-                             "Transient sting-model motion (SMD2NDOF) over the problem's simulation "
-                             "block. Exit 1 if the sting diverges.",
-                             options.get(), "Problem JSON file with a simulation block", "the summary");
-  AddCsv(sub, options.get(), "the time history");
-  AddPlot(sub, options.get(), "Write theta_1 and z_1 plots (CSV, PNG, SVG) into DIR");
+  auto [sub, options] = AddCommand(
+      app, runner,
+      {"simulate",
+       "Transient sting-model motion (SMD2NDOF) over the problem's simulation "
+       "block. Exit 1 if the sting diverges.",
+       "Problem JSON file with a simulation block", "the summary"},
+      &RunSimulate);
+  AddCsv(sub, options, "the time history");
+  AddPlot(sub, options, "Write theta_1 and z_1 plots (CSV, PNG, SVG) into DIR");
   sub->add_option("--t-end", options->t_end, "End of the run, s (overrides simulation.t_end)");
   sub->add_option("--integrator", options->integrator, "dopri5 (default) or rk4");
   sub->add_option("--alpha-p", options->alpha_p,
                   "A constant sting preset angle, deg or with a unit (replaces flow.alpha_p)");
   sub->add_option("--tolerance", options->tolerance, "Relative tolerance of dopri5, 1e-13 to 1e-2");
-  OnRun(sub, runner, options, &RunSimulate);
 }
 
 }  // namespace sting::cli

@@ -74,16 +74,17 @@ int RunStatic(const StaticCommandOptions& options) {
 }  // namespace
 
 void SetupStatic(CLI::App& app, Runner* runner) {
-  auto options = std::make_shared<StaticCommandOptions>();
-  CLI::App* sub = AddCommand(app, "static",
-                             "Static deflection, rotation, bending moment, stress and strain of "
-                             "each load case, and Rayleigh's first frequency.",
-                             options.get(), "Problem JSON file");
-  AddCsv(sub, options.get(), "the station table");
+  auto [sub, options] = AddCommand(
+      app, runner,
+      {"static",
+       "Static deflection, rotation, bending moment, stress and strain of "
+       "each load case, and Rayleigh's first frequency.",
+       "Problem JSON file"},
+      &RunStatic);
+  AddCsv(sub, options, "the station table");
   sub->add_option("--stations", options->stations,
                   "Extra stations x1,x2,... (file length unit, or with units: '10 in,0.5 m')");
   sub->add_option("--case", options->cases, "Analyse only the named load case (repeatable)");
-  OnRun(sub, runner, options, &RunStatic);
 }
 
 }  // namespace sting::cli

@@ -141,8 +141,8 @@ int MergeFolders(const Study& study, const StudyCommandOptions& options, const s
   if (!options.quiet) fmt::print("{}", StudyTable(study, summary));
   const long missing = expected - static_cast<long>(records.size());
   if (missing > 0) {
-    fmt::print(stderr, "check failed: {} of {} cases are in none of the merged folders\n", missing, expected);
-    return 1;
+    return Fail(Failure::kCheck,
+                fmt::format("{} of {} cases are in none of the merged folders", missing, expected));
   }
   return 0;
 }
@@ -206,10 +206,9 @@ int RunStudyCommand(const StudyCommandOptions& options) {
   if (summary.failed > 0)
     fmt::print(stderr, "note: {} case(s) failed; their reasons are in {}/results.csv\n", summary.failed, out);
   if (summary.interrupted) {
-    fmt::print(stderr,
-               "interrupted: {} of {} cases are done and kept in {}/cases.jsonl; --resume runs the rest\n",
-               records.size(), summary.in_shard, out);
-    return 1;
+    return Fail(Failure::kInterrupted,
+                fmt::format("{} of {} cases are done and kept in {}/cases.jsonl; --resume runs the rest",
+                            records.size(), summary.in_shard, out));
   }
   return 0;
 }

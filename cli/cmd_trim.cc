@@ -31,8 +31,8 @@ int RunTrim(const TrimCommandOptions& options) {
     throw InputError("", "--target-alpha", "give --alpha-p or --target-alpha, not both");
   const auto c =
       LoadAeroContext(options.problem, "trim", options.Outputs());
-  const UnitSystem units = c->problem.units;
-  const Aerodynamics& aero = *c->problem.aerodynamics;
+  const UnitSystem units = c.problem.units;
+  const Aerodynamics& aero = *c.problem.aerodynamics;
   TrimRequest request;
   request.self_weight = options.self_weight;
   request.q_inf_Pa = aero.q_max_Pa;
@@ -52,18 +52,17 @@ int RunTrim(const TrimCommandOptions& options) {
     request.alpha_p_rad = angle(options.alpha_p, "--alpha-p");
   else
     request.alpha_p_rad = aero.flow.alpha_p.Value(0.0);
-  const TrimReport report = SolveTrimReport(*c, request);
+  const TrimReport report = SolveTrimReport(c, request);
   const TrimResult& t = report.trim;
   const DivergenceResult& d = report.divergence;
-  const nlohmann::json json = TrimJson(c->problem, *c->model, c->lumps, c->system, t, d);
-  CheckFinite(json, "trim", c->problem);
+  const nlohmann::json json = TrimJson(c.problem, *c.model, c.lumps, c.system, t, d);
+  CheckFinite(json, "trim", c.problem);
   Report(options.json, json)
-      .File(options.csv, [&] { return TrimCsv(c->problem, c->lumps, t); })
-      .Write([&] { return TrimTable(c->problem, *c->model, c->lumps, c->system, t, d); });
+      .File(options.csv, [&] { return TrimCsv(c.problem, c.lumps, t); })
+      .Write([&] { return TrimTable(c.problem, *c.model, c.lumps, c.system, t, d); });
   if (t.structure.min_margin.margin < 0.0) {
-    fmt::print(stderr, "check failed: the stress exceeds the allowable (margin {:+.4f})\n",
-               t.structure.min_margin.margin);
-    return 1;
+    return Fail(Failure::kCheck, fmt::format("the stress exceeds the allowable (margin {:+.4f})",
+                                             t.structure.min_margin.margin));
   }
   return 0;
 }
@@ -71,12 +70,14 @@ int RunTrim(const TrimCommandOptions& options) {
 }  // namespace
 
 void SetupTrim(CLI::App& app, Runner* runner) {
-  auto options = std::make_shared<TrimCommandOptions>();
-  CLI::App* sub = AddCommand(app, "trim",
-                             "Static aeroelastic equilibrium at q and alpha_p, or the alpha_p that gives "
-                             "a target model angle of attack. Exit 1 if the stress exceeds the allowable.",
-                             options.get(), "Problem JSON file with an aerodynamics block");
-  AddCsv(sub, options.get(), "the lump table");
+  auto [sub, options] = AddCommand(
+      app, runner,
+      {"trim",
+       "Static aeroelastic equilibrium at q and alpha_p, or the alpha_p that gives "
+       "a target model angle of attack. Exit 1 if the stress exceeds the allowable.",
+       "Problem JSON file with an aerodynamics block"},
+      &RunTrim);
+  AddCsv(sub, options, "the lump table");
   sub->add_option("--alpha-p", options->alpha_p,
                   "Sting preset angle, deg or with a unit (default: alpha_p(0) of the flow)");
   sub->add_option("--target-alpha", options->target,
@@ -85,7 +86,6 @@ void SetupTrim(CLI::App& app, Runner* runner) {
                   "Dynamic pressure, in the file's unit or with one (default: q_max)");
   sub->add_flag("--self-weight", options->self_weight,
                 "Include the weight of the sting and the masses (pitched by alpha_p)");
-  OnRun(sub, runner, options, &RunTrim);
 }
 
 }  // namespace sting::cli

@@ -174,7 +174,7 @@ Problem ReadProblemChecked(const std::string& path, const std::vector<Output>& o
   return problem;
 }
 
-std::unique_ptr<AeroContext> LoadAeroContext(const std::string& path, const std::string& command,
+AeroContext LoadAeroContext(const std::string& path, const std::string& command,
                                              const std::vector<Output>& outputs) {
   return BuildAeroContext(ReadProblemChecked(path, outputs), command);
 }
@@ -209,6 +209,14 @@ void AddCsv(CLI::App* sub, CommonOptions* options, const std::string& what) {
 
 void AddPlot(CLI::App* sub, CommonOptions* options, const std::string& help) {
   sub->add_option("--plot", options->plot, help);
+}
+
+int Fail(Failure failure, const std::string& reason) {
+  const char* heading = failure == Failure::kCheck       ? "check failed"
+                        : failure == Failure::kNumerical ? "numerical failure"
+                                                         : "interrupted";
+  fmt::print(stderr, "{}: {}\n", heading, reason);
+  return 1;
 }
 
 void WriteOutputs(const std::vector<std::pair<std::string, std::string>>& outputs) {

@@ -128,6 +128,34 @@ void OnRun(CLI::App* sub, Runner* runner, std::shared_ptr<Options> options, int 
   sub->callback([options, runner, run] { *runner = [options, run] { return run(*options); }; });
 }
 
+// A subcommand's name, its help, what its input is and what its --json
+// writes ("the results", "the summary", ...).
+struct CommandHelp {
+  std::string name, description, input;
+  std::string json_what = "the results";
+};
+
+// Registers the subcommand with its input and --json (AddCommand above);
+// once the whole line is parsed, the chosen one runs run(*options). Returns
+// the subcommand and its options, for the command's own flags.
+template <class Options>
+std::pair<CLI::App*, Options*> AddCommand(CLI::App& app, Runner* runner, const CommandHelp& help,
+                                          int (*run)(const Options&)) {
+  auto options = std::make_shared<Options>();
+  CLI::App* sub = AddCommand(app, help.name, help.description, options.get(), help.input, help.json_what);
+  OnRun(sub, runner, options, run);
+  return {sub, options.get()};
+}
+
+// Why a run whose results are written ends with exit status 1.
+enum class Failure {
+  kCheck,        // a requested check failed ("check failed: ...")
+  kNumerical,    // the numbers could not be computed ("numerical failure: ...")
+  kInterrupted,  // Ctrl-C or SIGTERM ("interrupted: ...")
+};
+// Prints the failure's heading and `reason` on standard error; returns 1.
+int Fail(Failure failure, const std::string& reason);
+
 // The check of every command, once its inputs are read and before anything
 // is analysed, so that no run is lost to an output it cannot write: outputs
 // that are distinct; files that can be written (atomic_file.h: CheckWritable)
@@ -148,7 +176,7 @@ Problem ReadProblemChecked(const std::string& path, const std::vector<Output>& o
 // Reads the problem and builds its lumped aeroelastic system (analyses.h),
 // with the outputs checked once the problem is read; a problem without an
 // `aerodynamics` block with a body is bad input for `command`.
-std::unique_ptr<AeroContext> LoadAeroContext(const std::string& path, const std::string& command,
+AeroContext LoadAeroContext(const std::string& path, const std::string& command,
                                              const std::vector<Output>& outputs);
 
 }  // namespace sting::cli

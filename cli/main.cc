@@ -37,29 +37,17 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "sting 0.1.0");
   app.require_subcommand(1);
   sting::cli::Runner runner;
-  sting::cli::SetupCheck(app, &runner);
-  sting::cli::SetupStatic(app, &runner);
-  sting::cli::SetupInfluence(app, &runner);
-  sting::cli::SetupModes(app, &runner);
-  sting::cli::SetupDivergence(app, &runner);
-  sting::cli::SetupAeroelastic(app, &runner);
-  sting::cli::SetupTrim(app, &runner);
-  sting::cli::SetupSimulate(app, &runner);
-  sting::cli::SetupOptimize(app, &runner);
-  sting::cli::SetupIdentify(app, &runner);
-  sting::cli::SetupStudy(app, &runner);
-  sting::cli::SetupWeibull(app, &runner);
+  for (auto* setup : {&sting::cli::SetupCheck, &sting::cli::SetupStatic, &sting::cli::SetupInfluence,
+                      &sting::cli::SetupModes, &sting::cli::SetupDivergence,
+                      &sting::cli::SetupAeroelastic, &sting::cli::SetupTrim,
+                      &sting::cli::SetupSimulate, &sting::cli::SetupOptimize,
+                      &sting::cli::SetupIdentify, &sting::cli::SetupStudy, &sting::cli::SetupWeibull})
+    setup(app, &runner);
   try {
     app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
+    // --help and --version end here with status 0; a usage error with 2.
+    return app.exit(e) == 0 ? 0 : 2;
   }
   try {
     RejectEmptyValues(app);
@@ -71,8 +59,7 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
   } catch (const sting::NumericalError& e) {
-    fmt::print(stderr, "numerical failure: {}\n", e.what());
-    return 1;
+    return sting::cli::Fail(sting::cli::Failure::kNumerical, e.what());
   } catch (const std::exception& e) {
     fmt::print(stderr, "internal error: {}\n", e.what());
     return 1;

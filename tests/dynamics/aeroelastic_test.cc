@@ -121,6 +121,39 @@ double DivergenceClosedForm() {
   return K.determinant() / (K(0, 0) * S * D * Cma - K(1, 0) * S * CNa);
 }
 
+// The lumped aeroelastic system keeps its own copy of the aerodynamics: it
+// gives the same loads once the problem it was built from is gone (a
+// dangling reference would be a use after free under ASan), and a context
+// moved elsewhere still diverges at the closed form.
+TEST(Aeroelastic, TheSystemOutlivesItsProblem) {
+  const Problem kept = OneLump();
+  const BeamModel model(kept);
+  const std::vector<Lump> lumps = BuildLumps(kept, model);
+  std::vector<double> stations;
+  for (const Lump& l : lumps) stations.push_back(l.x_m);
+  const InfluenceResult influence = ComputeInfluence(model, stations);
+  const AeroSystem reference = BuildAeroSystem(kept, model, lumps, influence.K);
+  AeroSystem alone;
+  {
+    const Problem temporary = OneLump();
+    alone = BuildAeroSystem(temporary, model, lumps, influence.K);
+  }
+  Eigen::VectorXd x(2 * reference.n);
+  for (int i = 0; i < x.size(); ++i) x(i) = 1e-3 * (i + 1);
+  const StaticAeroForces a = EvaluateStaticAero(reference, 4e4, kAlphaP, x);
+  const StaticAeroForces b = EvaluateStaticAero(alone, 4e4, kAlphaP, x);
+  ASSERT_GT(a.Q.norm(), 0.0);
+  EXPECT_EQ(a.Q, b.Q);
+  EXPECT_EQ(a.dQdq, b.dQdq);
+
+  AeroContext first = BuildAeroContext(OneLump(), "aeroelastic");
+  const AeroContext moved = std::move(first);
+  const DivergenceResult d =
+      SolveDivergence(moved.system, moved.influence.C, moved.influence.K, kAlphaP, 1e9);
+  ASSERT_TRUE(d.diverges);
+  EXPECT_LT(Relative(d.q_divergence_Pa, DivergenceClosedForm()), 1e-8);
+}
+
 TEST(Aeroelastic, OneLumpMatchesHandWrittenStateSpace) {
   const auto c = BuildAeroContext(OneLump(), "aeroelastic");
   const double qD = DivergenceClosedForm();
@@ -128,7 +161,7 @@ TEST(Aeroelastic, OneLumpMatchesHandWrittenStateSpace) {
   std::vector<double> qs = {0.0, 0.2 * qD, 0.5 * qD, 0.8 * qD};
   AeroelasticRequest req = Request(qs);
   req.q_search_Pa = 1.2 * qD;
-  const AeroelasticResult r = SolveAeroelastic(c->problem, *c->model, c->system, c->influence.C, req);
+  const AeroelasticResult r = SolveAeroelastic(c.problem, *c.model, c.system, c.influence.C, req);
   ASSERT_EQ(r.finite_modes, 2);
   EXPECT_EQ(r.infinite_roots, 0);
   ASSERT_EQ(r.q_Pa.size(), qs.size());
@@ -174,7 +207,7 @@ TEST(Aeroelastic, RayleighDampingAddsItsRatios) {
   AeroelasticRequest req = Request({0.0, 0.3 * DivergenceClosedForm()});
   req.settings.damping.rayleigh_mass = 0.5;
   req.settings.damping.rayleigh_stiffness = 2e-4;
-  const AeroelasticResult r = SolveAeroelastic(c->problem, *c->model, c->system, c->influence.C, req);
+  const AeroelasticResult r = SolveAeroelastic(c.problem, *c.model, c.system, c.influence.C, req);
   Eigen::Matrix2d M0;
   const double Ista = kIcg + kMass * kDx * kDx;
   M0 << kMass, -kMass * kDx, -kMass * kDx, Ista;
@@ -206,7 +239,7 @@ TEST(Aeroelastic, RotationWithoutInertiaDropsItsInfiniteRoots) {
   const auto c = BuildAeroContext(p, "aeroelastic");
   const double q = 0.3 * DivergenceClosedForm();
   const AeroelasticResult r =
-      SolveAeroelastic(c->problem, *c->model, c->system, c->influence.C, Request({q}));
+      SolveAeroelastic(c.problem, *c.model, c.system, c.influence.C, Request({q}));
   EXPECT_TRUE(r.generalized);
   EXPECT_EQ(r.finite_modes, 1);
   EXPECT_EQ(r.infinite_roots, 2);
@@ -236,7 +269,7 @@ TEST(Aeroelastic, RotationWithoutInertiaButDampedIsAFirstOrderMode) {
   const auto c = BuildAeroContext(p, "aeroelastic");
   const double q = 0.3 * DivergenceClosedForm();
   const AeroelasticResult r =
-      SolveAeroelastic(c->problem, *c->model, c->system, c->influence.C, Request({q}));
+      SolveAeroelastic(c.problem, *c.model, c.system, c.influence.C, Request({q}));
   EXPECT_EQ(r.finite_modes, 2);
   EXPECT_EQ(r.infinite_roots, 1);
   const Eigen::Matrix2d K = TipStiffness();

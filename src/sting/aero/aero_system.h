@@ -41,6 +41,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -78,7 +79,9 @@ struct BodyOnLump {
 struct AeroSystem {
   int n = 0;  // lumps
   std::vector<double> stations_m;
-  const Aerodynamics* aero = nullptr;
+  // A copy of the problem's aerodynamics (null without a block), so that
+  // the system outlives, and moves apart from, the problem it came from.
+  std::shared_ptr<const Aerodynamics> aero;
   std::vector<BodyOnLump> bodies;
   // Sting airload coefficient C_j of each lump (0 where none) and the
   // exposed planform area each was estimated from or distributed by (0 when

@@ -19,20 +19,20 @@
 
 namespace sting {
 
-std::unique_ptr<AeroContext> BuildAeroContext(Problem problem, const std::string& command) {
+AeroContext BuildAeroContext(Problem problem, const std::string& command) {
   if (!problem.aerodynamics || problem.aerodynamics->bodies.empty())
     throw InputError(problem.file, problem.aerodynamics ? "/aerodynamics/bodies" : "/aerodynamics",
                      fmt::format("`sting {}` needs an aerodynamics block with at least one "
-                                 "body (see README.md, \"Aerodynamics\")",
+                                 "body (see docs/problem-file.md, \"Aerodynamics\")",
                                  command));
-  auto c = std::make_unique<AeroContext>();
-  c->problem = std::move(problem);
-  c->model = std::make_unique<BeamModel>(c->problem);
-  c->lumps = BuildLumps(c->problem, *c->model);
+  AeroContext c;
+  c.problem = std::move(problem);
+  c.model = std::make_unique<BeamModel>(c.problem);
+  c.lumps = BuildLumps(c.problem, *c.model);
   std::vector<double> stations;
-  for (const auto& l : c->lumps) stations.push_back(l.x_m);
-  c->influence = ComputeInfluence(*c->model, stations);
-  c->system = BuildAeroSystem(c->problem, *c->model, c->lumps, c->influence.K);
+  for (const auto& l : c.lumps) stations.push_back(l.x_m);
+  c.influence = ComputeInfluence(*c.model, stations);
+  c.system = BuildAeroSystem(c.problem, *c.model, c.lumps, c.influence.K);
   return c;
 }
 
@@ -156,17 +156,17 @@ AnalysisOutcome Analyse(Analysis a, const Problem& problem, const nlohmann::json
     }
     case Analysis::kDivergence: {
       const auto c = BuildAeroContext(problem, "divergence");
-      const Aerodynamics& aero = *c->problem.aerodynamics;
+      const Aerodynamics& aero = *c.problem.aerodynamics;
       const DivergenceResult d =
-          SolveDivergenceRefined(c->problem, *c->model, c->lumps, c->system, c->influence,
+          SolveDivergenceRefined(c.problem, *c.model, c.lumps, c.system, c.influence,
                                  aero.flow.alpha_p.Value(0.0), aero.q_max_Pa);
-      out.json = DivergenceJson(c->problem, c->lumps, c->system, d);
+      out.json = DivergenceJson(c.problem, c.lumps, c.system, d);
       break;
     }
     case Analysis::kTrim: {
       const auto c = BuildAeroContext(problem, "trim");
-      const TrimReport t = SolveTrimReport(*c, DefaultTrimRequest(c->problem));
-      out.json = TrimJson(c->problem, *c->model, c->lumps, c->system, t.trim, t.divergence);
+      const TrimReport t = SolveTrimReport(c, DefaultTrimRequest(c.problem));
+      out.json = TrimJson(c.problem, *c.model, c.lumps, c.system, t.trim, t.divergence);
       break;
     }
     case Analysis::kSimulate: {
@@ -182,7 +182,7 @@ AnalysisOutcome Analyse(Analysis a, const Problem& problem, const nlohmann::json
     case Analysis::kOptimize: {
       if (!problem.optimize)
         throw InputError(problem.file, "/optimize",
-                         "`sting optimize` needs an optimize block (see README.md, \"sting optimize\")");
+                         "`sting optimize` needs an optimize block (see docs/commands.md, \"sting optimize\")");
       Problem p = problem;
       p.optimize->solver.threads = settings.optimize_threads;
       OptimizeOutcome o = RunOptimization(source, p, p.file);

@@ -27,8 +27,7 @@
 
 namespace sting {
 
-// A problem with its lumped aeroelastic system (the system points into the
-// problem, so the context stays where it was made).
+// A problem with its lumped aeroelastic system.
 struct AeroContext {
   Problem problem;
   std::unique_ptr<BeamModel> model;
@@ -38,7 +37,7 @@ struct AeroContext {
 };
 // Builds the system; a problem without an `aerodynamics` block with a body
 // is bad input for `command`.
-std::unique_ptr<AeroContext> BuildAeroContext(Problem problem, const std::string& command);
+AeroContext BuildAeroContext(Problem problem, const std::string& command);
 
 // The problem's load cases, or its self-weight alone when it has none.
 std::vector<LoadCase> LoadCasesOrSelfWeight(const Problem& problem);
