@@ -198,6 +198,44 @@ TEST(ProblemReader, NamesOfMassesAndLoadCasesAreUnique) {
   }
 }
 
+// The simulation's per-lump settings are checked against the lumps the
+// problem makes (here 4 segments and the model at the tip: 5 lumps) when the
+// file is read, not when a transient is built.
+TEST(ProblemReader, PerLumpSettingsMatchTheLumps) {
+  const std::string head = R"({"units": "US", "sting": {"sections": [{"length": 10, "r_start": 1,
+      "r_end": 1.5, "material": "steel"}]}, "lumping": {"segments": 4},
+      "masses": [{"x": 0, "weight": 10}], "simulation": {"t_end": 0.1, )";
+  const Problem p = FromText(head + R"("damping": {"fcof": [0, 0.1, 0.1, 0.1, 0.1],
+      "coulomb_moment": 2}, "initial": {"z": [0.01, 0, 0, 0, 0]}}})");
+  ASSERT_TRUE(p.simulation.has_value());
+  EXPECT_EQ(p.simulation->damping.fcof.values.size(), 5u);
+  struct Bad {
+    const char* simulation;
+    const char* pointer;
+    const char* message;
+  };
+  const Bad bad[] = {
+      {R"("damping": {"fcof": [0.1, 0.1]}}})", "/simulation/damping/fcof",
+       "2 values for 5 lumps (one value, or one per lump in the order of increasing x)"},
+      {R"("damping": {"coulomb_moment": [1, 1, 1, 1, 1, 1]}}})", "/simulation/damping/coulomb_moment",
+       "6 values for 5 lumps (one value, or one per lump in the order of increasing x)"},
+      {R"("initial": {"theta": [0, 0, 0]}}})", "/simulation/initial/theta", "3 values for 5 lumps"},
+      {R"("damping": {"fcof": 0.1, "coulomb_force": [0, 0, 1, 0, 0]}}})", "/simulation/damping/fcof",
+       "give either coulomb_force or fcof, not both"},
+      {R"("damping": {"fcom": 0.1, "coulomb_moment": 3}}})", "/simulation/damping/fcom",
+       "give either coulomb_moment or fcom, not both"},
+  };
+  for (const Bad& b : bad) {
+    try {
+      FromText(head + b.simulation);
+      ADD_FAILURE() << "no error: " << b.simulation;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.pointer(), b.pointer) << b.simulation;
+      EXPECT_EQ(e.message(), b.message) << b.simulation;
+    }
+  }
+}
+
 // The optimize block in SI: bounds, names of sections, links, the objective
 // terms, the constraints, the materials and the solver.
 const char* kOptimize = R"({"units": "US",

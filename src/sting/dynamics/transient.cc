@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
 
 #include "sting/aero/static_aeroelastic.h"
 #include "sting/beam/influence.h"
@@ -17,15 +18,15 @@ namespace sting {
 namespace {
 
 
-// A per-lump setting expanded to every lump.
-std::vector<double> Expand(const PerLump& p, int n, const std::string& file) {
+// A per-lump setting expanded to every lump. The problem reader refuses a
+// count that is neither 1 nor n (simulation_reader.cc, CheckPerLump), so
+// another count here is a defect of the caller.
+std::vector<double> Expand(const PerLump& p, int n) {
   if (p.values.empty()) return std::vector<double>(static_cast<std::size_t>(n), 0.0);
   if (p.values.size() == 1) return std::vector<double>(static_cast<std::size_t>(n), p.values[0]);
   if (static_cast<int>(p.values.size()) != n)
-    throw InputError(file, p.pointer,
-                     fmt::format("{} values for {} lumps (one value, or one per lump in the "
-                                 "order of increasing x)",
-                                 p.values.size(), n));
+    throw std::invalid_argument(
+        fmt::format("{}: {} values for {} lumps", p.pointer, p.values.size(), n));
   return p.values;
 }
 
@@ -189,11 +190,14 @@ void TransientModel::BuildFriction() {
   const int N = 2 * n_;
   friction_kind_.assign(static_cast<std::size_t>(N), 0);
   friction_value_.assign(static_cast<std::size_t>(N), 0.0);
-  auto set = [&](const PerLump& constant, const PerLump& fraction, int offset, const char* names) {
+  // The reader refuses a level and a fraction on the same DOFs
+  // (simulation_reader.cc, CheckPerLump): both here are a caller's defect.
+  auto set = [&](const PerLump& constant, const PerLump& fraction, int offset) {
     if (constant.Any() && fraction.Any())
-      throw InputError(problem_.file, fraction.pointer, fmt::format("give either {}, not both", names));
-    const auto c = Expand(constant, n_, problem_.file);
-    const auto f = Expand(fraction, n_, problem_.file);
+      throw std::invalid_argument(fmt::format("{}: a friction level and a fraction on the same DOFs",
+                                              fraction.pointer));
+    const auto c = Expand(constant, n_);
+    const auto f = Expand(fraction, n_);
     for (int i = 0; i < n_; ++i) {
       const auto k = static_cast<std::size_t>(offset + i);
       if (c[static_cast<std::size_t>(i)] > 0.0) {
@@ -205,8 +209,8 @@ void TransientModel::BuildFriction() {
       }
     }
   };
-  set(d.coulomb_force, d.fcof, 0, "coulomb_force or fcof");
-  set(d.coulomb_moment, d.fcom, n_, "coulomb_moment or fcom");
+  set(d.coulomb_force, d.fcof, 0);
+  set(d.coulomb_moment, d.fcom, n_);
 }
 
 // Stress samples: lump stations, section ends (both sides) and three

@@ -12,6 +12,7 @@
 #include <memory>
 #include <numbers>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "sting/aero/static_aeroelastic.h"
@@ -493,9 +494,9 @@ Eigen::VectorXd TransientModel::Run::InitialCoordinates() const {
   if (S_.initial == SimulationSettings::Initial::kGiven) {
     for (const auto* given : {&S_.initial_z, &S_.initial_theta}) {
       if (given->values.empty()) continue;
-      if (static_cast<int>(given->values.size()) != n_)
-        throw InputError(problem.file, given->pointer,
-                         fmt::format("{} values for {} lumps", given->values.size(), n_));
+      if (static_cast<int>(given->values.size()) != n_)  // refused by the reader (CheckPerLump)
+        throw std::invalid_argument(
+            fmt::format("{}: {} values for {} lumps", given->pointer, given->values.size(), n_));
       for (int i = 0; i < n_; ++i) {
         const int k = (given == &S_.initial_z ? 0 : n_) + i;
         const double value = given->values[static_cast<std::size_t>(i)];

@@ -3,8 +3,11 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstddef>
 #include <numbers>
 
+#include "sting/beam/beam_model.h"
+#include "sting/beam/lumping.h"
 #include "sting/core/errors.h"
 
 namespace sting {
@@ -21,6 +24,30 @@ PerLump ReadPerLump(const JsonNode& node, QK kind) {
     p.values.push_back(node.NonNegativeQuantity(kind));
   }
   return p;
+}
+
+// The per-lump settings against the lumps the problem makes (BuildLumps):
+// a damping value once for every lump or once per lump, a given initial
+// state once per lump, and a friction level and a fraction of the load
+// (FCOF, FCOM) never both on the same DOFs.
+void CheckPerLump(const SimulationSettings& s, const Problem& problem) {
+  const std::size_t n = BuildLumps(problem, BeamModel(problem)).size();
+  const DampingSettings& d = s.damping;
+  for (const PerLump* v : {&d.fcof, &d.fcom, &d.coulomb_force, &d.coulomb_moment})
+    if (v->values.size() > 1 && v->values.size() != n)
+      throw InputError(problem.file, v->pointer,
+                       fmt::format("{} values for {} lumps (one value, or one per lump in the "
+                                   "order of increasing x)",
+                                   v->values.size(), n));
+  if (s.initial == SimulationSettings::Initial::kGiven)
+    for (const PerLump* v : {&s.initial_z, &s.initial_theta})
+      if (!v->values.empty() && v->values.size() != n)
+        throw InputError(problem.file, v->pointer,
+                         fmt::format("{} values for {} lumps", v->values.size(), n));
+  if (d.coulomb_force.Any() && d.fcof.Any())
+    throw InputError(problem.file, d.fcof.pointer, "give either coulomb_force or fcof, not both");
+  if (d.coulomb_moment.Any() && d.fcom.Any())
+    throw InputError(problem.file, d.fcom.pointer, "give either coulomb_moment or fcom, not both");
 }
 
 }  // namespace
@@ -120,7 +147,7 @@ SimulationSettings ReadSimulation(const JsonNode& node, const Problem& problem) 
       if (auto b = r->Find("stiffness")) s.damping.rayleigh_stiffness = b->NonNegativeQuantity(QK::kTime);
     }
   }
-  (void)problem;
+  CheckPerLump(s, problem);
   return s;
 }
 
