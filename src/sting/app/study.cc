@@ -39,10 +39,11 @@ namespace {
 // The factors an input error of case `c` is laid to, as " (factor P = v)".
 // A factor is named when it set the offending value or a value under it (a
 // body the analysis finds wrong, whose mass a factor set). An error the
-// analysis raised elsewhere (a list of one value per lump that a factor's
-// lumping no longer fits) has no such factor: as the base problem passed the
-// same analysis, the factors whose values differ from the base's are named.
-std::string BlamedFactors(const Study& study, const StudyCase& c, const InputError& e, bool analysis) {
+// reader or the analysis raised elsewhere (a list of one value per lump that
+// a factor's lumping no longer fits) has no such factor: as the base problem
+// passed the same reading and analyses, the factors whose values differ from
+// the base's are named.
+std::string BlamedFactors(const Study& study, const StudyCase& c, const InputError& e) {
   auto text = [&](std::size_t k) {
     return fmt::format("{} = {}", study.factors[k].pointer, DumpJson(c.values[k], -1));
   };
@@ -50,7 +51,7 @@ std::string BlamedFactors(const Study& study, const StudyCase& c, const InputErr
     for (const auto& p : study.factors[k].Pointers())
       if (IsPointerPrefix(p, e.pointer()) || (!e.pointer().empty() && IsPointerPrefix(e.pointer(), p)))
         return fmt::format(" (factor {})", text(k));
-  if (!analysis || e.file() != study.base_file) return "";
+  if (e.file() != study.base_file) return "";
   std::vector<std::string> changed;
   for (std::size_t k = 0; k < study.factors.size(); ++k) {
     const nlohmann::json::json_pointer at(study.factors[k].pointer);
@@ -70,11 +71,9 @@ CaseRecord RunCase(const Study& study, const StudyCase& c) {
   rec.factors = c.values;
   rec.responses.assign(study.responses.size(), nullptr);
   rec.status = "ok";
-  bool analysing = false;  // the case's problem has been read
   try {
     const nlohmann::json doc = CaseProblem(study, c);
     const Problem problem = ReadProblem(doc, study.base_file);
-    analysing = true;
     for (Analysis a : study.analyses) {
       const AnalysisOutcome o = RunAnalysis(a, problem, doc, study.settings);
       // An analysis cut short by Ctrl-C is not a result: the case runs again
@@ -98,7 +97,7 @@ CaseRecord RunCase(const Study& study, const StudyCase& c) {
   } catch (const InterruptedError&) {
     throw;
   } catch (const InputError& e) {
-    rec.status = fmt::format("failed: bad input{}: {}", BlamedFactors(study, c, e, analysing),
+    rec.status = fmt::format("failed: bad input{}: {}", BlamedFactors(study, c, e),
                              InStudyFile(study, e).what());
   } catch (const Error& e) {  // a defect of the program ends the study instead
     rec.status = fmt::format("failed: {}", e.what());
