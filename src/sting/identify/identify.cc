@@ -289,8 +289,7 @@ class ResidualModel {
 struct StageOutcome {
   std::vector<double> values;
   double objective = kNaN;
-  std::string status, error;
-  bool success = false;
+  SolveTermination end;  // NLopt's status; the simulation's error where none could be evaluated
   long evaluations = 0;
 };
 
@@ -336,15 +335,12 @@ StageOutcome FitFrom(ResidualModel* model, const IdentifySettings& s, const std:
   for (std::size_t i = 0; i < n; ++i)
     problem.initial_step[i] = std::min(0.1, std::max(0.02, 0.5 * std::max(u0[i], 1.0 - u0[i]) * 0.2));
   std::vector<double> u = u0;
-  const SolveTermination end = SolveNlopt(problem, u);
   StageOutcome out;
-  out.status = end.status;
-  out.success = end.IsSolutionUsable();
-  out.error = end.error;
+  out.end = SolveNlopt(problem, u);
   out.evaluations = best.evaluations;
   if (best.values.empty()) {
-    out.success = false;
-    if (out.error.empty()) out.error = model->error();
+    out.end.converged = false;
+    if (out.end.error.empty()) out.end.error = model->error();
     return out;
   }
   out.values = best.values;
@@ -388,7 +384,7 @@ StageOutcome FitStage(const Problem& problem, const IdentifySettings& s, const s
     if (InterruptRequested()) throw InterruptedError();
     std::string why;
     for (const auto& o : outcomes)
-      if (!o.error.empty()) why = o.error;
+      if (!o.end.error.empty()) why = o.end.error;
     throw NumericalError(fmt::format("no start of the fit could be evaluated: {}", why));
   }
   return outcomes[best];
@@ -729,16 +725,16 @@ StageOutcome MainFit(const Problem& problem, const IdentifySettings& s, std::vec
   StageOutcome last;
   if (s.staged) {
     last = FitStage(problem, s, stiffness, values, false, true, s.starts, &result.evaluations);
-    result.stages.push_back(fmt::format("stiffness to the calibration and frequencies: {}", last.status));
+    result.stages.push_back(fmt::format("stiffness to the calibration and frequencies: {}", last.end.status));
     values = last.values;
     if (!rest.empty() && !InterruptRequested()) {
       last = FitStage(problem, s, rest, values, true, true, s.starts, &result.evaluations);
-      result.stages.push_back(fmt::format("the rest to the runs: {}", last.status));
+      result.stages.push_back(fmt::format("the rest to the runs: {}", last.end.status));
       values = last.values;
     }
   } else {
     last = FitStage(problem, s, all, values, true, true, s.starts, &result.evaluations);
-    result.stages.push_back(fmt::format("all parameters to all data: {}", last.status));
+    result.stages.push_back(fmt::format("all parameters to all data: {}", last.end.status));
     values = last.values;
   }
   return last;
@@ -792,7 +788,7 @@ LawFit FitLaw(DampingLaw law, const Problem& problem, const IdentifySettings& s,
   }
   try {
     const StageOutcome o = FitStage(lp, *lp.identify, free, lv, true, false, s.starts, &result.evaluations);
-    fit.status = o.status;
+    fit.status = o.end.status;
     for (std::size_t k = first_law; k < ls.parameters.size(); ++k)
       fit.parameters.push_back(Estimate(ls.parameters[k], o.values[k], lv[k]));
     int rows = ResidualModel(lp, true, false).rows();
@@ -836,8 +832,8 @@ IdentifyResult Identify(const Problem& problem) {
   std::vector<double> values = StartingValues(problem, s);
   const std::vector<double> starts = values;
   const StageOutcome last = MainFit(problem, s, values, result);
-  result.status = last.status;
-  result.converged = last.success;
+  result.status = last.end.status;
+  result.converged = last.end.IsSolutionUsable();
   result.interrupted = InterruptRequested();
   for (std::size_t k = 0; k < P; ++k) result.parameters.push_back(Estimate(s.parameters[k], values[k], starts[k]));
   Uncertainty(problem, s, values, &result);

@@ -94,10 +94,8 @@ class ScaledProblem {
 
 struct SolveOutcome {
   Eigen::VectorXd x;
-  std::string status;
-  bool success = false;
+  SolveTermination end;  // NLopt's or Ipopt's status, the callbacks' error
   std::vector<double> multipliers;
-  std::string error;
 };
 
 // ---- NLopt ----------------------------------------------------------------
@@ -147,11 +145,8 @@ SolveOutcome RunNlopt(ScaledProblem& sp, const Evaluation& e0, const OptimizerSe
   if (s.algorithm == "GN_ISRES") problem.seed = seed;
   problem.callback_error = [&sp] { return sp.last_error(); };
   std::vector<double> u(u0.data(), u0.data() + u0.size());
-  const SolveTermination end = SolveNlopt(problem, u);
   SolveOutcome out;
-  out.status = end.status;
-  out.success = end.IsSolutionUsable();
-  out.error = end.error;
+  out.end = SolveNlopt(problem, u);
   out.x = sp.ToX(u.data());
   return out;
 }
@@ -305,9 +300,9 @@ SolveOutcome RunIpopt(ScaledProblem& sp, const Evaluation& e0, const OptimizerSe
   app->Options()->SetIntegerValue("max_iter", std::max(1, s.max_evaluations));
   if (status == Ipopt::Solve_Succeeded) status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
   nlp->RethrowDefect();
-  out.status = IpoptStatus(status);
-  out.success = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
-  out.error = nlp->error();
+  out.end.status = IpoptStatus(status);
+  out.end.converged = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
+  out.end.error = nlp->error();
   if (!nlp->u().empty()) {
     out.x = sp.ToX(nlp->u().data());
     out.multipliers = nlp->lambda();
@@ -460,22 +455,22 @@ CandidateResult SolveCandidate(const Problem& problem, const std::vector<int>& m
       c.evaluations = ev.evaluations();
       return c;
     }
-    if (s.algorithm == "GN_ISRES" && s.library == OptimizerLibrary::kNlopt && out.error.empty()) {
+    if (s.algorithm == "GN_ISRES" && s.library == OptimizerLibrary::kNlopt && out.end.error.empty()) {
       // A stochastic global search ends near, not at, a constrained optimum
       // (an equality it never meets exactly): SLSQP polishes its result.
       OptimizerSettings polish = s;
       polish.algorithm = "LD_SLSQP";
       const SolveOutcome local = RunNlopt(sp, e0, polish, sp.ToU(out.x), 0);
-      if (local.error.empty()) {
+      if (local.end.error.empty()) {
         out.x = local.x;
-        out.status = "GN_ISRES, then LD_SLSQP: " + local.status;
-        out.success = local.success;
+        out.end.status = "GN_ISRES, then LD_SLSQP: " + local.end.status;
+        out.end.converged = local.end.converged;
       }
     }
     CandidateResult trial = c;
-    trial.status = out.status;
-    trial.solver_success = out.success;
-    trial.error = out.error;
+    trial.status = out.end.status;
+    trial.solver_success = out.end.IsSolutionUsable();
+    trial.error = out.end.error;
     trial.x = out.x;
     trial.multipliers = out.multipliers;
     trial.evaluation = ev.Evaluate(out.x);
