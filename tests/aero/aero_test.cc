@@ -173,8 +173,22 @@ TEST(Trim, LinearTrimMatchesClosedFormBothWays) {
     EXPECT_LT(Relative(inv.alpha_p_rad, 8.0 * kDeg * (1 - lambda)), 1e-10) << lambda;
     EXPECT_NEAR(inv.forces.bodies[0].alpha_T_rad, 8.0 * kDeg, 1e-13);
   }
-  // Past divergence there is no stable equilibrium.
+  // Past divergence there is no stable equilibrium: an outcome of
+  // TrySolveTrim, which SolveTrim throws with the same message; a trim
+  // below it has none.
   EXPECT_THROW(c.Trim(1.05 * q_D, 0.6 * kDeg, std::nullopt), NumericalError);
+  TrimRequest past;
+  past.q_inf_Pa = 1.05 * q_D;
+  past.alpha_p_rad = 0.6 * kDeg;
+  const TrimResult none = TrySolveTrim(c.problem, *c.model, c.system, c.influence.C, past);
+  EXPECT_NE(none.failure.find("statically unstable"), std::string::npos) << none.failure;
+  EXPECT_GT(none.stability, 1.0);
+  try {
+    SolveTrim(c.problem, *c.model, c.system, c.influence.C, past);
+  } catch (const NumericalError& e) {
+    EXPECT_EQ(std::string(e.what()), none.failure);
+  }
+  EXPECT_TRUE(c.Trim(0.5 * q_D, 0.6 * kDeg, std::nullopt).failure.empty());
 }
 
 TEST(Trim, StingAirloadsAddByInfluenceSuperposition) {

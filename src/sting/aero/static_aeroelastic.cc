@@ -8,6 +8,8 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "sting/core/constants.h"
 #include "sting/core/errors.h"
@@ -86,10 +88,12 @@ struct Equilibrium {
   Eigen::PartialPivLU<Eigen::MatrixXd> jacobian;
   int iterations = 0;
   double residual = 0.0;
+  std::string failure;  // why no equilibrium was found (empty: found)
 };
 
 // Newton's method on F(x) = x - C Q(x) - x_g, with step halving when the
-// residual grows.
+// residual grows. A singular system (at divergence), a non-finite iterate or
+// no convergence in 100 steps is an outcome, given in `failure`.
 Equilibrium Solve(const AeroSystem& s, const Eigen::MatrixXd& C, double q_inf,
                   double alpha_p, const Eigen::VectorXd& x_g, Eigen::VectorXd x) {
   const int N = 2 * s.n;
@@ -105,11 +109,13 @@ Equilibrium Solve(const AeroSystem& s, const Eigen::MatrixXd& C, double q_inf,
   for (int it = 0; it < 100; ++it) {
     e.jacobian.compute(I - C * f.dQdq);
     const double det_scale = e.jacobian.matrixLU().diagonal().cwiseAbs().minCoeff();
-    if (!(det_scale > 1e-14))
-      throw NumericalError(fmt::format(
+    if (!(det_scale > 1e-14)) {
+      e.failure = fmt::format(
           "no static equilibrium at alpha_p = {:.6g} deg: the system is singular there "
           "(at divergence)",
-          alpha_p / kDeg));
+          alpha_p / kDeg);
+      return e;
+    }
     const Eigen::VectorXd dx = e.jacobian.solve(F);
     double step = 1.0;
     Eigen::VectorXd trial;
@@ -133,8 +139,10 @@ Equilibrium Solve(const AeroSystem& s, const Eigen::MatrixXd& C, double q_inf,
     f = ft;
     e.iterations = it + 1;
     const double size = std::max({x.norm(), scale, 1e-12});
-    if (!x.allFinite())
-      throw NumericalError("the equilibrium iteration produced non-finite deflections");
+    if (!x.allFinite()) {
+      e.failure = "the equilibrium iteration produced non-finite deflections";
+      return e;
+    }
     if (step * dx.norm() <= 1e-13 * size && F.norm() <= 1e-10 * size) {
       e.x = x;
       e.forces = f;
@@ -143,10 +151,11 @@ Equilibrium Solve(const AeroSystem& s, const Eigen::MatrixXd& C, double q_inf,
       return e;
     }
   }
-  throw NumericalError(fmt::format(
+  e.failure = fmt::format(
       "Newton's method found no static equilibrium at alpha_p = {:.6g} deg in 100 steps "
       "(residual {:.3g})",
-      alpha_p / kDeg, F.norm()));
+      alpha_p / kDeg, F.norm());
+  return e;
 }
 
 }  // namespace
@@ -346,8 +355,18 @@ DivergenceResult SolveDivergenceRefined(const Problem& problem, const BeamModel&
   return r;
 }
 
-TrimResult SolveTrim(const Problem& problem, const BeamModel& model, const AeroSystem& s,
-                     const Eigen::MatrixXd& C, const TrimRequest& req) {
+namespace {
+
+TrimResult Failed(TrimResult r, std::string failure) {
+  r.failure = std::move(failure);
+  return r;
+}
+
+
+// TrySolveTrim but for an angle outside a coefficient table, which
+// EvaluateCurve throws from inside the loads.
+TrimResult Trim(const Problem& problem, const BeamModel& model, const AeroSystem& s,
+                const Eigen::MatrixXd& C, const TrimRequest& req) {
   if (s.aero == nullptr || s.bodies.empty())
     throw std::invalid_argument("trim needs an aerodynamic body (aerodynamics.bodies)");
   if (req.alpha_p_rad.has_value() == req.target_alpha_T_rad.has_value())
@@ -365,6 +384,7 @@ TrimResult SolveTrim(const Problem& problem, const BeamModel& model, const AeroS
     r.alpha_p_rad = *req.alpha_p_rad;
     const Eigen::VectorXd xg = gravity(r.alpha_p_rad);
     e = Solve(s, C, req.q_inf_Pa, r.alpha_p_rad, xg, xg);
+    if (!e.failure.empty()) return Failed(std::move(r), e.failure);
   } else {
     const double target = *req.target_alpha_T_rad;
     // Predictor: the loads frozen at alpha_T = target on an undeflected
@@ -379,21 +399,24 @@ TrimResult SolveTrim(const Problem& problem, const BeamModel& model, const AeroS
     double previous_g = kInf;
     for (int it = 0;; ++it) {
       if (std::fabs(alpha_p) >= 0.5 * std::numbers::pi)
-        throw NumericalError(fmt::format(
-            "the preset angle for alpha_T = {:.6g} deg left (-90, 90) deg", target / kDeg));
+        return Failed(std::move(r), fmt::format("the preset angle for alpha_T = {:.6g} deg left "
+                                                "(-90, 90) deg",
+                                                target / kDeg));
       const Eigen::VectorXd xg = gravity(alpha_p);
       e = Solve(s, C, req.q_inf_Pa, alpha_p, xg, x);
+      if (!e.failure.empty()) return Failed(std::move(r), e.failure);
       x = e.x;
       const double g = alpha_p + x(t1) - target;  // Eq. 29, static: alpha_p + theta_1
       r.outer_iterations = it + 1;
       if (std::fabs(g) <= 1e-12 * std::max(1.0, std::fabs(target))) break;
       if (it >= 50)
-        throw NumericalError(fmt::format(
-            "no preset angle found for alpha_T = {:.6g} deg in 50 iterations", target / kDeg));
+        return Failed(std::move(r),
+                      fmt::format("no preset angle found for alpha_T = {:.6g} deg in 50 iterations",
+                                  target / kDeg));
       const Eigen::VectorXd dx = e.jacobian.solve(C * e.forces.dQdalpha);
       const double slope = 1.0 + dx(t1);
       if (!(slope > 0.0))
-        throw NumericalError("alpha_T no longer grows with alpha_p: past divergence");
+        return Failed(std::move(r), "alpha_T no longer grows with alpha_p: past divergence");
       // Newton on alpha_p, halved when it would not reduce the miss.
       const double step = std::fabs(g) < std::fabs(previous_g) || it == 0 ? g / slope
                                                                            : 0.5 * g / slope;
@@ -410,16 +433,17 @@ TrimResult SolveTrim(const Problem& problem, const BeamModel& model, const AeroS
   r.stability = real;
   r.complex_real_part = complex;
   if (r.stability >= 1.0 - 1e-9)
-    throw NumericalError(fmt::format(
-        "the equilibrium is statically unstable (C dQ/dq has the real eigenvalue {:.9g}, "
-        "not below 1): q is at or past divergence",
-        r.stability));
+    return Failed(std::move(r),
+                  fmt::format("the equilibrium is statically unstable (C dQ/dq has the real "
+                              "eigenvalue {:.9g}, not below 1): q is at or past divergence",
+                              r.stability));
   for (int i = 0; i < n; ++i)
     if (std::fabs(r.x(n + i)) > kMaxTrimRotation)
-      throw NumericalError(fmt::format(
-          "the equilibrium rotation theta_{} = {:.4g} deg passes the {:.0f} deg bound of the "
-          "small-deflection model (q too close to divergence)",
-          i + 1, r.x(n + i) / kDeg, kMaxTrimRotation / kDeg));
+      return Failed(std::move(r),
+                    fmt::format("the equilibrium rotation theta_{} = {:.4g} deg passes the {:.0f} "
+                                "deg bound of the small-deflection model (q too close to "
+                                "divergence)",
+                                i + 1, r.x(n + i) / kDeg, kMaxTrimRotation / kDeg));
   // The stresses: the generalized forces as point loads at the lump
   // stations, with gravity when asked.
   Loads loads = req.self_weight ? PitchedGravity(problem, r.alpha_p_rad) : Loads{};
@@ -432,6 +456,27 @@ TrimResult SolveTrim(const Problem& problem, const BeamModel& model, const AeroS
   std::vector<double> stations = s.stations_m;
   if (stations.empty() || stations.back() < model.length()) stations.push_back(model.length());
   r.structure = SolveStatic(model, loads, stations);
+  return r;
+}
+
+}  // namespace
+
+TrimResult TrySolveTrim(const Problem& problem, const BeamModel& model, const AeroSystem& s,
+                        const Eigen::MatrixXd& C, const TrimRequest& req) {
+  try {
+    return Trim(problem, model, s, C, req);
+  } catch (const TableRangeError& e) {
+    TrimResult r;
+    r.q_inf_Pa = req.q_inf_Pa;
+    r.failure = e.what();
+    return r;
+  }
+}
+
+TrimResult SolveTrim(const Problem& problem, const BeamModel& model, const AeroSystem& s,
+                     const Eigen::MatrixXd& C, const TrimRequest& req) {
+  TrimResult r = TrySolveTrim(problem, model, s, C, req);
+  if (!r.failure.empty()) throw NumericalError(r.failure);
   return r;
 }
 

@@ -130,11 +130,23 @@ struct TrimResult {
   double stability = 0.0;
   double complex_real_part = -std::numeric_limits<double>::infinity();
   StaticResult structure;  // stresses along the sting under the trim loads
+  // Why no trim was found, empty when one was: Newton's method failed or
+  // met a singular system, the inverse trim's preset angle left (-90, 90)
+  // deg or did not converge, the equilibrium is statically unstable (q_inf
+  // at or past divergence) or rotates past the small-deflection bound, or
+  // alpha_T left a coefficient table. The other fields then hold what was
+  // reached.
+  std::string failure;
 };
 
-// Throws NumericalError when Newton's method fails, when the equilibrium is
-// statically unstable (q_inf past divergence) or when alpha_T leaves a
-// coefficient table; std::invalid_argument for a bad request.
+// The trim, a failure to find one being an outcome (`failure`, which also
+// names a coefficient table that alpha_T left). Throws NumericalError when
+// an eigenvalue solver breaks down, std::invalid_argument for a bad
+// request.
+TrimResult TrySolveTrim(const Problem& problem, const BeamModel& model,
+                        const AeroSystem& system, const Eigen::MatrixXd& C,
+                        const TrimRequest& request);
+// TrySolveTrim, with a failure thrown as NumericalError (its message).
 TrimResult SolveTrim(const Problem& problem, const BeamModel& model,
                      const AeroSystem& system, const Eigen::MatrixXd& C,
                      const TrimRequest& request);

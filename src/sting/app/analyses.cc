@@ -86,9 +86,8 @@ TrimReport SolveTrimReport(const AeroContext& c, const TrimRequest& request) {
     }
   };
   TrimReport report;
-  try {
-    report.trim = SolveTrim(c.problem, *c.model, c.system, c.influence.C, request);
-  } catch (const NumericalError& e) {
+  report.trim = TrySolveTrim(c.problem, *c.model, c.system, c.influence.C, request);
+  if (!report.trim.failure.empty()) {
     const DivergenceResult d0 =
         divergence_at(request.alpha_p_rad.value_or(request.target_alpha_T_rad.value_or(0.0)));
     const UnitInfo stress = SystemUnit(c.problem.units, QuantityKind::kStress);
@@ -97,7 +96,7 @@ TrimReport SolveTrimReport(const AeroContext& c, const TrimRequest& request) {
         stress.label,
         d0.diverges ? fmt::format("{:.6g} {}", d0.q_divergence_Pa / stress.to_si, stress.label)
                     : "none found",
-        e.what()));
+        report.trim.failure));
   }
   report.divergence = divergence_at(report.trim.alpha_p_rad);
   return report;

@@ -88,16 +88,15 @@ class FrozenFlow {
     Linear L;
     L.q = q;
     L.x = zero;
-    try {
-      TrimRequest t;
-      t.q_inf_Pa = q;
-      t.alpha_p_rad = request_.alpha_p_rad;
-      t.self_weight = settings_.self_weight;
-      L.x = SolveTrim(problem_, model_, system_, C_, t).x;
-      L.trimmed = true;
-    } catch (const NumericalError&) {
-      L.trimmed = false;
-    }
+    TrimRequest t;
+    t.q_inf_Pa = q;
+    t.alpha_p_rad = request_.alpha_p_rad;
+    t.self_weight = settings_.self_weight;
+    // Past divergence there is no trim: the system is linearised about the
+    // undeflected sting instead.
+    const TrimResult trim = TrySolveTrim(problem_, model_, system_, C_, t);
+    L.trimmed = trim.failure.empty();
+    if (L.trimmed) L.x = trim.x;
     if (L.trimmed) {
       // Newton on the transient's own static force: the trim's gravity is
       // the continuous statics', the transient's the lumps'.
