@@ -121,7 +121,7 @@ double DivergenceClosedForm() {
   return K.determinant() / (K(0, 0) * S * D * Cma - K(1, 0) * S * CNa);
 }
 
-// The lumped aeroelastic system keeps its own copy of the aerodynamics: it
+// The lumped aeroelastic system keeps its own copy of the bodies: it
 // gives the same loads once the problem it was built from is gone (a
 // dangling reference would be a use after free under ASan), and a context
 // moved elsewhere still diverges at the closed form.

@@ -158,7 +158,7 @@ AeroSystem BuildAeroSystem(const Problem& problem, const BeamModel& model,
   s.sting_planform_m2.assign(lumps.size(), 0.0);
   if (!problem.aerodynamics) return s;
   const Aerodynamics& a = *problem.aerodynamics;
-  s.aero = std::make_shared<const Aerodynamics>(a);
+  s.aero = std::make_shared<const AeroBodies>(AeroBodies{a.bodies, a.sting});
   for (std::size_t b = 0; b < a.bodies.size(); ++b) {
     const AeroBody& body = a.bodies[b];
     BodyOnLump on;

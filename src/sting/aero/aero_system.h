@@ -76,12 +76,18 @@ struct BodyOnLump {
   double offset_m = 0.0;  // x_i - x_b
 };
 
+// What a lumped system reads of the problem's aerodynamics, copied so that
+// the system outlives, and moves apart from, the problem it came from (the
+// flow and the measured histories, which may be long, stay in the problem).
+struct AeroBodies {
+  std::vector<AeroBody> bodies;  // bodies[0] is the model
+  StingAirloads sting;
+};
+
 struct AeroSystem {
   int n = 0;  // lumps
   std::vector<double> stations_m;
-  // A copy of the problem's aerodynamics (null without a block), so that
-  // the system outlives, and moves apart from, the problem it came from.
-  std::shared_ptr<const Aerodynamics> aero;
+  std::shared_ptr<const AeroBodies> aero;  // null without an aerodynamics block
   std::vector<BodyOnLump> bodies;
   // Sting airload coefficient C_j of each lump (0 where none) and the
   // exposed planform area each was estimated from or distributed by (0 when
