@@ -96,8 +96,8 @@ class FrozenFlow {
     // undeflected sting instead.
     const TrimResult trim = TrySolveTrim(problem_, model_, system_, C_, t);
     L.trimmed = trim.failure.empty();
-    if (L.trimmed) L.x = trim.x;
     if (L.trimmed) {
+      L.x = trim.x;
       // Newton on the transient's own static force: the trim's gravity is
       // the continuous statics', the transient's the lumps'.
       Eigen::VectorXd r = force(L.x, zero);
