@@ -346,5 +346,35 @@ TEST(IdentifyCli, InterruptKeepsTheBestFitSoFar) {
   EXPECT_TRUE(j["damping_laws"].empty());
 }
 
+
+// The data count against the unknowns: a calibration point gives one
+// measured value for each of its deflection and rotation. One point with
+// both and one frequency are three values: enough for two parameters, not
+// for three.
+TEST(IdentifyCli, ACalibrationPointCountsEachOfItsMeasures) {
+  json p = json::parse(ReadText(SourcePath("examples/guide/joint_stiffness.json")));
+  p["identify"]["calibration"].erase(1);
+  ScratchDir dir;
+  WriteText(dir.path() / "two.json", p.dump());
+  const CliResult two = RunSting("check two.json", dir.path());
+  EXPECT_EQ(two.exit_code, 0) << two.err;
+  p["identify"]["parameters"].push_back(
+      {{"parameter", "joint_k_theta"}, {"joint", 1}, {"min", 1e7}, {"max", 1e9}});
+  WriteText(dir.path() / "three.json", p.dump());
+  const CliResult three = RunSting("check three.json", dir.path());
+  EXPECT_EQ(three.exit_code, 2);
+  EXPECT_NE(three.err.find("three.json: /identify/parameters: 3 parameters from 3 measured values: fewer data "
+                           "than unknowns"),
+            std::string::npos)
+      << three.err;
+  // Without the rotation the point is one value: two parameters from two.
+  p["identify"]["parameters"].erase(2);
+  p["identify"]["calibration"][0].erase("rotation");
+  WriteText(dir.path() / "one.json", p.dump());
+  const CliResult one = RunSting("check one.json", dir.path());
+  EXPECT_EQ(one.exit_code, 2);
+  EXPECT_NE(one.err.find("2 parameters from 2 measured values"), std::string::npos) << one.err;
+}
+
 }  // namespace
 }  // namespace sting::test

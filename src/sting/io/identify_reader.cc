@@ -543,7 +543,11 @@ IdentifySettings ReadIdentify(const JsonNode& node, const Problem& problem) {
   ReadParameters(params, problem, lump_list, s);
   FitRunWindows(node, problem, s);
 
-  std::size_t rows = s.calibration.size() + s.frequencies.size();
+  // A calibration point gives a residual for each of its deflection and
+  // rotation.
+  std::size_t rows = s.frequencies.size();
+  for (const CalibrationPoint& c : s.calibration)
+    rows += static_cast<std::size_t>(c.deflection_m.has_value()) + c.rotation_rad.has_value();
   for (const IdentifyRun& run : s.runs)
     for (const TraceSignal& sig : run.signals) rows += sig.t.size();
   if (rows <= s.parameters.size())
