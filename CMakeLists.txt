@@ -68,6 +68,13 @@ configure_file(src/sting/io/embedded_materials.h.in
   ${PROJECT_BINARY_DIR}/generated/sting_embedded_materials.h @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/materials/standard.json)
+# So are the JSON Schemas of the problem and study files (`sting schema`).
+file(READ ${PROJECT_SOURCE_DIR}/docs/schema/problem.schema.json STING_PROBLEM_SCHEMA)
+file(READ ${PROJECT_SOURCE_DIR}/docs/schema/study.schema.json STING_STUDY_SCHEMA)
+configure_file(src/sting/io/embedded_schemas.h.in
+  ${PROJECT_BINARY_DIR}/generated/sting_embedded_schemas.h @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/docs/schema/problem.schema.json ${PROJECT_SOURCE_DIR}/docs/schema/study.schema.json)
 
 # The library, one static target per layer (README.md, "Development"), lowest
 # first; each links the one below it, so a layer sees its own headers and
@@ -241,10 +248,12 @@ add_executable(sting_cli
   cli/cmd_identify.cc
   cli/cmd_study.cc
   cli/cmd_weibull.cc
+  cli/cmd_schema.cc
 )
 set_target_properties(sting_cli PROPERTIES OUTPUT_NAME sting
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(sting_cli PRIVATE sting::app CLI11::CLI11 sting_warnings)
+target_include_directories(sting_cli PRIVATE ${PROJECT_BINARY_DIR}/generated)
 set_target_properties(sting_cli PROPERTIES UNITY_BUILD ${STING_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
 if(STING_PCH)
   target_precompile_headers(sting_cli PRIVATE ${STING_PCH_HEADERS} <CLI/CLI.hpp>)
@@ -259,6 +268,8 @@ install(TARGETS sting_core sting_model sting_beam sting_aero sting_dynamics stin
         EXPORT stingTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY src/sting DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
 install(FILES materials/standard.json DESTINATION ${CMAKE_INSTALL_DATADIR}/sting/materials)
+install(FILES docs/schema/problem.schema.json docs/schema/study.schema.json
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/sting/schema)
 install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/sting)
 set(STING_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/sting)
 install(EXPORT stingTargets NAMESPACE sting:: DESTINATION ${STING_CMAKE_DIR})

@@ -50,7 +50,7 @@ int RunIdentify(const IdentifyCommandOptions& options) {
   CheckOutputs(options.Outputs({{"--out-problem", options.out_problem}}), ProblemInputs(source, options.problem));
   if (!problem.identify)
     throw InputError(problem.file, "/identify",
-                     "`sting identify` needs an identify block (see docs/commands.md, \"sting identify\")");
+                     "`sting identify` needs an identify block (see docs/commands/identify.md)");
   if (options.starts > 0) problem.identify->starts = options.starts;
   if (options.threads >= 0) problem.identify->threads = options.threads;
 

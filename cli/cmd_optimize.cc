@@ -35,7 +35,7 @@ int RunOptimize(const OptimizeCommandOptions& options) {
       ReadProblemChecked(options.problem, options.Outputs({{"--out-problem", options.out_problem}}), &source);
   if (!problem.optimize)
     throw InputError(problem.file, "/optimize",
-                     "`sting optimize` needs an optimize block (see docs/commands.md, \"sting optimize\")");
+                     "`sting optimize` needs an optimize block (see docs/commands/optimize.md)");
   OptimizerSettings& s = problem.optimize->solver;
   if (!options.library.empty()) {
     if (options.library == "nlopt")

@@ -1,5 +1,5 @@
-// sting study STUDY.json: a trade study over a base problem (docs/commands.md,
-// "sting study"). Cases run in parallel, each appended to DIR/cases.jsonl as
+// sting study STUDY.json: a trade study over a base problem (docs/commands/study.md).
+// Cases run in parallel, each appended to DIR/cases.jsonl as
 // it finishes; DIR/results.csv and DIR/results.json are written at the end.
 // Exit 1 when interrupted (the finished cases are kept; --resume goes on) or
 // when a merge is missing cases.

@@ -2,7 +2,7 @@
 // specimen fracture strengths by maximum likelihood (ASTM C1239), the
 // unbiased modulus and confidence bounds on both (pivotal quantities,
 // simulated), the specimens' effective volume and area (ASTM C1683 forms),
-// and a `weibull` block for a material (docs/commands.md, "sting weibull").
+// and a `weibull` block for a material (docs/commands/weibull.md).
 #include <fmt/format.h>
 
 #include <memory>

@@ -7,7 +7,8 @@ namespace sting::cli {
 
 // Defined in cmd_<name>.cc.
 Setup SetupCheck, SetupStatic, SetupInfluence, SetupModes, SetupDivergence, SetupAeroelastic,
-    SetupTrim, SetupSimulate, SetupOptimize, SetupIdentify, SetupStudy, SetupWeibull;
+    SetupTrim, SetupSimulate, SetupOptimize, SetupIdentify, SetupStudy, SetupWeibull,
+    SetupSchema;
 
 namespace {
 
@@ -83,6 +84,11 @@ const std::vector<Command>& Commands() {
         "effective volume and area (ASTM C1683), and a material's weibull block.",
         "CSV file of fracture strengths, one specimen a row", kResults, "data"},
        &SetupWeibull},
+      {{"schema",
+        "Print the JSON Schema (draft 2020-12) of a problem file or a study file, for editors and "
+        "validators (docs/problem-file.md, \"JSON Schema\").",
+        "Which file's schema: problem (the default) or study", "", "file"},
+       &SetupSchema},
   };
   return commands;
 }

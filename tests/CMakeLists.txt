@@ -1,6 +1,23 @@
 find_package(GTest CONFIG REQUIRED)
 include(GoogleTest)
 
+# The first Python interpreter that has `module`: the one found, else
+# Debian's own (which `.ci/install-deps` gives its packages); the one found
+# if neither has it.
+function(sting_python_with module out)
+  set(${out} ${Python3_EXECUTABLE} PARENT_SCOPE)
+  foreach(candidate ${Python3_EXECUTABLE} /usr/bin/python3)
+    execute_process(COMMAND ${candidate} -c "import ${module}" RESULT_VARIABLE missing
+                    OUTPUT_QUIET ERROR_QUIET)
+    if(missing EQUAL 0)
+      set(${out} ${candidate} PARENT_SCOPE)
+      return()
+    endif()
+  endforeach()
+endfunction()
+# The schema checks use an independent validator, python3-jsonschema.
+sting_python_with(jsonschema STING_SCHEMA_PYTHON)
+
 function(sting_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE sting::sting Boost::headers GTest::gtest GTest::gtest_main sting_warnings)
@@ -8,7 +25,8 @@ function(sting_test name)
   target_compile_definitions(${name} PRIVATE
     STING_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     STING_BINARY="$<TARGET_FILE:sting_cli>"
-    STING_PROJECT_VERSION="${PROJECT_VERSION}")
+    STING_PROJECT_VERSION="${PROJECT_VERSION}"
+    STING_SCHEMA_PYTHON="${STING_SCHEMA_PYTHON}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
   # The tests share one precompiled header (the library's heavy headers and
   # GoogleTest), made by the first of them.
@@ -61,6 +79,9 @@ endforeach()
 # src/ or cli/ is longer than 120 lines.
 add_test(NAME layers
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR})
+add_test(NAME schema_shipped
+         COMMAND ${STING_SCHEMA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_schema.py shipped
+                 ${PROJECT_SOURCE_DIR} $<TARGET_FILE:sting_cli>)
 add_test(NAME docs_links
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_links.py ${PROJECT_SOURCE_DIR})
 add_test(NAME function_lengths

@@ -43,14 +43,13 @@ class ScratchDir {
   std::filesystem::path path_;
 };
 
-// Runs `sting <args>` with the working directory `dir`. `args` may hold
-// further shell commands (a run in the background, then a signal to it): the
+// Runs the shell command `line` with the working directory `dir`. It may
+// hold several commands (a run in the background, then a signal to it): the
 // group in braces keeps all of them, and the two output files, in `dir`
 // (without it, "cd dir && sting ... &" would change the folder only for the
 // background job, and the files would land in the test's own folder).
-inline CliResult RunSting(const std::string& args, const std::filesystem::path& dir) {
-  const std::string command = "cd '" + dir.string() + "' && { '" STING_BINARY "' " + args +
-                              "\n} > stdout.txt 2> stderr.txt";
+inline CliResult RunCommand(const std::string& line, const std::filesystem::path& dir) {
+  const std::string command = "cd '" + dir.string() + "' && { " + line + "\n} > stdout.txt 2> stderr.txt";
   const int status = std::system(command.c_str());
   CliResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -59,6 +58,11 @@ inline CliResult RunSting(const std::string& args, const std::filesystem::path& 
   std::filesystem::remove(dir / "stdout.txt");
   std::filesystem::remove(dir / "stderr.txt");
   return r;
+}
+
+// Runs `sting <args>` (RunCommand).
+inline CliResult RunSting(const std::string& args, const std::filesystem::path& dir) {
+  return RunCommand("'" STING_BINARY "' " + args, dir);
 }
 
 inline std::string SourcePath(const std::string& relative) {

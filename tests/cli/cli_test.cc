@@ -37,11 +37,12 @@ TEST(Cli, HelpAndUsage) {
   EXPECT_NE(missing.err.find("nowhere.json"), std::string::npos);
 }
 
-// Every command `sting --help` lists has its section in docs/commands.md,
-// and that section names every option the command's own --help lists.
+// Every command `sting --help` lists has its page docs/commands/NAME.md,
+// linked from docs/commands.md, and that page names every option the
+// command's own --help lists.
 TEST(Cli, EveryCommandAndOptionIsDocumented) {
   ScratchDir dir;
-  const std::string docs = ReadText(SourcePath("docs/commands.md"));
+  const std::string index = ReadText(SourcePath("docs/commands.md"));
   const CliResult top = RunSting("--help", dir.path());
   ASSERT_EQ(top.exit_code, 0);
   std::istringstream lines(top.out.substr(top.out.find("Subcommands:")));
@@ -51,9 +52,12 @@ TEST(Cli, EveryCommandAndOptionIsDocumented) {
   while (std::getline(lines, line) && line.rfind("  ", 0) == 0) {
     const std::string name = line.substr(2, line.find(' ', 2) - 2);
     ++commands;
-    const std::size_t begin = docs.find("\n## `sting " + name + " ");
-    ASSERT_NE(begin, std::string::npos) << name << " has no section in docs/commands.md";
-    const std::string section = docs.substr(begin, docs.find("\n## ", begin + 1) - begin);
+    if (name == "schema") continue;  // no input, no options: docs/problem-file.md
+    const std::string page = "docs/commands/" + name + ".md";
+    EXPECT_NE(index.find("](commands/" + name + ".md)"), std::string::npos)
+        << "docs/commands.md does not link " << page;
+    const std::string section = ReadText(SourcePath(page));
+    ASSERT_EQ(section.rfind("# `sting " + name + " ", 0), 0u) << page << " does not start with its synopsis";
     const CliResult help = RunSting(name + " --help", dir.path());
     ASSERT_EQ(help.exit_code, 0) << name;
     std::istringstream options(help.out.substr(help.out.find("Options:")));
@@ -70,11 +74,30 @@ TEST(Cli, EveryCommandAndOptionIsDocumented) {
         const char next = at + option.size() < section.size() ? section[at + option.size()] : ' ';
         found = !std::isalnum(static_cast<unsigned char>(next)) && next != '-' && next != '_';
       }
-      EXPECT_TRUE(found) << "sting " << name << " " << option << " is not in docs/commands.md";
+      EXPECT_TRUE(found) << "sting " << name << " " << option << " is not in " << page;
     }
     EXPECT_GT(listed, 0) << name;
   }
-  EXPECT_EQ(commands, 12);
+  EXPECT_EQ(commands, 13);
+}
+
+// `sting schema` prints the problem file's schema, `sting schema study` the
+// study file's, each the shipped file byte for byte (the schema_shipped
+// check validates them against the 2020-12 meta-schema); another name is a
+// usage error.
+TEST(Cli, SchemaPrintsTheShippedSchemas) {
+  ScratchDir dir;
+  const CliResult problem = RunSting("schema", dir.path());
+  EXPECT_EQ(problem.exit_code, 0) << problem.err;
+  EXPECT_EQ(problem.out, ReadText(SourcePath("docs/schema/problem.schema.json")));
+  const CliResult study = RunSting("schema study", dir.path());
+  EXPECT_EQ(study.exit_code, 0) << study.err;
+  EXPECT_EQ(study.out, ReadText(SourcePath("docs/schema/study.schema.json")));
+  EXPECT_EQ(nlohmann::json::parse(problem.out)["$schema"], "https://json-schema.org/draft/2020-12/schema");
+  const CliResult bad = RunSting("schema material", dir.path());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("material"), std::string::npos) << bad.err;
+  EXPECT_TRUE(bad.out.empty());
 }
 
 // --version names the CMake project's version and the commit; every JSON

@@ -400,12 +400,24 @@ TEST(StudyCli, BadStudyFilesAreRejectedBeforeAnyCaseRuns) {
       {"huge index", [](json& s) { s["factors"][0]["pointer"] = "/masses/99999999999999999999999/weight"; }, "/factors/0/pointer", "does not exist"},
       {"set makes the base invalid", [](json& s) { s["set"] = {{"/sting/sections/0/r_hole", 5.0}}; }, "/set/~1sting~1sections~10~1r_hole", "r_hole"},
   };
+  // The structural faults, which the study file's JSON Schema rejects too
+  // (docs/schema/study.schema.json, validated by python3-jsonschema); it
+  // accepts the others, which only the reader sees.
+  const std::set<std::string> structural = {"not a pointer", "empty range", "empty values", "unknown analysis",
+                                            "constraint without limit", "pareto of one", "unknown design",
+                                            "unknown key"};
+  ScratchDir schema_dir;
+  std::string rejected, accepted = " good.json";
+  WriteText(schema_dir.path() / "good.json", good.dump());
   for (const Bad& bad : table) {
     SCOPED_TRACE(bad.name);
     ScratchDir dir;
     json s = good;
     bad.edit(s);
     WriteText(dir.path() / "bad.json", s.dump());
+    const std::string file = "bad" + std::to_string(&bad - table.data()) + ".json";
+    WriteText(schema_dir.path() / file, s.dump());
+    (structural.count(bad.name) ? rejected : accepted) += " " + file;
     const CliResult r = RunSting("study bad.json --out out", dir.path());
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_NE(r.err.find(bad.words), std::string::npos) << r.err;
@@ -414,6 +426,18 @@ TEST(StudyCli, BadStudyFilesAreRejectedBeforeAnyCaseRuns) {
     }
     EXPECT_FALSE(std::filesystem::exists(dir.path() / "out")) << "an output folder was made";
   }
+  const std::string check = std::string("'" STING_SCHEMA_PYTHON "' '") + SourcePath("tests/tools/check_schema.py") +
+                            "' ";
+  const std::string schema = "'" + SourcePath("docs/schema/study.schema.json") + "'";
+  const CliResult invalid = RunCommand(check + "invalid " + schema + rejected, schema_dir.path());
+  EXPECT_EQ(invalid.exit_code, 0) << invalid.out << invalid.err;
+  EXPECT_NE(invalid.out.find(std::to_string(structural.size()) + " files, 0 disagree"), std::string::npos)
+      << invalid.out;
+  const CliResult valid = RunCommand(check + "valid " + schema + accepted, schema_dir.path());
+  EXPECT_EQ(valid.exit_code, 0) << valid.out << valid.err;
+  EXPECT_NE(valid.out.find(std::to_string(table.size() - structural.size() + 1) + " files, 0 disagree"),
+            std::string::npos)
+      << valid.out;
   ScratchDir dir;
   WriteText(dir.path() / "trunc.json", good.dump().substr(0, 60));
   const CliResult r = RunSting("study trunc.json --out out", dir.path());

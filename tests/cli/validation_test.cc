@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 #include <numbers>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -492,14 +493,19 @@ const std::vector<Rule>& Rules() {
 
 class ValidationRule : public ::testing::TestWithParam<std::size_t> {};
 
-TEST_P(ValidationRule, ExitsTwoWithPointerAndWritesNothing) {
-  const Rule& rule = Rules()[GetParam()];
+// The base problem with a rule's patch applied.
+json Patched(const Rule& rule) {
   json problem = BaseProblem();
   if (std::string(rule.what) == "mass centre beyond the root")
     problem["masses"][1]["cg"] = json::array({2.0, 0.0});
   if (std::string(rule.what) == "default mass name taken")
     problem["masses"].push_back({{"x", 5.0}, {"weight", 1.0}});
-  problem = problem.patch(rule.patch);
+  return problem.patch(rule.patch);
+}
+
+TEST_P(ValidationRule, ExitsTwoWithPointerAndWritesNothing) {
+  const Rule& rule = Rules()[GetParam()];
+  const json problem = Patched(rule);
   ScratchDir dir;
   WriteText(dir.path() / "p.json", problem.dump(2));
   const CliResult r = RunSting(std::string(rule.command) + " p.json --json out.json", dir.path());
@@ -527,8 +533,8 @@ TEST(Validation, TheBaseProblemIsValid) {
   }
 }
 
-// Every key of the optimize block, valid: `check` accepts it.
-TEST(Validation, AFullOptimizeBlockIsValid) {
+// The base problem with every key of the optimize block.
+json FullOptimizeProblem() {
   json p = BaseProblem();
   p["sting"]["sections"][0]["name"] = "front";
   p["sting"]["sections"][1]["name"] = "rear";
@@ -565,17 +571,124 @@ TEST(Validation, AFullOptimizeBlockIsValid) {
                "multistart": 4, "gradient_check": true, "threads": 2, "max_enumeration": 16,
                "seed": 4294967295}
   })");
-  ScratchDir dir;
-  WriteText(dir.path() / "p.json", p.dump(2));
-  const CliResult r = RunSting("check p.json", dir.path());
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  // Ipopt without an algorithm, stress on every load case, the default objective.
+  return p;
+}
+
+// The full optimize block with Ipopt without an algorithm, stress on every
+// load case and the default objective.
+json IpoptOptimizeProblem() {
+  json p = FullOptimizeProblem();
   p["optimize"]["solver"] = {{"library", "ipopt"}};
   p["optimize"]["constraints"]["stress"] = true;
   p["optimize"].erase("objective");
-  WriteText(dir.path() / "q.json", p.dump(2));
+  return p;
+}
+
+// Every key of the optimize block, valid: `check` accepts it.
+TEST(Validation, AFullOptimizeBlockIsValid) {
+  ScratchDir dir;
+  const json p = FullOptimizeProblem();
+  WriteText(dir.path() / "p.json", p.dump(2));
+  const CliResult r = RunSting("check p.json", dir.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  WriteText(dir.path() / "q.json", IpoptOptimizeProblem().dump(2));
   const CliResult q = RunSting("check q.json", dir.path());
   EXPECT_EQ(q.exit_code, 0) << q.err;
+}
+
+// The table's rules that the JSON Schema of the problem file rejects too
+// (docs/schema/problem.schema.json, `sting schema problem`). Structural:
+// unknown keys, missing required keys, wrong JSON types, names that are not
+// choices, empty arrays, both of two exclusive keys, integer bounds, array
+// sizes and repeats.
+const std::set<std::string>& StructuralRules() {
+  static const std::set<std::string> names = {
+      "unknown top-level key", "typo in a section key", "typo in a mass key",
+      "typo in a load case key", "unknown key in the flow", "typo in a body key",
+      "typo in the planform", "unknown key in optimize", "typo in an envelope point",
+      "unknown constraint", "typo in a Weibull key", "typo in a solver key", "missing units",
+      "missing sting", "neither weight nor mass", "force without fz", "joint without springs",
+      "no normal force", "planform without sum_C", "optimize without variables",
+      "variable without max", "missing effective volume", "surface flaws without an effective area",
+      "sections not an array", "length is an array", "self_weight not a boolean",
+      "NaN in a history table", "plunge form not a string", "objective of a wrong type",
+      "stress constraint of a wrong type", "transient stress not a boolean",
+      "gradient check not a boolean", "unknown unit system", "unknown history type",
+      "unknown interpolation", "unknown plunge form", "unknown integrator", "unknown design field",
+      "unknown objective", "unknown frequency model", "unknown constraint frequency model",
+      "unknown flaw population", "unknown optimisation library", "unknown algorithm",
+      "unknown gradients", "check validates the optimize block", "no sections",
+      "empty history table", "no variables", "empty objective list", "empty envelope",
+      "no candidates", "weight and mass", "Iy and Iy_cg", "segments and boundaries",
+      "joints in two places", "material with density and specific weight",
+      "CN_alpha and a CN table", "sting loads given and estimated",
+      "sting loads given and by planform", "reduction with both forms", "max_mass and max_weight",
+      "negative segments", "huge segment count", "zero evaluations", "too many starts",
+      "too many threads", "zero enumeration limit", "seed beyond 32 bits", "negative seed",
+      "fractional segments", "fractional section index", "cg of wrong size",
+      "one-point history table", "stress load case listed twice",
+      "failure probability load case twice", "candidate listed twice",
+      "frequency model without a minimum",
+  };
+  return names;
+}
+
+// Rules the schema rejects as well although they are not structural: a
+// bound on one plain number (a positive length, a modulus in [1, 100]) and
+// the syntax of a number with its unit.
+const std::set<std::string>& SchemaBoundRules() {
+  static const std::set<std::string> names = {
+      "negative length", "zero length", "zero radius", "negative radius", "negative hole",
+      "unknown unit", "not a number", "zero weight", "negative joint stiffness",
+      "zero safety factor", "hexadecimal number", "zero reference area", "planform sum_C of 0",
+      "planform cylinder factor of -1", "damping ratio of 1", "negative friction",
+      "zero objective weight", "negative objective scale", "zero brittle safety factor",
+      "divergence margin of -1", "zero minimum frequency", "negative maximum mass",
+      "zero envelope radius", "zero minimum wall", "zero total length", "negative Weibull modulus",
+      "Weibull modulus above 100", "zero characteristic strength", "negative effective volume",
+      "failure probability of 1", "negative failure probability", "brittle safety factor below 1",
+      "tolerance of 0.1", "zero tolerance",
+  };
+  return names;
+}
+
+// An independent validator (python3-jsonschema, draft 2020-12) agrees with
+// the reader: it rejects every structural rule of the table (and the bounds
+// above), and accepts every other rule's file, whose faults only the reader
+// sees (units, stations, references, conditions between values). The base
+// problem and the full optimize blocks validate.
+TEST(Validation, TheSchemaAgreesWithTheReader) {
+  ScratchDir dir;
+  std::string rejected, accepted = "base.json full.json ipopt.json";
+  WriteText(dir.path() / "base.json", BaseProblem().dump(2));
+  WriteText(dir.path() / "full.json", FullOptimizeProblem().dump(2));
+  WriteText(dir.path() / "ipopt.json", IpoptOptimizeProblem().dump(2));
+  std::size_t structural = 0, bounds = 0;
+  for (std::size_t i = 0; i < Rules().size(); ++i) {
+    const std::string name = Rules()[i].what;
+    const std::string file = "rule" + std::to_string(i) + ".json";
+    WriteText(dir.path() / file, Patched(Rules()[i]).dump(2));
+    const bool is_structural = StructuralRules().count(name) > 0;
+    const bool is_bound = SchemaBoundRules().count(name) > 0;
+    structural += is_structural;
+    bounds += is_bound;
+    (is_structural || is_bound ? rejected : accepted) += " " + file;
+  }
+  // Every name above is a rule of the table.
+  EXPECT_EQ(structural, StructuralRules().size());
+  EXPECT_EQ(bounds, SchemaBoundRules().size());
+  EXPECT_EQ(structural, 78u);
+  const std::string check = std::string("'" STING_SCHEMA_PYTHON "' '") +
+                            SourcePath("tests/tools/check_schema.py") + "' ";
+  const std::string schema = "'" + SourcePath("docs/schema/problem.schema.json") + "' ";
+  const CliResult bad = RunCommand(check + "invalid " + schema + rejected, dir.path());
+  EXPECT_EQ(bad.exit_code, 0) << bad.out << bad.err;
+  EXPECT_NE(bad.out.find(std::to_string(structural + bounds) + " files, 0 disagree"), std::string::npos) << bad.out;
+  const CliResult good = RunCommand(check + "valid " + schema + accepted, dir.path());
+  EXPECT_EQ(good.exit_code, 0) << good.out << good.err;
+  EXPECT_NE(good.out.find(std::to_string(Rules().size() - structural - bounds + 3) + " files, 0 disagree"),
+            std::string::npos)
+      << good.out;
 }
 
 TEST(Validation, SyntaxErrorsNameTheLine) {

@@ -3,7 +3,7 @@
 
     check_links.py ROOT
 
-In README.md, CHANGELOG.md and docs/*.md: every relative Markdown link
+In README.md, CHANGELOG.md and docs/**/*.md: every relative Markdown link
 [text](path#anchor) names a file that exists (relative to the page) and,
 for a Markdown page, an anchor that one of its headings makes (GitHub's
 rule: lowercase, punctuation other than '-' and '_' dropped, spaces to
@@ -69,7 +69,9 @@ def check(root, page, errors):
 
 def main():
     root = sys.argv[1] if len(sys.argv) > 1 else "."
-    pages = PAGES + sorted("docs/" + p for p in os.listdir(os.path.join(root, "docs")) if p.endswith(".md"))
+    pages = list(PAGES)
+    for folder, _, files in sorted(os.walk(os.path.join(root, "docs"))):
+        pages += sorted(os.path.relpath(os.path.join(folder, p), root) for p in files if p.endswith(".md"))
     errors = []
     for page in pages:
         if os.path.exists(os.path.join(root, page)):

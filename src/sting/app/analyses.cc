@@ -181,7 +181,7 @@ AnalysisOutcome Analyse(Analysis a, const Problem& problem, const nlohmann::json
     case Analysis::kOptimize: {
       if (!problem.optimize)
         throw InputError(problem.file, "/optimize",
-                         "`sting optimize` needs an optimize block (see docs/commands.md, \"sting optimize\")");
+                         "`sting optimize` needs an optimize block (see docs/commands/optimize.md)");
       Problem p = problem;
       p.optimize->solver.threads = settings.optimize_threads;
       OptimizeOutcome o = RunOptimization(source, p, p.file);

@@ -112,7 +112,7 @@ StaticResult SolveStatic(const BeamModel& model, const Loads& loads,
                          const std::vector<double>& stations_m);
 
 // Static solution for one load case of a problem, with the stations that
-// docs/commands.md promises (section ends, load points, mass stations, joints and
+// docs/commands/static.md promises (section ends, load points, mass stations, joints and
 // the extra ones).
 StaticResult SolveLoadCase(const Problem& problem, const BeamModel& model,
                            const LoadCase& load_case,

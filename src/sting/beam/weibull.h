@@ -123,7 +123,7 @@ struct GeometryDerivative {
 
 // d ln B / dp at a fixed moment field (the nodes), B the total risk of
 // `at` = EvaluateFailure(model, nodes): per node the integrand's
-// logarithmic derivatives (docs/commands.md, "max_failure_probability")
+// logarithmic derivatives (docs/commands/optimize.md, "max_failure_probability")
 //   volume:  d ln f/dr = (m+2) / (r (1 - rho^(m+2))) - m pi r^3 / I,
 //            d ln f/dr_h = -(m+2) rho^(m+1) / (r (1 - rho^(m+2))) + m pi r_h^3 / I,
 //   surface: d ln f/dr = (m+1)/r - m pi r^3 / I, d ln f/dr_h = m pi r_h^3 / I,

@@ -1,5 +1,5 @@
 // Results of `sting divergence` and `sting trim` in the problem file's unit
-// system (docs/commands.md, "sting divergence" and "sting trim").
+// system (docs/commands/divergence.md and "sting trim").
 #pragma once
 
 #include <nlohmann/json.hpp>

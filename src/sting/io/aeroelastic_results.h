@@ -1,5 +1,5 @@
-// Results of `sting aeroelastic` in the problem file's unit system (docs/commands.md,
-// "sting aeroelastic"): JSON, the readable table, the CSV and the V-g plots.
+// Results of `sting aeroelastic` in the problem file's unit system (docs/commands/aeroelastic.md):
+// JSON, the readable table, the CSV and the V-g plots.
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -1,4 +1,4 @@
-// Reading the `identify` block of a problem (docs/commands.md, "sting identify")
+// Reading the `identify` block of a problem (docs/commands/identify.md)
 // into IdentifySettings (model/identify.h), in SI, with its traces. Every
 // failure throws InputError naming the file and the JSON pointer, or the
 // CSV file and its line.

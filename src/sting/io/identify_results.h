@@ -1,4 +1,4 @@
-// Results of `sting identify` (docs/commands.md, "sting identify"): the JSON
+// Results of `sting identify` (docs/commands/identify.md): the JSON
 // result, the readable table, the problem file with the fitted constants
 // and the plots of measured against fitted traces.
 #pragma once

@@ -1,4 +1,4 @@
-// Reading the `optimize` block of a problem (docs/commands.md, "sting optimize")
+// Reading the `optimize` block of a problem (docs/commands/optimize.md)
 // into OptimizeSettings (model/optimize.h), in SI. Every failure throws
 // InputError naming the file and the JSON pointer of the offending value.
 //

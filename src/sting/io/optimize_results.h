@@ -1,4 +1,4 @@
-// Results of `sting optimize` (docs/commands.md, "sting optimize"): the JSON
+// Results of `sting optimize` (docs/commands/optimize.md): the JSON
 // result, the readable table, the optimal design as a runnable problem file
 // and the plots of its radius and stress along the sting.
 #pragma once

@@ -1,5 +1,5 @@
 // Results in the problem file's unit system: the JSON documents of
-// docs/commands.md and docs/json-keys.md, the CSV station tables and the readable tables.
+// docs/commands.md and docs/commands/, the CSV station tables and the readable tables.
 #pragma once
 
 #include <nlohmann/json.hpp>

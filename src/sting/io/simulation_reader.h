@@ -1,4 +1,4 @@
-// Reading the `simulation` block (docs/commands.md, "sting simulate").
+// Reading the `simulation` block (docs/commands/simulate.md).
 #pragma once
 
 #include "sting/io/json_reader.h"

@@ -1,4 +1,4 @@
-// Reading a study file (docs/commands.md, "sting study") into a validated Study
+// Reading a study file (docs/commands/study.md) into a validated Study
 // with its cases. Every rule is checked before any case runs: a pointer that
 // does not exist in the base problem, an empty range, an unknown response, a
 // list case of the wrong length. Violations throw InputError naming the

@@ -1,5 +1,5 @@
-// Results of `sting simulate` in the problem file's unit system (docs/commands.md,
-// "sting simulate"): the JSON summary, the CSV time history and the plots.
+// Results of `sting simulate` in the problem file's unit system (docs/commands/simulate.md):
+// the JSON summary, the CSV time history and the plots.
 #pragma once
 
 #include <nlohmann/json.hpp>

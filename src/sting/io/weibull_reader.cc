@@ -85,7 +85,7 @@ void CheckFailureProbabilityMaterials(const JsonNode& node, const Problem& probl
     for (const Material& m : choice.candidates)
       if (m.weibull) return;
   node.Fail("no section's material (nor any material candidate) has a Weibull strength: give "
-            "the brittle material a \"weibull\" block (docs/commands.md, \"sting weibull\")");
+            "the brittle material a \"weibull\" block (docs/commands/weibull.md)");
 }
 
 int StrengthSample::failures() const {
@@ -148,7 +148,7 @@ StrengthSample ReadStrengths(const std::string& path, const std::string& unit,
                                  r, r == 1 ? "" : "s", s.strength_Pa.size(),
                                  s.strength_Pa.size() == 1 ? "" : "s"));
   // The likelihood has a finite maximum when the largest strength exceeds
-  // the mean of the failures' logarithms (docs/commands.md, "sting weibull"): not
+  // the mean of the failures' logarithms (docs/commands/weibull.md): not
   // so when every failure has one strength and no suspension lies above it.
   double lo = INFINITY, hi = 0.0, top = 0.0;
   for (std::size_t i = 0; i < s.strength_Pa.size(); ++i) {

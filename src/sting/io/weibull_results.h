@@ -1,6 +1,6 @@
 // Weibull results in the file's units: the failure probability of a load
 // case (static, trim), of a run (simulate), and the parameter estimate of
-// `sting weibull` (docs/commands.md, "sting weibull").
+// `sting weibull` (docs/commands/weibull.md).
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -1,4 +1,4 @@
-// The validated `identify` block (docs/commands.md, "sting identify"): measured
+// The validated `identify` block (docs/commands/identify.md): measured
 // traces with the forcing of each run, static calibration points, measured
 // frequencies, the parameters to fit and the fit's settings. Plain data in
 // SI units; io/identify_reader.h builds it.

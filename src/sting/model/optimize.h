@@ -1,4 +1,4 @@
-// The validated `optimize` block (docs/commands.md, "sting optimize"): design
+// The validated `optimize` block (docs/commands/optimize.md): design
 // variables, the objective, the constraints, the material choice and the
 // solver. Plain data in SI units; io/optimize_reader.h builds it.
 #pragma once

@@ -13,7 +13,7 @@
 //   divergence                  q_D of the lumped system (SolveDivergence at
 //                               the flow's alpha_p at t = 0, q_max);
 //   run time                    the transient of the simulation block.
-// Every constraint is g(x) <= 0 in a dimensionless form (docs/commands.md lists
+// Every constraint is g(x) <= 0 in a dimensionless form (docs/commands/optimize.md lists
 // them): stress/allowable - 1, 1 - f/f_min, m/m_max - 1, r/r_max - 1,
 // 1 - wall/wall_min, margin_min - margin (divergence), and so on; the total
 // length is an equality h(x) = L/L_target - 1 = 0.

@@ -1,5 +1,5 @@
 // The optimiser's "max_failure_probability" constraint, value and gradient
-// together (docs/commands.md, "sting optimize").
+// together (docs/commands/optimize.md).
 //
 // One row per load case, "failure_probability[CASE]". With B the total risk
 // of rupture (P_f = 1 - exp(-B), beam/weibull.h) and B_max = -ln(1 - P_max),
