@@ -17,6 +17,7 @@ function(sting_python_with module out)
 endfunction()
 # The schema checks use an independent validator, python3-jsonschema.
 sting_python_with(jsonschema STING_SCHEMA_PYTHON)
+sting_python_with(pandas STING_PANDAS_PYTHON)
 
 function(sting_test name)
   add_executable(${name} ${ARGN})
@@ -82,6 +83,25 @@ add_test(NAME layers
 add_test(NAME schema_shipped
          COMMAND ${STING_SCHEMA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_schema.py shipped
                  ${PROJECT_SOURCE_DIR} $<TARGET_FILE:sting_cli>)
+# The cookbook's scripts (docs/cookbook.md), run as a reader runs them, from
+# the repository root; exit status 77 is a skip (pandas or GNU parallel
+# missing). identify_seeds.py runs one short fit (its default takes a minute).
+set(STING_COOKBOOK ${PROJECT_SOURCE_DIR}/examples/cookbook)
+add_test(NAME cookbook_ci_gate COMMAND sh ${STING_COOKBOOK}/ci_gate.sh)
+add_test(NAME cookbook_parallel_trims COMMAND sh ${STING_COOKBOOK}/parallel_trims.sh)
+# (study_array.sbatch outside Slurm keeps its output in a folder of its own:
+# the test gives it one and removes it.)
+add_test(NAME cookbook_study_array
+         COMMAND sh -c [[d=$(mktemp -d) && bash "$0" "" "$d" 4; s=$?; rm -rf "$d"; exit $s]]
+                 ${STING_COOKBOOK}/study_array.sbatch)
+add_test(NAME cookbook_results_to_pandas
+         COMMAND ${STING_PANDAS_PYTHON} ${STING_COOKBOOK}/results_to_pandas.py)
+add_test(NAME cookbook_identify_seeds
+         COMMAND ${Python3_EXECUTABLE} ${STING_COOKBOOK}/identify_seeds.py --starts 2 --seeds 1)
+set_tests_properties(cookbook_ci_gate cookbook_parallel_trims cookbook_study_array
+                     cookbook_results_to_pandas cookbook_identify_seeds PROPERTIES
+                     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} SKIP_RETURN_CODE 77
+                     ENVIRONMENT "STING=$<TARGET_FILE:sting_cli>" LABELS docs)
 add_test(NAME docs_links
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_links.py ${PROJECT_SOURCE_DIR})
 add_test(NAME function_lengths
