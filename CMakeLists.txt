@@ -22,6 +22,14 @@ option(STING_PCH "Precompile the third-party headers most files parse (nlohmann-
 option(STING_UNITY_BUILD "Compile the library and the program in batches of files (faster clean builds; off for editing)" ON)
 option(STING_CHECK_LAYERS "Fail the build on an include that goes up the layers (needs Python 3)" ON)
 
+set(STING_PYTHON AUTO CACHE STRING
+  "Build the Python module (src/python/): ON, OFF, or AUTO (on where pybind11 and the Python headers are found)")
+set_property(CACHE STING_PYTHON PROPERTY STRINGS AUTO ON OFF)
+# The libraries go into the Python module too, a shared object: position-
+# independent code always, so that turning the module on or off rebuilds
+# nothing (the program is a position-independent executable anyway).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
@@ -39,6 +47,20 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 if(STING_CHECK_LAYERS OR STING_BUILD_TESTS)
   find_package(Python3 COMPONENTS Interpreter REQUIRED)
+endif()
+set(sting_python_module OFF)
+if(NOT STING_PYTHON STREQUAL "OFF")
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  if(Python3_Development.Module_FOUND)
+    find_package(pybind11 2.6 CONFIG)
+  endif()
+  if(Python3_Development.Module_FOUND AND pybind11_FOUND)
+    set(sting_python_module ON)
+  elseif(STING_PYTHON STREQUAL "ON")
+    message(FATAL_ERROR "STING_PYTHON=ON needs pybind11 and the Python headers (apt-get install pybind11-dev python3-dev)")
+  else()
+    message(STATUS "The Python module is not built: pybind11 or the Python headers are missing")
+  endif()
 endif()
 
 add_library(sting_warnings INTERFACE)
@@ -232,8 +254,11 @@ if(STING_CHECK_LAYERS)
   add_dependencies(sting_core sting_layers)
 endif()
 
-add_executable(sting_cli
-  cli/main.cc
+# The commands and the command line (cli/run.h), for the program and the
+# Python module.
+add_library(sting_commands STATIC
+  cli/run.cc
+  cli/session.cc
   cli/common.cc
   cli/commands.cc
   cli/cmd_check.cc
@@ -250,13 +275,34 @@ add_executable(sting_cli
   cli/cmd_weibull.cc
   cli/cmd_schema.cc
 )
+target_link_libraries(sting_commands PUBLIC sting::app CLI11::CLI11 PRIVATE sting_warnings)
+target_include_directories(sting_commands PUBLIC ${PROJECT_SOURCE_DIR}/cli
+  PRIVATE ${PROJECT_BINARY_DIR}/generated)
+set_target_properties(sting_commands PROPERTIES UNITY_BUILD ${STING_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
+if(STING_PCH)
+  target_precompile_headers(sting_commands PRIVATE ${STING_PCH_HEADERS} <CLI/CLI.hpp>)
+endif()
+
+add_executable(sting_cli cli/main.cc)
 set_target_properties(sting_cli PROPERTIES OUTPUT_NAME sting
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_link_libraries(sting_cli PRIVATE sting::app CLI11::CLI11 sting_warnings)
-target_include_directories(sting_cli PRIVATE ${PROJECT_BINARY_DIR}/generated)
-set_target_properties(sting_cli PROPERTIES UNITY_BUILD ${STING_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
-if(STING_PCH)
-  target_precompile_headers(sting_cli PRIVATE ${STING_PCH_HEADERS} <CLI/CLI.hpp>)
+target_link_libraries(sting_cli PRIVATE sting_commands sting_warnings)
+
+# The Python module: build/python/sting/ is an importable package
+# (PYTHONPATH=build/python), installed into site-packages under the prefix.
+if(sting_python_module)
+  # NO_EXTRAS: no link-time optimisation (its lto-wrapper notes would break
+  # -Werror builds) and no stripping; the module is a thin layer.
+  pybind11_add_module(sting_python MODULE NO_EXTRAS src/python/module.cc)
+  target_link_libraries(sting_python PRIVATE sting_commands sting_warnings)
+  set_target_properties(sting_python PROPERTIES OUTPUT_NAME _sting
+    LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/sting)
+  configure_file(src/python/sting/__init__.py ${PROJECT_BINARY_DIR}/python/sting/__init__.py COPYONLY)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c
+      "import sysconfig; print(sysconfig.get_path('platlib', 'posix_prefix', vars={'base': '', 'platbase': ''}).lstrip('/'))"
+    OUTPUT_VARIABLE STING_PYTHON_SITE OUTPUT_STRIP_TRAILING_WHITESPACE)
+  install(TARGETS sting_python LIBRARY DESTINATION ${STING_PYTHON_SITE}/sting)
+  install(FILES src/python/sting/__init__.py DESTINATION ${STING_PYTHON_SITE}/sting)
 endif()
 
 # cmake --install: the program, the libraries and their headers, the

@@ -115,7 +115,7 @@ int RunAeroelastic(const AeroelasticCommandOptions& options) {
       .Write([&] { return AeroelasticTable(problem, context, r); });
   if (!options.plot.empty())
     for (const PlotOutcome& p : PlotAeroelastic(options.plot, problem, r, context.q_max_Pa))
-      if (!p.message.empty()) fmt::print(stderr, "note: {}\n", p.message);
+      if (!p.message.empty()) PrintMessage(fmt::format("note: {}", p.message));
   const double unit = SystemUnit(problem.units, QuantityKind::kStress).to_si;
   if (r.q_divergence_Pa <= context.q_max_Pa) {
     return Fail(Failure::kCheck,

@@ -79,8 +79,8 @@ int RunIdentify(const IdentifyCommandOptions& options) {
       .Write([&] { return IdentifyTable(problem, result); });
   if (!options.plot.empty())
     for (const PlotOutcome& p : PlotIdentify(options.plot, problem, result))
-      if (!p.message.empty()) fmt::print(stderr, "note: {}\n", p.message);
-  for (const std::string& w : result.warnings) fmt::print(stderr, "warning: {}\n", w);
+      if (!p.message.empty()) PrintMessage(fmt::format("note: {}", p.message));
+  for (const std::string& w : result.warnings) PrintMessage(fmt::format("warning: {}", w));
   if (result.interrupted) {
     return Fail(Failure::kInterrupted, "the best fit so far is written");
   }

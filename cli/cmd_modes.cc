@@ -50,11 +50,11 @@ int RunModes(const ModesCommandOptions& options) {
       .Write([&] { return ModesTable(problem, report); });
   if (!options.plot.empty()) {
     const PlotOutcome plot = PlotModeShapes(options.plot, problem, report);
-    if (!plot.message.empty()) fmt::print(stderr, "note: {}\n", plot.message);
+    if (!plot.message.empty()) PrintMessage(fmt::format("note: {}", plot.message));
   }
   if (report.shear && !report.shear->converged)
-    fmt::print(stderr, "note: the Timoshenko shear estimate did not converge to {:.0e} (last change {:.2e})\n",
-               options.tolerance, report.shear->relative_change);
+    PrintMessage(fmt::format("note: the Timoshenko shear estimate did not converge to {:.0e} (last change {:.2e})",
+               options.tolerance, report.shear->relative_change));
   if (!report.reference.converged) {
     return Fail(Failure::kNumerical,
                 fmt::format("the finite-element reference did not converge to {:.0e} "

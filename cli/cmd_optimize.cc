@@ -88,7 +88,7 @@ int RunOptimize(const OptimizeCommandOptions& options) {
       .Write([&] { return OptimizeTable(problem, result, recheck); });
   if (!options.plot.empty())
     for (const PlotOutcome& p : PlotOptimum(options.plot, design))
-      if (!p.message.empty()) fmt::print(stderr, "note: {}\n", p.message);
+      if (!p.message.empty()) PrintMessage(fmt::format("note: {}", p.message));
   if (result.interrupted) {
     return Fail(Failure::kInterrupted,
                 fmt::format("the results so far are written ({} of {} material assignments "

@@ -23,6 +23,9 @@ struct SimulateCommandOptions : CommonOptions {
 };
 
 int RunSimulate(const SimulateCommandOptions& options) {
+  // Ctrl-C from the Python module stops the run at once (the program's own
+  // Ctrl-C ends the process: a transient keeps nothing).
+  const InterruptibleScope interruptible;
   Problem problem = ReadProblemChecked(options.problem, options.Outputs());
   if (!options.alpha_p.empty()) {
     if (!problem.aerodynamics)
@@ -71,7 +74,7 @@ int RunSimulate(const SimulateCommandOptions& options) {
       .Write([&] { return SimulateTable(problem, model, system, settings, r); });
   if (!options.plot.empty())
     for (const PlotOutcome& p : PlotSimulation(options.plot, problem, r))
-      if (!p.message.empty()) fmt::print(stderr, "note: {}\n", p.message);
+      if (!p.message.empty()) PrintMessage(fmt::format("note: {}", p.message));
   if (r.diverged) {
     return Fail(Failure::kCheck, r.message);
   }

@@ -74,7 +74,7 @@ nlohmann::json WriteResults(const Study& study, const std::vector<CaseRecord>& r
   if (plot)
     for (const PlotOutcome& p : PlotStudy((fs::path(out) / "plots").string(), study, records))
       if (!p.message.empty()) {
-        fmt::print(stderr, "note: {}\n", p.message);
+        PrintMessage(fmt::format("note: {}", p.message));
         break;
       }
   return json;
@@ -138,7 +138,7 @@ int MergeFolders(const Study& study, const StudyCommandOptions& options, const s
   fs::create_directories(out, ec);
   if (ec || !fs::is_directory(out)) throw OutputError(fmt::format("{}: cannot create the output folder", out));
   const FolderLock lock(out);
-  if (!lock.warning().empty()) fmt::print(stderr, "warning: {}\n", lock.warning());
+  if (!lock.warning().empty()) PrintMessage(fmt::format("warning: {}", lock.warning()));
   const nlohmann::json summary = WriteResults(study, records, expected, out, "merged", options.plot, true);
   if (!options.quiet) fmt::print("{}", StudyTable(study, summary));
   const long missing = expected - static_cast<long>(records.size());
@@ -153,14 +153,14 @@ int MergeFolders(const Study& study, const StudyCommandOptions& options, const s
 // and each level read alone into the base.
 void CheckOnBase(const Study& study) {
   try {
-    for (const std::string& note : CheckResponsesOnBase(study)) fmt::print(stderr, "note: {}\n", note);
+    for (const std::string& note : CheckResponsesOnBase(study)) PrintMessage(fmt::format("note: {}", note));
   } catch (const InterruptedError&) {
     throw NumericalError("interrupted before any case ran: nothing written");
   }
   const std::vector<std::string> warnings = CheckLevelsOnBase(study);
   for (std::size_t i = 0; i < std::min<std::size_t>(warnings.size(), 10); ++i)
-    fmt::print(stderr, "warning: {}\n", warnings[i]);
-  if (warnings.size() > 10) fmt::print(stderr, "warning: ... and {} more levels\n", warnings.size() - 10);
+    PrintMessage(fmt::format("warning: {}", warnings[i]));
+  if (warnings.size() > 10) PrintMessage(fmt::format("warning: ... and {} more levels", warnings.size() - 10));
 }
 
 int RunStudyCommand(const StudyCommandOptions& options) {
@@ -199,14 +199,14 @@ int RunStudyCommand(const StudyCommandOptions& options) {
   if (fs::exists(out)) folder = std::make_unique<StudyFolder>(study, run);
   if (!folder || folder->records().empty()) CheckOnBase(study);
   if (!folder) folder = std::make_unique<StudyFolder>(study, run);
-  if (!folder->warning().empty()) fmt::print(stderr, "warning: {}\n", folder->warning());
+  if (!folder->warning().empty()) PrintMessage(fmt::format("warning: {}", folder->warning()));
   const StudyRunSummary summary = RunStudy(study, run, *folder, &records);
   // The tables are written while the folder is still locked.
   const nlohmann::json results =
       WriteResults(study, records, summary.in_shard, out, fmt::format("{}/{}", shard, shards), options.plot);
   if (!options.quiet) fmt::print("{}", StudyTable(study, results));
   if (summary.failed > 0)
-    fmt::print(stderr, "note: {} case(s) failed; their reasons are in {}/results.csv\n", summary.failed, out);
+    PrintMessage(fmt::format("note: {} case(s) failed; their reasons are in {}/results.csv", summary.failed, out));
   if (summary.interrupted) {
     return Fail(Failure::kInterrupted,
                 fmt::format("{} of {} cases are done and kept in {}/cases.jsonl; --resume runs the rest",

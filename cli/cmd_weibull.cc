@@ -151,7 +151,7 @@ int RunWeibull(const WeibullCommandOptions& o) {
       .Write([&] { return WeibullTable(report); });
   if (!o.plot.empty()) {
     const PlotOutcome p = WritePlot(o.plot, WeibullPlot(report));
-    if (!p.message.empty()) fmt::print(stderr, "note: {}\n", p.message);
+    if (!p.message.empty()) PrintMessage(fmt::format("note: {}", p.message));
   }
   return 0;
 }

@@ -28,13 +28,17 @@ extern "C" void OnInterruptSignal(int signal) {
 }
 }  // namespace
 
-InterruptScope::InterruptScope() {
+InterruptScope::InterruptScope() : owns_signals_(CurrentCapture() == nullptr) {
+  // Inside another program (a Capture) the signals stay that program's: it
+  // sets the flag itself (the Python module, on KeyboardInterrupt).
+  if (!owns_signals_) return;
   ClearInterrupt();
   previous_int_ = std::signal(SIGINT, OnInterruptSignal);
   previous_term_ = std::signal(SIGTERM, OnInterruptSignal);
 }
 
 InterruptScope::~InterruptScope() {
+  if (!owns_signals_) return;
   std::signal(SIGINT, previous_int_);
   std::signal(SIGTERM, previous_term_);
 }
@@ -225,14 +229,24 @@ int Fail(Failure failure, const std::string& reason) {
   const char* heading = failure == Failure::kCheck       ? "check failed"
                         : failure == Failure::kNumerical ? "numerical failure"
                                                          : "interrupted";
-  fmt::print(stderr, "{}: {}\n", heading, reason);
+  if (Capture* capture = CurrentCapture()) {
+    capture->failure = failure;
+    capture->reason = reason;
+  }
+  PrintMessage(fmt::format("{}: {}", heading, reason));
   return 1;
 }
 
 void WriteOutputs(const std::vector<std::pair<std::string, std::string>>& outputs) {
   std::vector<std::pair<std::string, std::string>> chosen;
-  for (const auto& o : outputs)
-    if (!o.first.empty()) chosen.push_back(o);
+  Capture* capture = CurrentCapture();
+  for (const auto& o : outputs) {
+    if (o.first.empty()) continue;
+    if (capture != nullptr && o.first == "-")
+      capture->standard_output += o.second;
+    else
+      chosen.push_back(o);
+  }
   WriteFilesAtomically(chosen);
 }
 

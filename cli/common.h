@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "session.h"
 #include "sting/aero/aero_system.h"
 #include "sting/app/analyses.h"
 #include "sting/beam/beam_model.h"
@@ -35,6 +36,8 @@ std::vector<double> ParseStations(const std::string& text, UnitSystem units,
 // the interrupt flag that the long runs poll (errors.h), so that they stop
 // and keep what they have; a second signal ends the program at once. The
 // flag is cleared at the start and the previous handlers return at the end.
+// Inside a Capture (session.h) it leaves the signals and the flag alone: the
+// calling program owns them.
 class InterruptScope {
  public:
   InterruptScope();
@@ -43,8 +46,9 @@ class InterruptScope {
   InterruptScope& operator=(const InterruptScope&) = delete;
 
  private:
-  void (*previous_int_)(int);
-  void (*previous_term_)(int);
+  bool owns_signals_;
+  void (*previous_int_)(int) = nullptr;
+  void (*previous_term_)(int) = nullptr;
 };
 
 // Writes each (path, content) atomically, in order; empty paths are skipped.
@@ -127,13 +131,8 @@ std::pair<CLI::App*, Options*> AddCommand(CLI::App& app, Runner* runner, std::st
   return {sub, options.get()};
 }
 
-// Why a run whose results are written ends with exit status 1.
-enum class Failure {
-  kCheck,        // a requested check failed ("check failed: ...")
-  kNumerical,    // the numbers could not be computed ("numerical failure: ...")
-  kInterrupted,  // Ctrl-C or SIGTERM ("interrupted: ...")
-};
-// Prints the failure's heading and `reason` on standard error; returns 1.
+// Prints the failure's heading and `reason` on standard error (or records
+// them in the thread's Capture, session.h); returns 1.
 int Fail(Failure failure, const std::string& reason);
 
 // The check of every command, once its inputs are read and before anything

@@ -102,6 +102,19 @@ set_tests_properties(cookbook_ci_gate cookbook_parallel_trims cookbook_study_arr
                      cookbook_results_to_pandas cookbook_identify_seeds PROPERTIES
                      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} SKIP_RETURN_CODE 77
                      ENVIRONMENT "STING=$<TARGET_FILE:sting_cli>" LABELS docs)
+# The Python module against the program (tests/python, pytest).
+if(sting_python_module)
+  sting_python_with(pytest STING_PYTEST_PYTHON)
+  add_test(NAME python_module
+           COMMAND ${STING_PYTEST_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_module PROPERTIES LABELS python
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;STING=$<TARGET_FILE:sting_cli>")
+  # The walkthrough, headless (77: pandas or matplotlib missing, a skip).
+  add_test(NAME python_walkthrough
+           COMMAND ${STING_PANDAS_PYTHON} ${PROJECT_SOURCE_DIR}/examples/python/walkthrough.py)
+  set_tests_properties(python_walkthrough PROPERTIES LABELS python SKIP_RETURN_CODE 77
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
+endif()
 add_test(NAME docs_links
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_links.py ${PROJECT_SOURCE_DIR})
 add_test(NAME function_lengths

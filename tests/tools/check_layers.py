@@ -5,9 +5,10 @@ The layers, lowest first; a file may include headers of its own layer and of
 the layers below it, never above:
 
     core -> model -> beam -> aero -> dynamics -> optimize -> identify
-         -> study -> io -> app -> cli
+         -> study -> io -> app -> cli -> python
 
-Each layer is a folder: src/sting/<layer>/, and cli/ for the command line.
+Each layer is a folder: src/sting/<layer>/, cli/ for the command line and
+src/python/ for the Python module.
 usage: check_layers.py SOURCE_DIR
 """
 import os
@@ -15,7 +16,7 @@ import re
 import sys
 
 LAYERS = ["core", "model", "beam", "aero", "dynamics", "optimize", "identify", "study", "io",
-          "app", "cli"]
+          "app", "cli", "python"]
 RANK = {name: i for i, name in enumerate(LAYERS)}
 INCLUDE = re.compile(r'^\s*#\s*include\s+"sting/([a-z_]+)/([^"]+)"', re.M)
 
@@ -24,6 +25,8 @@ def layer_of(root, path):
     rel = os.path.relpath(path, root).replace(os.sep, "/")
     if rel.startswith("cli/"):
         return "cli"
+    if rel.startswith("src/python/"):
+        return "python"
     m = re.match(r"src/sting/([a-z_]+)/", rel)
     return m.group(1) if m else None
 

@@ -82,4 +82,12 @@ bool InterruptRequested() { return interrupt_flag.load(std::memory_order_relaxed
 void RequestInterrupt() { interrupt_flag.store(true, std::memory_order_relaxed); }
 void ClearInterrupt() { interrupt_flag.store(false, std::memory_order_relaxed); }
 
+namespace {
+thread_local int interruptible_depth = 0;
+}  // namespace
+
+InterruptibleScope::InterruptibleScope() { ++interruptible_depth; }
+InterruptibleScope::~InterruptibleScope() { --interruptible_depth; }
+bool InterruptedHere() { return interruptible_depth > 0 && InterruptRequested(); }
+
 }  // namespace sting

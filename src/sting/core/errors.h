@@ -74,4 +74,20 @@ bool InterruptRequested();
 void RequestInterrupt();
 void ClearInterrupt();
 
+// For its lifetime, a loop that keeps nothing when stopped (the transient)
+// throws InterruptedError on this thread once InterruptRequested() is set,
+// instead of running to its end: `sting simulate`, in the Python module. On
+// other threads it runs to its end and its caller polls between runs
+// (optimize, identify and study keep what they have).
+class InterruptibleScope {
+ public:
+  InterruptibleScope();
+  ~InterruptibleScope();
+  InterruptibleScope(const InterruptibleScope&) = delete;
+  InterruptibleScope& operator=(const InterruptibleScope&) = delete;
+};
+// Whether this thread's loop should stop now (an InterruptibleScope on it and
+// an interrupt requested).
+bool InterruptedHere();
+
 }  // namespace sting

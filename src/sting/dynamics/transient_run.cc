@@ -839,6 +839,9 @@ void TransientModel::Run::Execute() {
   long next = 1;
   ys_.resize(y_.size());
   while (running && next < samples) {
+    // Ctrl-C in `sting simulate` from Python (an InterruptibleScope on this
+    // thread): the run stops within 256 steps instead of finishing.
+    if ((res_.steps & 255) == 0 && InterruptedHere()) throw InterruptedError();
     if (res_.steps >= S_.max_steps)
       throw NumericalError(fmt::format(
           "{} steps (simulation.max_steps) reach only t = {:.6g} s of the run to {:.6g} s: the "

@@ -4,12 +4,34 @@
 
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
+#include <string>
 
 #include "sting/core/errors.h"
 
 namespace sting {
 
+namespace {
+
+struct InMemoryFile {
+  std::string path, text;
+};
+thread_local const InMemoryFile* in_memory_input = nullptr;
+
+}  // namespace
+
+InMemoryInput::InMemoryInput(std::string path, std::string text) {
+  if (in_memory_input != nullptr) throw std::logic_error("InMemoryInput: one is already set on this thread");
+  in_memory_input = new InMemoryFile{std::move(path), std::move(text)};
+}
+
+InMemoryInput::~InMemoryInput() {
+  delete in_memory_input;
+  in_memory_input = nullptr;
+}
+
 std::string ReadInputFile(const std::string& path, std::size_t max_bytes) {
+  if (in_memory_input != nullptr && in_memory_input->path == path) return in_memory_input->text;
   const auto too_large = [&] {
     const std::string limit = max_bytes % (std::size_t{1} << 20) == 0
                                   ? fmt::format("{} MiB", max_bytes >> 20)

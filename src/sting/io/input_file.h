@@ -16,4 +16,16 @@ inline constexpr std::size_t kMaxInputFileBytes = std::size_t{256} << 20;
 // cannot be opened or read, or is larger than `max_bytes`.
 std::string ReadInputFile(const std::string& path, std::size_t max_bytes = kMaxInputFileBytes);
 
+// For its lifetime, reading `path` on this thread gives `text` instead of a
+// file's bytes: a problem held in memory (the Python module's dict), whose
+// relative paths resolve against the folder of `path` as a file's would.
+// One per thread at a time.
+class InMemoryInput {
+ public:
+  InMemoryInput(std::string path, std::string text);
+  ~InMemoryInput();
+  InMemoryInput(const InMemoryInput&) = delete;
+  InMemoryInput& operator=(const InMemoryInput&) = delete;
+};
+
 }  // namespace sting

@@ -1,0 +1,75 @@
+#include "run.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "commands.h"
+#include "sting/core/errors.h"
+#include "sting/core/version.h"
+
+namespace sting::cli {
+namespace {
+
+// An option given with an empty value (--stations '', --json=, an empty
+// problem path) is bad input naming the option, not the option left out
+// (the commands tell "not given" by an empty string). Flags take no value.
+void RejectEmptyValues(const CLI::App& app) {
+  for (const CLI::App* sub : app.get_subcommands()) {
+    for (const CLI::Option* option : sub->get_options()) {
+      if (option->get_type_size_max() == 0) continue;  // a flag
+      for (const std::string& value : option->results())
+        if (value.empty()) throw InputError("", option->get_name(), "an empty value is not accepted");
+    }
+    RejectEmptyValues(*sub);
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<CLI::App> MakeApp(std::function<int()>* runner) {
+  auto app = std::make_unique<CLI::App>(
+      "sting: statics, influence coefficients and dynamics of wind-tunnel "
+      "stings (after AEDC-TR-76-41).");
+  app->set_version_flag("--version", fmt::format("sting {} ({})", ProgramVersion(), ProgramCommit()));
+  app->require_subcommand(1);
+  for (const Command& command : Commands()) command.setup(*app, runner);
+  return app;
+}
+
+int RunCommandLine(const std::vector<std::string>& args, ParseErrorHandler on_parse_error,
+                   const std::string& program) {
+  Runner runner;
+  const std::unique_ptr<CLI::App> app = MakeApp(&runner);
+  app->name(program);
+  std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them last first
+  try {
+    app->parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    if (on_parse_error == nullptr) throw;
+    return on_parse_error(*app, e);
+  }
+  RejectEmptyValues(*app);
+  return runner();
+}
+
+std::vector<OptionInfo> OptionsOf(const std::string& name) {
+  Runner runner;
+  const std::unique_ptr<CLI::App> app = MakeApp(&runner);
+  std::vector<OptionInfo> options;
+  for (const CLI::App* sub : app->get_subcommands({})) {
+    if (sub->get_name() != name) continue;
+    for (const CLI::Option* option : sub->get_options()) {
+      if (!option->nonpositional() || option->get_lnames().empty()) continue;
+      const std::string long_name = "--" + option->get_lnames().front();
+      if (long_name == "--help") continue;
+      const bool flag = option->get_expected_max() == 0;
+      options.push_back({long_name, flag,
+                         !flag && (option->get_multi_option_policy() == CLI::MultiOptionPolicy::TakeAll ||
+                                   option->get_expected_max() > 1)});
+    }
+  }
+  return options;
+}
+
+}  // namespace sting::cli

@@ -1,0 +1,155 @@
+// sting._sting: the native part of the Python module (src/python/sting/).
+// It runs a command line in this process through the program's own parser
+// and commands (cli/run.h), with a Capture (cli/session.h) on the worker
+// thread, so that a call prints nothing and returns what the program would
+// have written to standard output ("--json -") and standard error, and why
+// it ended. The Python side (__init__.py) builds the command line from
+// keywords and turns the outcome into a dict or an exception.
+//
+// A call runs on a thread of its own with the GIL released, so that calls
+// from several Python threads run side by side; the calling thread waits
+// and, every 50 ms, lets Python see its signals: on Ctrl-C (a pending
+// KeyboardInterrupt) it sets the interrupt flag that the long runs poll
+// (sting/core/errors.h), waits for the run to stop and keep what it has, and
+// says so (the Python side raises sting.Interrupted, a KeyboardInterrupt).
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <chrono>
+#include <exception>
+#include <future>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "run.h"
+#include "session.h"
+#include "sting/core/errors.h"
+#include "sting/core/version.h"
+#include "sting/io/input_file.h"
+
+namespace py = pybind11;
+
+namespace {
+
+// What a run ended with: its exit status and captured output, or the error
+// that stopped it (`kind`: "input", "numerical", "usage", "internal").
+struct Outcome {
+  int status = 0;
+  std::string failure;  // "", "check", "numerical", "interrupted"
+  std::string reason, standard_output, messages;
+  std::string kind, file, pointer, message;
+};
+
+const char* FailureName(sting::cli::Failure f) {
+  switch (f) {
+    case sting::cli::Failure::kCheck:
+      return "check";
+    case sting::cli::Failure::kNumerical:
+      return "numerical";
+    case sting::cli::Failure::kInterrupted:
+      return "interrupted";
+    case sting::cli::Failure::kNone:
+      break;
+  }
+  return "";
+}
+
+Outcome RunCaptured(const std::vector<std::string>& args, bool print_messages,
+                    const std::optional<std::pair<std::string, std::string>>& in_memory) {
+  Outcome out;
+  sting::cli::Capture capture;
+  capture.print_messages = print_messages;
+  const sting::cli::CaptureScope scope(&capture);
+  std::optional<sting::InMemoryInput> memory;
+  if (in_memory) memory.emplace(in_memory->first, in_memory->second);
+  try {
+    out.status = sting::cli::RunCommandLine(args);
+  } catch (const sting::InterruptedError&) {
+    out.status = 1;
+    out.failure = "interrupted";
+    out.reason = "interrupted";
+  } catch (const sting::InputError& e) {
+    out.kind = "input";
+    out.file = e.file();
+    out.pointer = e.pointer();
+    out.message = e.message();
+    out.reason = e.what();
+  } catch (const sting::OutputError& e) {
+    out.kind = "input";
+    out.message = out.reason = e.what();
+  } catch (const sting::NumericalError& e) {
+    out.kind = "numerical";
+    out.message = out.reason = e.what();
+  } catch (const CLI::ParseError& e) {
+    out.kind = "usage";
+    out.message = out.reason = e.what();
+  } catch (const std::exception& e) {
+    out.kind = "internal";
+    out.message = out.reason = e.what();
+  }
+  if (out.kind.empty() && out.failure.empty()) {
+    out.failure = FailureName(capture.failure);
+    if (!out.failure.empty()) out.reason = capture.reason;
+  }
+  out.standard_output = std::move(capture.standard_output);
+  out.messages = std::move(capture.messages);
+  return out;
+}
+
+py::dict Run(const std::vector<std::string>& args, bool print_messages,
+             std::optional<std::pair<std::string, std::string>> in_memory) {
+  Outcome out;
+  bool interrupted = false;
+  {
+    py::gil_scoped_release release;
+    sting::ClearInterrupt();
+    std::future<Outcome> run = std::async(std::launch::async, [&] {
+      return RunCaptured(args, print_messages, in_memory);
+    });
+    while (run.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) {
+      if (interrupted) continue;
+      py::gil_scoped_acquire acquire;
+      if (PyErr_CheckSignals() != 0) {
+        // Python's KeyboardInterrupt (or a signal handler's exception): the
+        // run stops, and the Python side raises sting.Interrupted, a
+        // KeyboardInterrupt that carries what the run kept.
+        PyErr_Clear();
+        interrupted = true;
+        sting::RequestInterrupt();
+      }
+    }
+    out = run.get();
+  }
+  py::dict d;
+  d["interrupted"] = interrupted;
+  d["status"] = out.status;
+  d["failure"] = out.failure;
+  d["reason"] = out.reason;
+  d["stdout"] = py::bytes(out.standard_output);
+  d["messages"] = out.messages;
+  d["kind"] = out.kind;
+  d["file"] = out.file;
+  d["pointer"] = out.pointer;
+  d["message"] = out.message;
+  return d;
+}
+
+py::list Options(const std::string& command) {
+  py::list list;
+  for (const sting::cli::OptionInfo& o : sting::cli::OptionsOf(command))
+    list.append(py::make_tuple(o.name, o.flag, o.repeatable));
+  return list;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_sting, m) {
+  m.doc() = "The native part of the sting module: a command line run in this process.";
+  m.def("run", &Run, py::arg("args"), py::arg("print_messages") = false, py::arg("in_memory") = py::none(),
+        "Runs a command line (without the program's name); returns its outcome as a dict.");
+  m.def("options", &Options, py::arg("command"),
+        "The options of a command: (name, is a flag, may repeat) for each.");
+  m.attr("version") = std::string(sting::ProgramVersion());
+  m.attr("commit") = std::string(sting::ProgramCommit());
+}
