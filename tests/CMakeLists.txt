@@ -4,10 +4,16 @@ include(GoogleTest)
 # The first Python interpreter that has `module`: the one found, else
 # Debian's own (which `.ci/install-deps` gives its packages); the one found
 # if neither has it.
+# With SAME_VERSION, only an interpreter of the found one's major.minor
+# version (which the Python module is built for).
 function(sting_python_with module out)
   set(${out} ${Python3_EXECUTABLE} PARENT_SCOPE)
+  set(check "import ${module}")
+  if(ARGN STREQUAL "SAME_VERSION")
+    set(check "${check}; import sys; sys.exit(sys.version_info[:2] != (${Python3_VERSION_MAJOR}, ${Python3_VERSION_MINOR}))")
+  endif()
   foreach(candidate ${Python3_EXECUTABLE} /usr/bin/python3)
-    execute_process(COMMAND ${candidate} -c "import ${module}" RESULT_VARIABLE missing
+    execute_process(COMMAND ${candidate} -c "${check}" RESULT_VARIABLE missing
                     OUTPUT_QUIET ERROR_QUIET)
     if(missing EQUAL 0)
       set(${out} ${candidate} PARENT_SCOPE)
@@ -18,6 +24,7 @@ endfunction()
 # The schema checks use an independent validator, python3-jsonschema.
 sting_python_with(jsonschema STING_SCHEMA_PYTHON)
 sting_python_with(pandas STING_PANDAS_PYTHON)
+sting_python_with(pandas STING_WALKTHROUGH_PYTHON SAME_VERSION)
 
 function(sting_test name)
   add_executable(${name} ${ARGN})
@@ -104,14 +111,14 @@ set_tests_properties(cookbook_ci_gate cookbook_parallel_trims cookbook_study_arr
                      ENVIRONMENT "STING=$<TARGET_FILE:sting_cli>" LABELS docs)
 # The Python module against the program (tests/python, pytest).
 if(sting_python_module)
-  sting_python_with(pytest STING_PYTEST_PYTHON)
+  sting_python_with(pytest STING_PYTEST_PYTHON SAME_VERSION)
   add_test(NAME python_module
            COMMAND ${STING_PYTEST_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python_module PROPERTIES LABELS python
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;STING=$<TARGET_FILE:sting_cli>")
   # The walkthrough, headless (77: pandas or matplotlib missing, a skip).
   add_test(NAME python_walkthrough
-           COMMAND ${STING_PANDAS_PYTHON} ${PROJECT_SOURCE_DIR}/examples/python/walkthrough.py)
+           COMMAND ${STING_WALKTHROUGH_PYTHON} ${PROJECT_SOURCE_DIR}/examples/python/walkthrough.py)
   set_tests_properties(python_walkthrough PROPERTIES LABELS python SKIP_RETURN_CODE 77
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
 endif()

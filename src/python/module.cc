@@ -8,13 +8,16 @@
 //
 // A call runs on a thread of its own with the GIL released, so that calls
 // from several Python threads run side by side; the calling thread waits
-// and, every 50 ms, lets Python see its signals: on Ctrl-C (a pending
-// KeyboardInterrupt) it sets the interrupt flag that the long runs poll
-// (sting/core/errors.h), waits for the run to stop and keep what it has, and
-// says so (the Python side raises sting.Interrupted, a KeyboardInterrupt).
+// and, every 50 ms, lets Python see its signals (Python runs them on its
+// main thread only): on Ctrl-C (a pending KeyboardInterrupt) it sets the
+// interrupt flag that the long runs poll (sting/core/errors.h), waits for
+// the run to stop and keep what it has, and says so (the Python side raises
+// sting.Interrupted, a KeyboardInterrupt); another exception from a signal
+// handler stops the run too and is raised as it was.
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
 #include <chrono>
 #include <exception>
 #include <future>
@@ -97,43 +100,62 @@ Outcome RunCaptured(const std::vector<std::string>& args, bool print_messages,
   return out;
 }
 
+// The calls running now: the interrupt flag is one for the process, cleared
+// only by a call that starts when no other runs (a Ctrl-C meant for a
+// running call is not lost to a call that starts after it).
+std::atomic<int> active_calls{0};
+
 py::dict Run(const std::vector<std::string>& args, bool print_messages,
              std::optional<std::pair<std::string, std::string>> in_memory) {
   Outcome out;
   bool interrupted = false;
+  // An exception other than KeyboardInterrupt raised by a Python signal
+  // handler (SIGALRM's TimeoutError, ...): the run stops, and it is raised.
+  PyObject *type = nullptr, *value = nullptr, *traceback = nullptr;
   {
     py::gil_scoped_release release;
-    sting::ClearInterrupt();
+    if (active_calls.fetch_add(1) == 0) sting::ClearInterrupt();
     std::future<Outcome> run = std::async(std::launch::async, [&] {
       return RunCaptured(args, print_messages, in_memory);
     });
     while (run.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) {
-      if (interrupted) continue;
       py::gil_scoped_acquire acquire;
-      if (PyErr_CheckSignals() != 0) {
-        // Python's KeyboardInterrupt (or a signal handler's exception): the
-        // run stops, and the Python side raises sting.Interrupted, a
-        // KeyboardInterrupt that carries what the run kept.
+      if (PyErr_CheckSignals() == 0) continue;
+      // A second Ctrl-C while the run winds down is the same request.
+      if (PyErr_ExceptionMatches(PyExc_KeyboardInterrupt) || type != nullptr) {
         PyErr_Clear();
-        interrupted = true;
-        sting::RequestInterrupt();
+        interrupted = interrupted || type == nullptr;
+      } else {
+        PyErr_Fetch(&type, &value, &traceback);
       }
+      sting::RequestInterrupt();
     }
     out = run.get();
+    active_calls.fetch_sub(1);
+  }
+  if (type != nullptr) {
+    PyErr_Restore(type, value, traceback);
+    throw py::error_already_set();
   }
   py::dict d;
   d["interrupted"] = interrupted;
+  // Bytes: a message may echo input that is not UTF-8 (the Python side
+  // decodes, replacing what is not).
   d["status"] = out.status;
   d["failure"] = out.failure;
-  d["reason"] = out.reason;
+  d["reason"] = py::bytes(out.reason);
   d["stdout"] = py::bytes(out.standard_output);
-  d["messages"] = out.messages;
+  d["messages"] = py::bytes(out.messages);
   d["kind"] = out.kind;
-  d["file"] = out.file;
-  d["pointer"] = out.pointer;
-  d["message"] = out.message;
+  d["file"] = py::bytes(out.file);
+  d["pointer"] = py::bytes(out.pointer);
+  d["message"] = py::bytes(out.message);
   return d;
 }
+
+// Sets the interrupt flag: every call running stops as on Ctrl-C (a call
+// made from a thread other than Python's main one sees no signal).
+void Interrupt() { sting::RequestInterrupt(); }
 
 py::list Options(const std::string& command) {
   py::list list;
@@ -148,6 +170,7 @@ PYBIND11_MODULE(_sting, m) {
   m.doc() = "The native part of the sting module: a command line run in this process.";
   m.def("run", &Run, py::arg("args"), py::arg("print_messages") = false, py::arg("in_memory") = py::none(),
         "Runs a command line (without the program's name); returns its outcome as a dict.");
+  m.def("interrupt", &Interrupt, "Stops every call running, as Ctrl-C does.");
   m.def("options", &Options, py::arg("command"),
         "The options of a command: (name, is a flag, may repeat) for each.");
   m.attr("version") = std::string(sting::ProgramVersion());

@@ -224,3 +224,88 @@ def test_frame_is_a_dataframe_of_records():
 def test_version_is_the_program_s():
     out = subprocess.run([STING, "--version"], capture_output=True, text=True, check=True).stdout.strip()
     assert out == f"sting {sting.__version__} ({sting.__commit__})"
+
+
+def test_option_values_of_the_wrong_kind_are_type_errors():
+    composite = os.path.join(ROOT, "problems", "hirt_composite.json")
+    with pytest.raises(TypeError, match="flag"):
+        sting.divergence(composite, full=0)
+    with pytest.raises(TypeError, match="not a boolean"):
+        sting.simulate(composite, plot=False)
+    with pytest.raises(TypeError, match="base_dir"):
+        sting.static(composite, base_dir=ROOT)
+    assert sting.divergence(composite, full=False) == sting.divergence(composite)
+
+
+def test_a_path_that_starts_with_a_dash_is_a_path(tmp_path):
+    dashed = tmp_path / "-steel.json"
+    with open(os.path.join(ROOT, "problems", "uniform_steel.json"), encoding="utf-8") as f:
+        dashed.write_text(f.read(), encoding="utf-8")
+    os.chdir(tmp_path)
+    try:
+        assert sting.static("-steel.json")["load_cases"] == sting.static(str(dashed))["load_cases"]
+    finally:
+        os.chdir(ROOT)
+
+
+def test_input_that_is_not_utf8_is_still_an_input_error(tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_bytes(b'{"units": "\xe9US", "sting": {"sections": []}}')
+    with pytest.raises(sting.InputError) as e:
+        sting.check(bad)
+    assert e.value.file == str(bad)
+    assert str(bad) in str(e.value)
+
+
+def test_interrupt_stops_a_call_in_another_thread():
+    fit = os.path.join(ROOT, "problems", "tunnel_f_identify.json")
+    caught = []
+
+    def work():
+        try:
+            sting.identify(fit, starts=8)
+        except sting.Interrupted as e:
+            caught.append(e.result)
+
+    thread = threading.Thread(target=work)
+    start = time.monotonic()
+    thread.start()
+    time.sleep(1.0)
+    sting.interrupt()
+    thread.join()
+    assert time.monotonic() - start < 10
+    assert caught and caught[0]["fit"]["interrupted"] is True
+
+
+def test_an_interrupted_study_returns_its_finished_rows(tmp_path):
+    study = os.path.join(ROOT, "examples", "q_rise.study.json")
+    timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(sting.Interrupted) as e:
+        sting.study(study, out=tmp_path / "q", jobs=1)
+    timer.cancel()
+    rows = e.value.result
+    assert 0 < len(rows) < 13
+    assert rows == sorted(rows, key=lambda r: r["case"])
+    assert set(rows[0]) >= {"case", "/aerodynamics/flow/q/t_end", "simulate.theta_1.peak", "feasible", "status"}
+    # --resume runs the rest.
+    assert len(sting.study(study, out=tmp_path / "q", jobs=1, resume=True)) == 13
+
+
+
+def test_an_exception_from_a_signal_handler_stops_the_call_and_is_raised():
+    fit = os.path.join(ROOT, "problems", "tunnel_f_identify.json")
+
+    def alarm(signum, frame):
+        raise TimeoutError("the notebook's time limit")
+
+    previous = signal.signal(signal.SIGALRM, alarm)
+    try:
+        signal.setitimer(signal.ITIMER_REAL, 1.0)
+        start = time.monotonic()
+        with pytest.raises(TimeoutError, match="time limit"):
+            sting.identify(fit, starts=8)
+        assert time.monotonic() - start < 10
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)

@@ -88,12 +88,17 @@ def _options(command):
     return _options_cache[command]
 
 
-def _text(value):
+def _text(key, value):
     if isinstance(value, bool):
-        return "true" if value else "false"
+        raise TypeError(f"{key}={value!r}: a value is expected, not a boolean")
     if isinstance(value, os.PathLike):
         return os.fspath(value)
     return str(value)
+
+
+def _decode(raw):
+    """The program's text: UTF-8, with what is not (echoed input) replaced."""
+    return raw.decode("utf-8", "replace")
 
 
 def _arguments(command, options):
@@ -108,18 +113,21 @@ def _arguments(command, options):
             unknown.append(key)
             continue
         flag, repeatable = known[name]
-        if value is None or value is False and flag:
+        if value is None:
             continue
         if flag:
-            args.append(name)
+            if not isinstance(value, bool):
+                raise TypeError(f"{key}={value!r}: {key} is a flag, True or False")
+            if value:
+                args.append(name)
         elif isinstance(value, (list, tuple)):
             if repeatable:
                 for item in value:
-                    args += [name, _text(item)]
+                    args += [name, _text(key, item)]
             else:
-                args += [name, ",".join(_text(item) for item in value)]
+                args += [name, ",".join(_text(key, item) for item in value)]
         else:
-            args += [name, _text(value)]
+            args += [name, _text(key, value)]
     if unknown:
         valid = ", ".join(sorted(n[2:].replace("-", "_") for n in known if n != "--json"))
         raise TypeError(f"sting.{command}() got unknown option(s) {', '.join(sorted(unknown))} "
@@ -127,26 +135,32 @@ def _arguments(command, options):
     return args
 
 
-def _outcome(out, command):
+def _call(args, progress, in_memory=None):
+    """Runs a command line (paths as the file system's bytes) in the module."""
+    return _sting.run([os.fsencode(a) for a in args], progress, in_memory)
+
+
+def _outcome(out, command, interrupted_result=None):
     """The result dict of a run, or the exception that its outcome means."""
-    text = out["stdout"].decode("utf-8")
-    result = json.loads(text) if text.strip() else None
+    text = _decode(out["stdout"])
+    result = json.loads(text) if text.strip() else interrupted_result
+    reason, messages = _decode(out["reason"]), _decode(out["messages"])
     if out["interrupted"]:
-        raise Interrupted(out["reason"] or "interrupted", result)
+        raise Interrupted(reason or "interrupted", result)
     kind = out["kind"]
     if kind in ("input", "usage"):
-        raise InputError(out["reason"], out["file"], out["pointer"], out["messages"])
+        raise InputError(reason, os.fsdecode(out["file"]), _decode(out["pointer"]), messages)
     if kind == "numerical":
-        raise NumericalError(out["reason"], None, out["messages"])
+        raise NumericalError(reason, None, messages)
     if kind:
-        raise RuntimeError(f"sting {command}: internal error: {out['reason']}")
+        raise RuntimeError(f"sting {command}: internal error: {reason}")
     failure = out["failure"]
     if failure == "check":
-        raise CheckFailed(out["reason"], result, out["messages"])
+        raise CheckFailed(reason, result, messages)
     if failure == "numerical":
-        raise NumericalError(out["reason"], result, out["messages"])
+        raise NumericalError(reason, result, messages)
     if failure == "interrupted":
-        raise Interrupted(out["reason"], result)
+        raise Interrupted(reason, result)
     return result
 
 
@@ -178,20 +192,26 @@ def run(command, problem, *, base_dir=None, progress=False, history=False, **opt
                          f"a study runs with sting.study)")
     if history and command != "simulate":
         raise TypeError("history=True applies to simulate")
+    if history and options.get("csv") is not None:
+        raise TypeError("history=True reads the time history itself: give it or csv=, not both")
+    if base_dir is not None and not isinstance(problem, dict):
+        raise TypeError("base_dir= applies to a problem given as a dict (a file's paths resolve "
+                        "against its own folder)")
     in_memory = None
     if isinstance(problem, dict) and command == "weibull":
         raise TypeError("sting.weibull() reads a CSV file of strengths: give its path")
     if isinstance(problem, dict):
         path = os.path.join(os.path.abspath(base_dir or os.getcwd()), "<dict>")
-        in_memory = (path, json.dumps(problem))
+        in_memory = (os.fsencode(path), json.dumps(problem))
     else:
         path = os.fspath(problem)
-    args = [command, path, "--json", "-"] + _arguments(command, options)
+    # The input after "--": a path that starts with "-" is not an option.
+    args = [command, "--json", "-"] + _arguments(command, options)
     with tempfile.TemporaryDirectory(prefix="sting-") if history else _nothing() as work:
         if history:
             csv_path = os.path.join(work, "history.csv")
             args += ["--csv", csv_path]
-        result = _outcome(_sting.run(args, progress, in_memory), command)
+        result = _outcome(_call(args + ["--", path], progress, in_memory), command)
         if history:
             result["history"] = _read_history(csv_path)
     return result
@@ -218,6 +238,37 @@ for _command in COMMANDS:
     __all__.append(_command)
 
 
+def interrupt():
+    """Stops every call running, as Ctrl-C does: for a call made from a thread other
+    than the main one, which sees no signal (it raises sting.Interrupted)."""
+    _sting.interrupt()
+
+
+def _study_rows(folder):
+    """The finished cases of a study folder (cases.jsonl), in case order."""
+    rows = []
+    jsonl = os.path.join(folder, "cases.jsonl")
+    if not os.path.exists(jsonl):
+        return rows
+    with open(os.path.join(folder, "study.json"), encoding="utf-8") as f:
+        definition = json.load(f)["definition"]
+    factors = [f["pointer"] for f in definition.get("factors", [])]
+    responses = list(definition.get("responses", []))
+    with open(jsonl, encoding="utf-8") as f:
+        for line in f:
+            if not line.strip():
+                continue
+            case = json.loads(line)
+            row = {"case": case["case"]}
+            row.update(zip(factors, case["factors"]))
+            row.update(zip(responses, case.get("responses") or [None] * len(responses)))
+            row["feasible"] = case.get("feasible")
+            row["status"] = case.get("status")
+            rows.append(row)
+    rows.sort(key=lambda r: r["case"])
+    return rows
+
+
 def study(study_file, out=None, jobs=0, resume=False, progress=False):
     """Runs `sting study STUDY --out OUT`; returns its rows, one dict per case in order.
 
@@ -229,28 +280,20 @@ def study(study_file, out=None, jobs=0, resume=False, progress=False):
     path = os.fspath(study_file)
     with (_nothing() if out else tempfile.TemporaryDirectory(prefix="sting-study-")) as work:
         folder = os.fspath(out) if out else os.path.join(work, "study")
-        args = ["study", path, "--out", folder, "--jobs", str(jobs)]
+        args = ["study", "--out", folder, "--jobs", str(jobs or 0)]
         if resume:
             args.append("--resume")
         if not progress:
             args.append("--quiet")
-        _outcome(_sting.run(args, progress, None), "study")
-        with open(os.path.join(folder, "results.json"), encoding="utf-8") as f:
-            summary = json.load(f)
-        rows = []
-        with open(os.path.join(folder, "cases.jsonl"), encoding="utf-8") as f:
-            for line in f:
-                if not line.strip():
-                    continue
-                case = json.loads(line)
-                row = {"case": case["case"]}
-                row.update(zip(summary["factors"], case["factors"]))
-                row.update(zip(summary["responses"], case.get("responses") or [None] * len(summary["responses"])))
-                row["feasible"] = case.get("feasible")
-                row["status"] = case.get("status")
-                rows.append(row)
-    rows.sort(key=lambda r: r["case"])
-    return rows
+        out_ = _call(args + ["--", path], progress)
+        if out_["interrupted"] or out_["failure"] == "interrupted":
+            # The finished cases are the result; in a temporary folder they go
+            # with it (give out= to resume).
+            rows = _study_rows(folder)
+            where = folder if out else "the temporary folder, now removed (give out= to resume)"
+            raise Interrupted(f"interrupted: {len(rows)} cases done, in {where}", rows)
+        _outcome(out_, "study")
+        return _study_rows(folder)
 
 
 def frame(result, path):
