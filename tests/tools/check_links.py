@@ -67,11 +67,17 @@ def check(root, page, errors):
                     errors.append(f"{where}: no such path in the repository: {token}")
 
 
-def main():
-    root = sys.argv[1] if len(sys.argv) > 1 else "."
+def manual_pages(root):
+    """README.md, CHANGELOG.md and every page under docs/, as paths from root."""
     pages = list(PAGES)
     for folder, _, files in sorted(os.walk(os.path.join(root, "docs"))):
         pages += sorted(os.path.relpath(os.path.join(folder, p), root) for p in files if p.endswith(".md"))
+    return pages
+
+
+def main():
+    root = sys.argv[1] if len(sys.argv) > 1 else "."
+    pages = manual_pages(root)
     errors = []
     for page in pages:
         if os.path.exists(os.path.join(root, page)):

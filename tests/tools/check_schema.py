@@ -9,7 +9,7 @@ validator (python3-jsonschema, draft 2020-12), and the manual's JSON examples.
         - every problem file in problems/ and examples/ (and a study's inline
           base) validates against the problem schema, every *.study.json
           against the study schema;
-        - every ```json block of README.md and docs/**/*.md stands under a
+        - every ```json block of README.md, CHANGELOG.md and docs/**/*.md stands under a
           line `<!-- file: PATH -->` (the block is that file) or
           `<!-- file: PATH POINTER -->` (the block is `"key": value`, the
           value at POINTER in that file), and equals it as JSON; every file
@@ -26,6 +26,10 @@ import os
 import re
 import subprocess
 import sys
+
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from check_links import manual_pages  # noqa: E402  (the pages the link check reads)
 
 try:
     import jsonschema
@@ -61,10 +65,7 @@ def resolve(doc, pointer):
 
 
 def doc_blocks(root):
-    pages = ["README.md"]
-    for folder, _, files in sorted(os.walk(os.path.join(root, "docs"))):
-        pages += sorted(os.path.relpath(os.path.join(folder, p), root) for p in files if p.endswith(".md"))
-    for page in pages:
+    for page in manual_pages(root):
         lines = open(os.path.join(root, page), encoding="utf-8").read().split("\n")
         i = 0
         while i < len(lines):

@@ -19,6 +19,7 @@ allowable in trim, no feasible design in optimize, ...) CheckFailed, whose
 call Interrupted, a KeyboardInterrupt with .result. All but Interrupted
 derive from sting.Error.
 """
+import contextlib
 import csv
 import json
 import os
@@ -207,7 +208,7 @@ def run(command, problem, *, base_dir=None, progress=False, history=False, **opt
         path = os.fspath(problem)
     # The input after "--": a path that starts with "-" is not an option.
     args = [command, "--json", "-"] + _arguments(command, options)
-    with tempfile.TemporaryDirectory(prefix="sting-") if history else _nothing() as work:
+    with tempfile.TemporaryDirectory(prefix="sting-") if history else contextlib.nullcontext() as work:
         if history:
             csv_path = os.path.join(work, "history.csv")
             args += ["--csv", csv_path]
@@ -215,14 +216,6 @@ def run(command, problem, *, base_dir=None, progress=False, history=False, **opt
         if history:
             result["history"] = _read_history(csv_path)
     return result
-
-
-class _nothing:
-    def __enter__(self):
-        return None
-
-    def __exit__(self, *exc):
-        return False
 
 
 def _shortcut(command):
@@ -278,7 +271,7 @@ def study(study_file, out=None, jobs=0, resume=False, progress=False):
     temporary one, removed afterwards); jobs: cases in parallel (0: every core).
     """
     path = os.fspath(study_file)
-    with (_nothing() if out else tempfile.TemporaryDirectory(prefix="sting-study-")) as work:
+    with (contextlib.nullcontext() if out else tempfile.TemporaryDirectory(prefix="sting-study-")) as work:
         folder = os.fspath(out) if out else os.path.join(work, "study")
         args = ["study", "--out", folder, "--jobs", str(jobs or 0)]
         if resume:
