@@ -141,6 +141,7 @@ add_custom_target(sting_version_source
 sting_layer(core ""
   src/sting/core/errors.cc
   src/sting/core/parallel.cc
+  src/sting/core/progress.cc
   src/sting/core/random.cc
   src/sting/core/sha256.cc
   ${STING_VERSION_SOURCE}

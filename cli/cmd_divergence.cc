@@ -41,7 +41,12 @@ int RunDivergence(const DivergenceCommandOptions& options) {
                                                     c.influence, alpha_p, q_max, options.full);
   const nlohmann::json json = DivergenceJson(c.problem, c.lumps, c.system, d);
   CheckFinite(json, "divergence", c.problem);
-  Report(options.json, json, c.problem.source_sha256).Write([&] { return DivergenceTable(c.problem, c.lumps, c.system, d); });
+  Report(options.json, json, c.problem.source_sha256)
+      .File(options.csv, [&] { return DivergenceCsv(c.problem, json); })
+      .Write([&] { return DivergenceTable(c.problem, c.lumps, c.system, d); });
+  if (!options.plot.empty())
+    for (const PlotOutcome& p : PlotDivergence(options.plot, c.problem, json))
+      if (!p.message.empty()) PrintMessage(fmt::format("note: {}", p.message));
   if (d.diverges && d.margin < 0.0) {
     return Fail(
         Failure::kCheck,
@@ -55,6 +60,8 @@ int RunDivergence(const DivergenceCommandOptions& options) {
 
 void SetupDivergence(CLI::App& app, Runner* runner) {
   auto [sub, options] = AddCommand(app, runner, "divergence", &RunDivergence);
+  AddCsv(sub, options, "the divergent shape (a row per lump)");
+  AddPlot(sub, options, "Write the divergent shape, z and theta along the sting (CSV, PNG, SVG) into DIR");
   sub->add_option("--alpha-p", options->alpha_p,
                   "Sting pitch to linearise about, deg or with a unit (default: alpha_p(0))");
   sub->add_option("--q-max", options->q_max,

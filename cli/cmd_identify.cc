@@ -21,10 +21,10 @@ namespace sting::cli {
 namespace {
 
 
-struct IdentifyCommandOptions : CommonOptions {
+struct IdentifyCommandOptions : CommonOptions, ProgressOptions {
   std::string out_problem;
   std::vector<std::string> traces;
-  int starts = -1, threads = -1;
+  int starts = -1, jobs = -1;
 };
 
 int RunIdentify(const IdentifyCommandOptions& options) {
@@ -52,11 +52,12 @@ int RunIdentify(const IdentifyCommandOptions& options) {
     throw InputError(problem.file, "/identify",
                      "`sting identify` needs an identify block (see docs/commands/identify.md)");
   if (options.starts > 0) problem.identify->starts = options.starts;
-  if (options.threads >= 0) problem.identify->threads = options.threads;
+  if (options.jobs >= 0) problem.identify->threads = options.jobs;
 
   IdentifyResult result;
   {
     const InterruptScope interrupt;
+    const auto progress = options.Open("identify");
     try {
       result = Identify(problem);
     } catch (const InterruptedError&) {
@@ -76,6 +77,7 @@ int RunIdentify(const IdentifyCommandOptions& options) {
   CheckFinite(json, "identify", problem);
   Report(options.json, json, problem.source_sha256)
       .File(options.out_problem, [&] { return fitted.dump(2) + "\n"; })
+      .Quiet(options.quiet)
       .Write([&] { return IdentifyTable(problem, result); });
   if (!options.plot.empty())
     for (const PlotOutcome& p : PlotIdentify(options.plot, problem, result))
@@ -102,9 +104,10 @@ void SetupIdentify(CLI::App& app, Runner* runner) {
                   "Write the problem with the fitted constants to FILE ('-': stdout)");
   AddPlot(sub, options, "Write measured against fitted traces and the residuals (CSV, PNG, SVG) into DIR");
   sub->add_option("--starts", options->starts, "Starting points of the fit (overrides fit.starts)")
+      ->type_name("N")
       ->check(CLI::Range(1, 1000));
-  sub->add_option("--threads", options->threads, "Starts in parallel (0: all cores)")
-      ->check(CLI::Range(0, 256));
+  AddJobs(sub, &options->jobs, "Starts");
+  AddProgress(sub, options, "Starts, evaluations and residual");
 }
 
 }  // namespace sting::cli

@@ -23,9 +23,9 @@ namespace sting::cli {
 namespace {
 
 
-struct OptimizeCommandOptions : CommonOptions {
+struct OptimizeCommandOptions : CommonOptions, ProgressOptions {
   std::string out_problem, library, algorithm;
-  int multistart = -1, threads = -1, max_evaluations = -1;
+  int starts = -1, jobs = -1, max_evaluations = -1;
   bool gradient_check = false;
 };
 
@@ -58,8 +58,8 @@ int RunOptimize(const OptimizeCommandOptions& options) {
     s.algorithm = options.algorithm;
     if (options.library.empty()) s.library = OptimizerLibrary::kNlopt;
   }
-  if (options.multistart >= 0) s.multistart = options.multistart;
-  if (options.threads >= 0) s.threads = options.threads;
+  if (options.starts > 0) s.multistart = options.starts - 1;
+  if (options.jobs >= 0) s.threads = options.jobs;
   if (options.max_evaluations > 0) s.max_evaluations = options.max_evaluations;
   if (options.gradient_check) s.gradient_check = true;
 
@@ -70,6 +70,7 @@ int RunOptimize(const OptimizeCommandOptions& options) {
   {
     // Ctrl-C stops the solves and keeps what they found.
     const InterruptScope interrupt;
+    const auto progress = options.Open("optimize");
     try {
       outcome = RunOptimization(source, problem, target);
     } catch (const InterruptedError&) {
@@ -85,6 +86,7 @@ int RunOptimize(const OptimizeCommandOptions& options) {
   CheckFinite(json, "optimize", problem);
   Report(options.json, json, problem.source_sha256)
       .File(options.out_problem, [&] { return design_json.dump(2) + "\n"; })
+      .Quiet(options.quiet)
       .Write([&] { return OptimizeTable(problem, result, recheck); });
   if (!options.plot.empty())
     for (const PlotOutcome& p : PlotOptimum(options.plot, design))
@@ -120,10 +122,17 @@ void SetupOptimize(CLI::App& app, Runner* runner) {
   sub->add_option("--library", options->library, "nlopt or ipopt (overrides solver.library)");
   sub->add_option("--algorithm", options->algorithm,
                   "NLopt algorithm: LD_SLSQP, LD_MMA, LD_CCSAQ, LN_COBYLA, GN_ISRES");
-  sub->add_option("--multistart", options->multistart, "Extra random starts per candidate")
-      ->check(CLI::Range(0, 1000));
-  sub->add_option("--threads", options->threads, "Candidate solves in parallel (0: all cores)")
-      ->check(CLI::Range(0, 256));
+  sub->add_option("--starts", options->starts,
+                  "Starting points per material assignment: the design's own and N - 1 random (overrides "
+                  "solver.multistart + 1)")
+      ->type_name("N")
+      ->check(CLI::Range(1, 1001));
+  AddDeprecated<int>(sub, "--multistart", "--starts N + 1", [options = options](const int& n) {
+    if (n < 0 || n > 1000) throw InputError("", "--multistart", fmt::format("{} is not in [0, 1000]", n));
+    options->starts = n + 1;
+  });
+  AddJobs(sub, &options->jobs, "Material assignments solved");
+  AddProgress(sub, options, "Evaluations, objective and worst violation");
   sub->add_option("--max-evaluations", options->max_evaluations,
                   "NLopt evaluations (Ipopt iterations) per start")
       ->check(CLI::Range(1, 10000000));

@@ -4,6 +4,8 @@
 // sting diverges (the results up to that time are still written).
 #include <fmt/format.h>
 
+#include <numbers>
+
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -18,7 +20,7 @@
 namespace sting::cli {
 namespace {
 
-struct SimulateCommandOptions : CommonOptions {
+struct SimulateCommandOptions : CommonOptions, ProgressOptions {
   std::string t_end, integrator, tolerance, alpha_p;
 };
 
@@ -66,15 +68,35 @@ int RunSimulate(const SimulateCommandOptions& options) {
   }
   const BeamModel model(problem);
   const TransientModel system(problem, model, settings);
-  const TransientResult r = system.Simulate();
+  TransientResult r;
+  {
+    const auto progress = options.Open("simulate");
+    r = system.Simulate();
+  }
   const nlohmann::json json = SimulateJson(problem, model, system, settings, r);
   CheckFinite(json, "simulate", problem);
   Report(options.json, json, problem.source_sha256)
       .File(options.csv, [&] { return SimulateCsv(problem, r); })
+      .Quiet(options.quiet)
       .Write([&] { return SimulateTable(problem, model, system, settings, r); });
   if (!options.plot.empty())
     for (const PlotOutcome& p : PlotSimulation(options.plot, problem, r))
       if (!p.message.empty()) PrintMessage(fmt::format("note: {}", p.message));
+  // A full model whose explicit steps the top lumped mode holds: the
+  // stability bound of dopri5, 3.5 / omega, sets the step count within a
+  // factor 5 (the low modes alone would take far fewer steps), and a modal
+  // reduction would drop that mode.
+  const bool reduced = settings.modal_cutoff_Hz > 0 || settings.modal_count > 0;
+  if (!reduced && settings.integrator == SimulationSettings::Integrator::kDopri5 && r.steps > 100000) {
+    const double f = system.highest_frequency_hz();
+    const double least = (settings.t_end_s - settings.t_start_s) * 2.0 * std::numbers::pi * f / 3.5;
+    if (static_cast<double>(r.steps) < 5.0 * least)
+      PrintMessage(fmt::format(
+          "note: the highest lumped mode ({:.4g} Hz) held the step ({} steps, at least {:.3g} for "
+          "it): simulation.reduction {{\"cutoff\": \"{:.0f} Hz\"}} keeps the modes below a frequency "
+          "and runs in far fewer steps (docs/commands/simulate.md)",
+          f, r.steps, least, std::max(10.0, std::ceil(10.0 * system.lowest_frequency_hz()))));
+  }
   if (r.diverged) {
     return Fail(Failure::kCheck, r.message);
   }
@@ -87,11 +109,15 @@ void SetupSimulate(CLI::App& app, Runner* runner) {
   auto [sub, options] = AddCommand(app, runner, "simulate", &RunSimulate);
   AddCsv(sub, options, "the time history");
   AddPlot(sub, options, "Write theta_1 and z_1 plots (CSV, PNG, SVG) into DIR");
-  sub->add_option("--t-end", options->t_end, "End of the run, s (overrides simulation.t_end)");
-  sub->add_option("--integrator", options->integrator, "dopri5 (default) or rk4");
+  sub->add_option("--t-end", options->t_end, "End of the run, s or with a unit (overrides simulation.t_end)")
+      ->type_name("TIME");
+  sub->add_option("--integrator", options->integrator, "dopri5 (default) or rk4")->type_name("NAME");
   sub->add_option("--alpha-p", options->alpha_p,
-                  "A constant sting preset angle, deg or with a unit (replaces flow.alpha_p)");
-  sub->add_option("--tolerance", options->tolerance, "Relative tolerance of dopri5, 1e-13 to 1e-2");
+                  "A constant sting preset angle, deg or with a unit (replaces flow.alpha_p)")
+      ->type_name("ANGLE");
+  sub->add_option("--tolerance", options->tolerance, "Relative tolerance of dopri5, 1e-13 to 1e-2")
+      ->type_name("NUMBER");
+  AddProgress(sub, options, "Simulated time and steps");
 }
 
 }  // namespace sting::cli

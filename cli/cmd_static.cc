@@ -25,6 +25,7 @@ int RunStatic(const StaticCommandOptions& options) {
       ReadProblemChecked(options.problem, options.Outputs());
   const BeamModel model(problem);
   StaticOptions static_options;
+  static_options.governing_stations = true;
   if (!options.stations.empty()) {
     static_options.extra_stations_m =
         ParseStations(options.stations, problem.units, "--stations");
@@ -68,6 +69,9 @@ int RunStatic(const StaticCommandOptions& options) {
   Report(options.json, json, problem.source_sha256)
       .File(options.csv, [&] { return StaticCsv(problem, model, results); })
       .Write([&] { return StaticTable(problem, model, results, rayleigh); });
+  if (!options.plot.empty())
+    for (const PlotOutcome& p : PlotStatic(options.plot, problem, model, cases))
+      if (!p.message.empty()) PrintMessage(fmt::format("note: {}", p.message));
   return 0;
 }
 
@@ -76,6 +80,7 @@ int RunStatic(const StaticCommandOptions& options) {
 void SetupStatic(CLI::App& app, Runner* runner) {
   auto [sub, options] = AddCommand(app, runner, "static", &RunStatic);
   AddCsv(sub, options, "the station table");
+  AddPlot(sub, options, "Write deflection, bending moment and stress against the allowable along the sting (CSV, PNG, SVG) into DIR");
   sub->add_option("--stations", options->stations,
                   "Extra stations x1,x2,... (file length unit, or with units: '10 in,0.5 m')");
   sub->add_option("--case", options->cases, "Analyse only the named load case (repeatable)");

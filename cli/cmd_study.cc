@@ -11,6 +11,8 @@
 #include <map>
 #include <memory>
 
+#include <unistd.h>
+
 #include "common.h"
 #include "sting/app/study.h"
 #include "sting/core/errors.h"
@@ -22,16 +24,22 @@
 namespace sting::cli {
 namespace {
 
+namespace fs = std::filesystem;
 
-struct StudyCommandOptions {
-  std::string study, out, shard;
+
+struct StudyCommandOptions : ProgressOptions {
+  std::string study, out, shard, plot;
   int jobs = 0;
   long case_problem = -1;
-  bool resume = false, plot = false, quiet = false;
+  bool resume = false, force = false;
+  // `--plot` without a folder (the old flag): OUT/plots.
+  bool plot_bare = false;
   std::vector<std::string> merge;
+  // The plots' folder, "" for none.
+  std::string PlotDir(const std::string& folder) const {
+    return plot_bare ? (fs::path(folder) / "plots").string() : plot;
+  }
 };
-
-namespace fs = std::filesystem;
 
 // The files a study reads: the study file, the base problem and the files
 // the base refers to, and the paths a factor sets (a trace, a library).
@@ -56,10 +64,12 @@ std::vector<std::string> StudyInputs(const Study& study) {
 // Writes results.csv, results.json and the plots (with `merged`, the
 // merge's study.json and cases.jsonl before them); returns the summary.
 nlohmann::json WriteResults(const Study& study, const std::vector<CaseRecord>& records, long expected,
-                            const std::string& out, const std::string& shard, bool plot,
-                            bool merged = false) {
+                            const std::string& out, const std::string& shard, const std::string& plots,
+                            bool merged = false, int jobs = 0) {
   nlohmann::json json = StudyJson(study, records, expected);
   json["shard"] = shard;
+  // The cases run at once (a merge ran none).
+  if (!merged) json["jobs"] = jobs;
   json["program"] = ProgramJson(study.source_sha256);
   std::vector<std::pair<std::string, std::string>> files;
   if (merged) {
@@ -71,8 +81,10 @@ nlohmann::json WriteResults(const Study& study, const std::vector<CaseRecord>& r
   files.emplace_back((fs::path(out) / "results.csv").string(), StudyCsv(study, records));
   files.emplace_back((fs::path(out) / "results.json").string(), DumpJson(json, 2) + "\n");
   WriteOutputs(files);
-  if (plot)
-    for (const PlotOutcome& p : PlotStudy((fs::path(out) / "plots").string(), study, records))
+  std::error_code ec;
+  if (!plots.empty()) fs::create_directories(plots, ec);  // WritePlot reports a failure
+  if (!plots.empty())
+    for (const PlotOutcome& p : PlotStudy(plots, study, records))
       if (!p.message.empty()) {
         PrintMessage(fmt::format("note: {}", p.message));
         break;
@@ -139,8 +151,8 @@ int MergeFolders(const Study& study, const StudyCommandOptions& options, const s
   if (ec || !fs::is_directory(out)) throw OutputError(fmt::format("{}: cannot create the output folder", out));
   const FolderLock lock(out);
   if (!lock.warning().empty()) PrintMessage(fmt::format("warning: {}", lock.warning()));
-  const nlohmann::json summary = WriteResults(study, records, expected, out, "merged", options.plot, true);
-  if (!options.quiet) fmt::print("{}", StudyTable(study, summary));
+  const nlohmann::json summary = WriteResults(study, records, expected, out, "merged", options.PlotDir(out), true);
+  if (!options.quiet) WriteOutputs({{"-", StudyTable(study, summary)}});
   const long missing = expected - static_cast<long>(records.size());
   if (missing > 0) {
     return Fail(Failure::kCheck,
@@ -178,7 +190,11 @@ int RunStudyCommand(const StudyCommandOptions& options) {
 
   // What a run or a merge writes into its folder.
   const std::vector<std::string> contents = {"study.json", "cases.jsonl", "results.csv", "results.json"};
-  CheckOutputs({{"--out", out, Output::Kind::kFolderTree, contents}}, StudyInputs(study));
+  std::vector<Output> outputs = {{"--out", out, Output::Kind::kFolderTree, contents}};
+  // The plots' folder may lie inside --out, made with it.
+  if (!options.plot.empty()) outputs.push_back({"--plot", options.plot, Output::Kind::kFolderTree});
+  CheckOutputs(outputs, StudyInputs(study));
+  if (options.force) CheckForcedFolder(out);
   if (!options.merge.empty()) return MergeFolders(study, options, out);
 
   StudyRunOptions run;
@@ -187,7 +203,8 @@ int RunStudyCommand(const StudyCommandOptions& options) {
   run.shard = shard;
   run.shards = shards;
   run.resume = options.resume;
-  run.progress = !options.quiet;
+  run.force = options.force;
+  run.progress = !options.quiet && (options.progress || (::isatty(2) != 0 && CurrentCapture() == nullptr));
   std::vector<CaseRecord> records;
   // Ctrl-C or SIGTERM: no more cases are handed out; the finished ones stay.
   const InterruptScope interrupt;
@@ -196,15 +213,16 @@ int RunStudyCommand(const StudyCommandOptions& options) {
   // study has passed the checks on the base, so a refused study writes
   // nothing (a resume that has cases does not check again).
   std::unique_ptr<StudyFolder> folder;
-  if (fs::exists(out)) folder = std::make_unique<StudyFolder>(study, run);
+  if (fs::exists(out) && !options.force) folder = std::make_unique<StudyFolder>(study, run);
   if (!folder || folder->records().empty()) CheckOnBase(study);
   if (!folder) folder = std::make_unique<StudyFolder>(study, run);
   if (!folder->warning().empty()) PrintMessage(fmt::format("warning: {}", folder->warning()));
   const StudyRunSummary summary = RunStudy(study, run, *folder, &records);
   // The tables are written while the folder is still locked.
   const nlohmann::json results =
-      WriteResults(study, records, summary.in_shard, out, fmt::format("{}/{}", shard, shards), options.plot);
-  if (!options.quiet) fmt::print("{}", StudyTable(study, results));
+      WriteResults(study, records, summary.in_shard, out, fmt::format("{}/{}", shard, shards),
+                   options.PlotDir(out), false, summary.jobs);
+  if (!options.quiet) WriteOutputs({{"-", StudyTable(study, results)}});
   if (summary.failed > 0)
     PrintMessage(fmt::format("note: {} case(s) failed; their reasons are in {}/results.csv", summary.failed, out));
   if (summary.interrupted) {
@@ -220,20 +238,34 @@ int RunStudyCommand(const StudyCommandOptions& options) {
 void SetupStudy(CLI::App& app, Runner* runner) {
   auto options = std::make_shared<StudyCommandOptions>();
   CLI::App* sub = AddSubcommand(app, "study", &options->study);
-  sub->add_option("--out", options->out, "Output folder (default: <study name>_results)");
-  sub->add_option("--jobs", options->jobs, "Cases in parallel (default 0: every core)")
-      ->check(CLI::Range(0, 1024));
-  sub->add_option("--shard", options->shard, "Run only the K-th of N slices of the cases (K/N)");
-  sub->add_flag("--resume", options->resume, "Run only the cases missing from DIR/cases.jsonl");
+  sub->add_option("--out", options->out, "Output folder (default: <study name>_results)")->type_name("DIR");
+  AddJobs(sub, &options->jobs, "Cases");
+  sub->add_option("--shard", options->shard, "Run only the K-th of N slices of the cases (K/N)")->type_name("K/N");
+  auto* resume = sub->add_flag("--resume", options->resume, "Run only the cases missing from DIR/cases.jsonl");
+  sub->add_flag("--force", options->force,
+                "Run anew into a folder of earlier results, removing them (refused for a folder that is no "
+                "study's)")
+      ->excludes(resume);
   sub->add_option("--merge", options->merge,
                   "Join the output folders of shards into --out instead of running")
+      ->type_name("DIR")
       ->expected(1, -1);
-  sub->add_flag("--plot", options->plot, "Plot each response against each factor into DIR/plots");
+  auto* plot = sub->add_option("--plot", options->plot,
+                               "Plot each response against each factor into DIR (bare --plot: OUT/plots)")
+                   ->type_name("DIR")
+                   ->expected(0, 1);
   sub->add_option("--case-problem", options->case_problem,
                   "Write the problem of case K (to --out or stdout) and stop")
+      ->type_name("K")
       ->check(CLI::Range(0L, 100000000L));
-  sub->add_flag("--quiet", options->quiet, "No progress bar and no summary table");
-  OnRun(sub, runner, options, &RunStudyCommand);
+  AddProgress(sub, options.get(), "The progress bar");
+  sub->callback([options, plot, runner] {
+    if (plot->count() > 0 && options->plot.empty()) {
+      PrintMessage("warning: a bare --plot is deprecated and goes in version 0.3: use --plot DIR");
+      options->plot_bare = true;
+    }
+    *runner = [options] { return RunStudyCommand(*options); };
+  });
 }
 
 }  // namespace sting::cli

@@ -21,14 +21,16 @@ namespace {
 
 struct TrimCommandOptions : CommonOptions {
   std::string alpha_p;
-  std::string target;
+  std::string target, target_normal_force;
   std::string q;
   bool self_weight = false;
 };
 
 int RunTrim(const TrimCommandOptions& options) {
-  if (!options.alpha_p.empty() && !options.target.empty())
-    throw InputError("", "--target-alpha", "give --alpha-p or --target-alpha, not both");
+  if (static_cast<int>(!options.alpha_p.empty()) + static_cast<int>(!options.target.empty()) +
+          static_cast<int>(!options.target_normal_force.empty()) > 1)
+    throw InputError("", !options.target.empty() ? "--target-alpha" : "--target-normal-force",
+                     "give one of --alpha-p, --target-alpha and --target-normal-force");
   const auto c =
       LoadAeroContext(options.problem, "trim", options.Outputs());
   const UnitSystem units = c.problem.units;
@@ -46,9 +48,21 @@ int RunTrim(const TrimCommandOptions& options) {
       throw InputError("", option, fmt::format("'{}' is not between -90 and 90 deg", EchoInput(text)));
     return a;
   };
-  if (!options.target.empty())
+  if (!options.target.empty()) {
     request.target_alpha_T_rad = angle(options.target, "--target-alpha");
-  else if (!options.alpha_p.empty())
+  } else if (!options.target_normal_force.empty()) {
+    // The model's force depends on alpha_T alone: the trim to the alpha_T
+    // that gives it carries it.
+    const double n = ParseOptionQuantity(options.target_normal_force, QuantityKind::kForce, units,
+                                         "--target-normal-force");
+    if (!(request.q_inf_Pa > 0.0))
+      throw InputError("", "--target-normal-force", "a normal force needs a dynamic pressure above zero (--q)");
+    try {
+      request.target_alpha_T_rad = AlphaForNormalForce(aero.bodies.front(), request.q_inf_Pa, n);
+    } catch (const NumericalError& e) {
+      throw InputError("", "--target-normal-force", e.what());
+    }
+  } else if (!options.alpha_p.empty())
     request.alpha_p_rad = angle(options.alpha_p, "--alpha-p");
   else
     request.alpha_p_rad = aero.flow.alpha_p.Value(0.0);
@@ -76,6 +90,8 @@ void SetupTrim(CLI::App& app, Runner* runner) {
                   "Sting preset angle, deg or with a unit (default: alpha_p(0) of the flow)");
   sub->add_option("--target-alpha", options->target,
                   "Find the preset that gives the model this alpha_T, deg or with a unit");
+  sub->add_option("--target-normal-force", options->target_normal_force,
+                  "Find the preset that gives the model this normal force, in the file's unit or with one");
   sub->add_option("--q", options->q,
                   "Dynamic pressure, in the file's unit or with one (default: q_max)");
   sub->add_flag("--self-weight", options->self_weight,

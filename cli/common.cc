@@ -202,7 +202,7 @@ Report& Report::File(const std::string& path, const std::function<std::string()>
 }
 
 void Report::Write(const std::function<std::string()>& table) {
-  if (!stdout_taken_) outputs_.emplace_back("-", table());
+  if (!stdout_taken_ && !quiet_) outputs_.emplace_back("-", table());
   WriteOutputs(outputs_);
 }
 
@@ -223,6 +223,29 @@ void AddCsv(CLI::App* sub, CommonOptions* options, const std::string& what) {
 
 void AddPlot(CLI::App* sub, CommonOptions* options, const std::string& help) {
   sub->add_option("--plot", options->plot, help);
+}
+
+void AddJobs(CLI::App* sub, int* jobs, const std::string& what) {
+  sub->add_option("--jobs", *jobs, what + " in parallel (default 0: every CPU this process may use)")
+      ->type_name("N")
+      ->check(CLI::Range(0, 1024));
+  AddDeprecated<int>(sub, "--threads", "--jobs", [jobs](const int& n) {
+    if (n < 0 || n > 1024) throw InputError("", "--threads", fmt::format("{} is not in [0, 1024]", n));
+    *jobs = n;
+  });
+}
+
+std::unique_ptr<ProgressScope> ProgressOptions::Open(const std::string& label) const {
+  const bool terminal = ::isatty(2) != 0;
+  if (quiet || !(progress || (terminal && CurrentCapture() == nullptr))) return nullptr;
+  return std::make_unique<ProgressScope>(label, terminal);
+}
+
+void AddProgress(CLI::App* sub, ProgressOptions* options, const std::string& progress_help) {
+  auto* quiet = sub->add_flag("--quiet", options->quiet,
+                              "No progress and no summary table (the files asked for are still written)");
+  sub->add_flag("--progress", options->progress, progress_help + " on stderr even when it is no terminal")
+      ->excludes(quiet);
 }
 
 int Fail(Failure failure, const std::string& reason) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -17,6 +18,7 @@
 #include "sting/beam/beam_model.h"
 #include "sting/beam/influence.h"
 #include "sting/beam/lumping.h"
+#include "sting/core/progress.h"
 #include "sting/model/problem.h"
 
 namespace sting::cli {
@@ -84,11 +86,17 @@ class Report {
  public:
   Report(const std::string& json_path, const nlohmann::json& json, const std::string& input_sha256);
   Report& File(const std::string& path, const std::function<std::string()>& content);
+  // --quiet: no table.
+  Report& Quiet(bool quiet) {
+    quiet_ = quiet;
+    return *this;
+  }
   void Write(const std::function<std::string()>& table);
 
  private:
   std::vector<std::pair<std::string, std::string>> outputs_;
   bool stdout_taken_ = false;
+  bool quiet_ = false;
 };
 
 // The options of a subcommand that every analysis shares: its input file
@@ -111,6 +119,39 @@ void AddJson(CLI::App* sub, CommonOptions* options, std::string_view what);
 // --csv FILE (`what`: "the station table", ...) and --plot DIR (`help`).
 void AddCsv(CLI::App* sub, CommonOptions* options, const std::string& what);
 void AddPlot(CLI::App* sub, CommonOptions* options, const std::string& help);
+
+// --jobs N of a parallel command (0: the CPUs this process may use, its
+// affinity mask: parallel.h AvailableCpus), with the old spelling `--threads`
+// still read, with a warning, until version 0.3.
+void AddJobs(CLI::App* sub, int* jobs, const std::string& what);
+
+// An old spelling `name` of `replacement`, hidden from the help and read
+// until version 0.3 with a warning on standard error; `apply` stores the
+// value (converted where the meaning changed).
+template <class T>
+void AddDeprecated(CLI::App* sub, const std::string& name, const std::string& replacement,
+                   std::function<void(const T&)> apply) {
+  sub->add_option_function<T>(
+         name,
+         [name, replacement, apply](const T& value) {
+           PrintMessage(fmt::format("warning: {} is deprecated and goes in version 0.3: use {}", name,
+                                    replacement));
+           apply(value);
+         },
+         "")
+      ->group("");
+}
+
+// --quiet and --progress of a long command: progress on standard error when
+// it is a terminal or --progress is given, never with --quiet; --quiet also
+// leaves out the summary table (the files asked for are still written).
+struct ProgressOptions {
+  bool quiet = false, progress = false;
+  // Opens the progress line `label` (progress.h) when it is wanted; inside
+  // a Capture (the Python module) only with --progress.
+  std::unique_ptr<ProgressScope> Open(const std::string& label) const;
+};
+void AddProgress(CLI::App* sub, ProgressOptions* options, const std::string& progress_help);
 
 // The chosen subcommand runs `run(*options)` once the whole line is parsed.
 template <class Options>

@@ -18,10 +18,49 @@ void RejectEmptyValues(const CLI::App& app) {
   for (const CLI::App* sub : app.get_subcommands()) {
     for (const CLI::Option* option : sub->get_options()) {
       if (option->get_type_size_max() == 0) continue;  // a flag
+      if (option->get_expected_min() == 0) continue;   // a value that may be left out
       for (const std::string& value : option->results())
-        if (value.empty()) throw InputError("", option->get_name(), "an empty value is not accepted");
+        if (value.empty())  // by its long name: a hidden (deprecated) option has no get_name()
+          throw InputError("", option->get_lnames().empty() ? option->get_name() : "--" + option->get_lnames().front(),
+                           "an empty value is not accepted");
     }
     RejectEmptyValues(*sub);
+  }
+}
+
+// The placeholders of the help (one style across commands): what a value
+// is, not its C++ type. CLI11's own (INT, FLOAT, with their ranges) stay
+// for plain numbers.
+void NameValues(CLI::App& app) {
+  static const std::pair<const char*, const char*> kNames[] = {
+      {"--json", "FILE"},          {"--csv", "FILE"},
+      {"--out-problem", "FILE"},   {"--out-material", "FILE"},
+      {"--trace", "FILE"},         {"--plot", "DIR"},
+      {"--out", "DIR"},            {"--library", "NAME"},
+      {"--algorithm", "NAME"},     {"--theory", "NAME"},
+      {"--case", "NAME"},          {"--stations", "X1,X2,..."},
+      {"--q", "PRESSURE"},         {"--q-max", "PRESSURE"},
+      {"--alpha-p", "ANGLE"},      {"--target-alpha", "ANGLE"},
+      {"--target-normal-force", "FORCE"},
+      {"--unit", "UNIT"},          {"--units", "US|SI"},
+      {"--column", "NAME|N"},      {"--suspended-column", "NAME|N"},
+      {"--specimen", "NAME"},      {"--outer-span", "LENGTH"},
+      {"--inner-span", "LENGTH"},  {"--radius", "LENGTH"},
+      {"--width", "LENGTH"},       {"--depth", "LENGTH"},
+      {"--effective-volume", "VOLUME"}, {"--effective-area", "AREA"},
+      {"--flaws", "NAME"},         {"--modulus", "NAME"},
+      {"--tolerance", "NUMBER"},
+  };
+  for (CLI::App* sub : app.get_subcommands({})) {
+    for (CLI::Option* option : sub->get_options()) {
+      if (!option->nonpositional()) {
+        option->type_name("FILE");
+        continue;
+      }
+      const std::string name = option->get_lnames().empty() ? "" : "--" + option->get_lnames().front();
+      for (const auto& [key, value] : kNames)
+        if (name == key && option->get_type_size_max() > 0) option->type_name(value);
+    }
   }
 }
 
@@ -34,6 +73,7 @@ std::unique_ptr<CLI::App> MakeApp(std::function<int()>* runner) {
   app->set_version_flag("--version", fmt::format("sting {} ({})", ProgramVersion(), ProgramCommit()));
   app->require_subcommand(1);
   for (const Command& command : Commands()) command.setup(*app, runner);
+  NameValues(*app);
   return app;
 }
 

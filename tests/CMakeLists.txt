@@ -48,7 +48,7 @@ function(sting_test name)
 endfunction()
 
 sting_test(units_test model/units_test.cc core/enum_names_test.cc core/random_test.cc
-  core/hermite_test.cc core/sha256_test.cc)
+  core/hermite_test.cc core/sha256_test.cc core/parallel_test.cc)
 sting_test(history_test model/history_test.cc)
 sting_test(aero_test aero/aero_test.cc)
 sting_test(transient_test dynamics/transient_test.cc dynamics/massless_test.cc
@@ -87,6 +87,12 @@ endforeach()
 # src/ or cli/ is longer than 120 lines.
 add_test(NAME layers
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR})
+# Every CSV the program writes, read with Python's csv module: unique
+# headers in one style, numbers in the numeric columns.
+add_test(NAME csv_conventions
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_csv.py ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:sting_cli>)
+set_tests_properties(csv_conventions PROPERTIES LABELS docs)
 add_test(NAME schema_shipped
          COMMAND ${STING_SCHEMA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_schema.py shipped
                  ${PROJECT_SOURCE_DIR} $<TARGET_FILE:sting_cli>)

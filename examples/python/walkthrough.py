@@ -55,7 +55,7 @@ def main(out):
     print(f"transient: theta_1 peaks at {theta['peak']:.3f} deg at {theta['time_of_peak']:.3f} s, "
           f"mean {theta['mean']:.3f} deg in the data window")
     fig, ax = plt.subplots(figsize=(7, 4))
-    ax.plot(h["t [s]"], h["theta_1_deg"], label="theta_1 (model rotation)")
+    ax.plot(h["t_s"], h["theta_1_deg"], label="theta_1 (model rotation)")
     ax.axhline(theta["mean"], color="grey", linestyle="--", label="mean in the data window")
     ax.set_xlabel("time [s]")
     ax.set_ylabel("theta_1 [deg]")

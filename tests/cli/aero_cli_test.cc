@@ -65,6 +65,34 @@ TEST(AeroCli, HirtDivergenceAndTrimAgreeWithTheStatics) {
   }
 }
 
+// --target-normal-force against the plain statics: the model's force
+// depends on alpha_T alone (C_N linear here, no sting airloads), so the trim
+// to 24,000 lbf is condition 7 (the trim to alpha_T = 8 deg) and the trim to
+// 12,000 lbf, given with its unit, turns the tip by half of condition 7's
+// rotation at alpha_T = 4 deg.
+TEST(AeroCli, TargetNormalForceIsTheStaticsOfThatForce) {
+  const std::string problem = SourcePath("problems/hirt_composite.json");
+  const json st = RunJson("static " + problem + " --case 'condition 7'");
+  const double theta_F = st["load_cases"][0]["tip"]["rotation_deg"].get<double>();
+  const double z_F = st["load_cases"][0]["tip"]["deflection"].get<double>();
+  const json full = RunJson("trim " + problem + " --target-normal-force 24000");
+  EXPECT_NEAR(full["trim"]["bodies"][0]["normal_force"].get<double>(), 24000.0, 1e-6);
+  EXPECT_NEAR(full["trim"]["alpha_T_deg"].get<double>(), 8.0, 1e-10);
+  EXPECT_NEAR(full["trim"]["theta_1_deg"].get<double>(), theta_F, 1e-9);
+  EXPECT_NEAR(full["trim"]["z_1"].get<double>(), z_F, 1e-9);
+  const json half = RunJson("trim " + problem + " --target-normal-force '12000 lbf'");
+  EXPECT_NEAR(half["trim"]["bodies"][0]["normal_force"].get<double>(), 12000.0, 1e-6);
+  EXPECT_NEAR(half["trim"]["alpha_T_deg"].get<double>(), 4.0, 1e-10);
+  EXPECT_NEAR(half["trim"]["theta_1_deg"].get<double>(), 0.5 * theta_F, 1e-9);
+  // One target only; a force past C_N's reach (alpha_T beyond 90 deg) is bad input.
+  ScratchDir dir;
+  const CliResult both = RunSting("trim " + problem + " --target-normal-force 1000 --target-alpha 2", dir.path());
+  EXPECT_EQ(both.exit_code, 2);
+  const CliResult far = RunSting("trim " + problem + " --target-normal-force 1e9", dir.path());
+  EXPECT_EQ(far.exit_code, 2);
+  EXPECT_NE(far.err.find("--target-normal-force"), std::string::npos) << far.err;
+}
+
 // One lump (the model on a massless sting) and the 15-lump sting: the
 // trimmed root moment is the moment of every trimmed lump load about the
 // root, not the moment at the last lump station.

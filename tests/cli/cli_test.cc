@@ -13,6 +13,10 @@
 #include <cerrno>
 #include <chrono>
 #include <nlohmann/json.hpp>
+#include <cmath>
+#include <filesystem>
+#include <vector>
+#include <map>
 #include <sstream>
 #include <thread>
 
@@ -450,6 +454,120 @@ TEST(Cli, WorksFromAnyFolderWithTheBuiltInLibrary) {
   const CliResult r = RunSting("static p.json", dir.path());
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("self weight"), std::string::npos);
+}
+
+// The governing stations are always in the static table and its JSON: on
+// the tapered sting the largest stress lies inside the section (x = 0.898 m,
+// neither a section end nor a load point).
+TEST(Cli, StaticAlwaysReportsTheGoverningStation) {
+  ScratchDir dir;
+  const CliResult r = RunSting("static '" + SourcePath("problems/tapered_hollow.json") + "' --json out.json", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(ReadText(dir.path() / "out.json"));
+  for (const auto& c : j.at("load_cases")) {
+    for (const char* extreme : {"max_stress", "min_margin"}) {
+      const double x = c.at(extreme).at("x").get<double>();
+      bool found = false;
+      for (const auto& st : c.at("stations")) found |= std::fabs(st.at("x").get<double>() - x) <= 1e-12 * 1.5;
+      EXPECT_TRUE(found) << c.at("name") << " " << extreme << " at " << x;
+    }
+  }
+  const auto& tip = j.at("load_cases").at(0);
+  EXPECT_GT(tip.at("max_stress").at("x").get<double>(), 0.5);
+  EXPECT_LT(tip.at("max_stress").at("x").get<double>(), 1.0);
+  EXPECT_NE(r.out.find("<- max stress, min margin"), std::string::npos) << r.out;
+}
+
+// static --plot DIR: deflection, moment and stress along the sting, a line
+// per load case; the stress plot carries the allowable, and each case's
+// legend its governing margin.
+TEST(Cli, StaticPlotDrawsTheStingUnderLoad) {
+  ScratchDir dir;
+  const CliResult r = RunSting("static '" + SourcePath("problems/hirt_composite.json") + "' --plot plots", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* name : {"static_deflection", "static_moment", "static_stress"})
+    EXPECT_TRUE(std::filesystem::exists(dir.path() / "plots" / (std::string(name) + ".csv"))) << name;
+  const std::string stress = ReadText(dir.path() / "plots/static_stress.csv");
+  EXPECT_NE(stress.find("\"condition 7 (min margin +0.016 at x = 48.5 in, carbide)\""), std::string::npos);
+  EXPECT_NE(stress.find("\"allowable (yield / safety factor)\""), std::string::npos);
+}
+
+// The shared flags, spelled one way across the commands that take them.
+TEST(Cli, SharedFlagsAreSpelledOneWay) {
+  ScratchDir dir;
+  const std::map<std::string, std::vector<std::string>> shared = {
+      {"static", {"--json FILE", "--csv FILE", "--plot DIR"}},
+      {"divergence", {"--json FILE", "--csv FILE", "--plot DIR"}},
+      {"modes", {"--json FILE", "--csv FILE", "--plot DIR", "--tolerance"}},
+      {"simulate", {"--json FILE", "--csv FILE", "--plot DIR", "--quiet", "--progress", "--tolerance NUMBER"}},
+      {"optimize", {"--json FILE", "--plot DIR", "--jobs N", "--starts N", "--quiet", "--progress"}},
+      {"identify", {"--json FILE", "--plot DIR", "--jobs N", "--starts N", "--quiet", "--progress"}},
+      {"study", {"--plot DIR", "--jobs N", "--quiet", "--progress"}},
+  };
+  for (const auto& [command, flags] : shared) {
+    const CliResult help = RunSting(command + " --help", dir.path());
+    ASSERT_EQ(help.exit_code, 0) << command;
+    for (const std::string& flag : flags) EXPECT_NE(help.out.find("  " + flag), std::string::npos) << command << " " << flag;
+    // No metavar TEXT where a file, a folder or a number is meant.
+    EXPECT_EQ(help.out.find("TEXT"), std::string::npos) << command << "\n" << help.out;
+  }
+}
+
+// The old spellings --threads and --multistart N still work for a version,
+// with a warning: the same design as --jobs and --starts N + 1.
+TEST(Cli, DeprecatedSpellingsWarnAndGiveTheSameResult) {
+  ScratchDir dir;
+  const std::string sizing = "optimize '" + SourcePath("problems/hirt_sizing.json") + "'";
+  const CliResult now = RunSting(sizing + " --jobs 1 --starts 2 --json new.json", dir.path());
+  const CliResult old = RunSting(sizing + " --threads 1 --multistart 1 --json old.json", dir.path());
+  ASSERT_EQ(now.exit_code, 0) << now.err;
+  ASSERT_EQ(old.exit_code, 0) << old.err;
+  EXPECT_EQ(now.err.find("deprecated"), std::string::npos) << now.err;
+  EXPECT_NE(old.err.find("warning: --threads is deprecated and goes in version 0.3: use --jobs"), std::string::npos);
+  EXPECT_NE(old.err.find("warning: --multistart is deprecated"), std::string::npos) << old.err;
+  auto a = nlohmann::json::parse(ReadText(dir.path() / "new.json"));
+  auto b = nlohmann::json::parse(ReadText(dir.path() / "old.json"));
+  EXPECT_EQ(a.at("solver").at("multistart"), 1);
+  for (auto* v : {&a, &b}) {
+    v->erase("seconds");
+    v->erase("program");
+  }
+  EXPECT_EQ(a, b);
+  // Every candidate carries its physical objective terms and their scale.
+  for (const auto& c : a.at("candidates")) {
+    ASSERT_EQ(c.at("objective_terms").size(), 1u);
+    const auto& t = c.at("objective_terms").at(0);
+    EXPECT_EQ(t.at("type"), "tip_rotation");
+    EXPECT_NEAR(c.at("objective").get<double>(), t.at("value").get<double>() / t.at("scale").get<double>(), 1e-12);
+  }
+}
+
+// Progress goes to stderr with --progress (a line in a log after 1 s),
+// never with --quiet, and --quiet leaves out the table; the JSON is the
+// same either way.
+TEST(Cli, ProgressAndQuiet) {
+  ScratchDir dir;
+  const std::string run = "simulate '" + SourcePath("problems/hirt_composite.json") + "' --t-end 8";
+  const CliResult loud = RunSting(run + " --progress --json a.json", dir.path());
+  ASSERT_EQ(loud.exit_code, 0) << loud.err;
+  EXPECT_NE(loud.err.find("simulate: t = "), std::string::npos) << loud.err;
+  const CliResult quiet = RunSting(run + " --quiet --json b.json", dir.path());
+  ASSERT_EQ(quiet.exit_code, 0) << quiet.err;
+  EXPECT_EQ(quiet.err.find("simulate: t = "), std::string::npos) << quiet.err;
+  const CliResult table = RunSting(run + " --quiet", dir.path());
+  EXPECT_EQ(table.out, "");
+  // Not a terminal, no --progress: no progress line.
+  const CliResult plain = RunSting(run, dir.path());
+  EXPECT_EQ(plain.err.find("simulate: t = "), std::string::npos) << plain.err;
+  EXPECT_NE(plain.out.find("theta_1"), std::string::npos);
+  // The full model's step is held by its top lumped mode: the note names the reduction.
+  EXPECT_NE(plain.err.find("simulation.reduction"), std::string::npos) << plain.err;
+  auto a = nlohmann::json::parse(ReadText(dir.path() / "a.json"));
+  auto b = nlohmann::json::parse(ReadText(dir.path() / "b.json"));
+  a.erase("program");
+  b.erase("program");
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(RunSting(run + " --quiet --progress", dir.path()).exit_code, 2);
 }
 
 }  // namespace

@@ -40,7 +40,7 @@ TEST(ModesCli, JsonHasTheContractKeysAndConsistentErrors) {
   // Rayleigh never below the reference first frequency.
   EXPECT_GE(j.at("rayleigh").at("frequency_hz").get<double>(),
             ref.at("frequencies_hz").at(0).get<double>());
-  EXPECT_EQ(ReadText(dir.path() / "modes.csv").rfind("mode,reference_hz,lumped_hz", 0), 0u);
+  EXPECT_EQ(ReadText(dir.path() / "modes.csv").rfind("mode,reference_Hz,lumped_Hz,lumped_error_percent", 0), 0u);
   EXPECT_NE(r.out.find("Rayleigh"), std::string::npos);
 }
 

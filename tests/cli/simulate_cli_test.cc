@@ -31,9 +31,10 @@ TEST(SimulateCli, SummaryKeysAndCsvColumns) {
   EXPECT_TRUE(j["summary"]["message"].is_string());
   const std::string csv = ReadText(dir.path() / "out.csv");
   const std::string header = csv.substr(0, csv.find('\n'));
+  // One lump (the model): its z_1 and theta_1 once, no per-lump columns.
   EXPECT_EQ(header,
-            "t [s],theta_1_deg,z_1 [in],alpha_T_1_deg,alpha_plunge_1_deg,z_nose [in],"
-            "root_moment [lbf*in],max_stress [psi],z_1 [in],theta_1_deg");
+            "t_s,theta_1_deg,z_1_in,alpha_T_1_deg,alpha_plunge_1_deg,z_nose_in,"
+            "root_moment_lbf_in,max_stress_psi");
   // 0.3 s at 10 kHz: 3001 rows after the header; theta_1 in degrees agrees
   // with the summary's peak.
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3002);

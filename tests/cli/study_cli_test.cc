@@ -298,7 +298,7 @@ TEST(StudyCli, CtrlCKeepsTheFinishedCases) {
   study.erase("constraints");
   WriteText(dir.path() / "s.json", study.dump());
   // With the progress line (a line in a log: stderr is a file here).
-  const pid_t pid = StartSting("study s.json --out run --jobs 1", dir.path());
+  const pid_t pid = StartSting("study s.json --out run --jobs 1 --progress", dir.path());
   WaitForLines(dir.path() / "run/cases.jsonl", 5, 5.0);
   ASSERT_EQ(::kill(pid, SIGINT), 0);
   WaitForExit(pid, 10.0);
@@ -668,4 +668,73 @@ TEST(StudyCli, ShippedExamplesRun) {
 }
 
 }  // namespace
+// --jobs 0 takes the CPUs the process may use (its affinity mask), not the
+// machine's: under taskset -c 0 (or a Slurm allocation of one CPU) one case
+// runs at a time. results.json says how many ran at once.
+TEST(StudyCli, JobsZeroFollowsTheAffinityMask) {
+  ScratchDir dir;
+  WriteText(dir.path() / "s.json", SmallStudy(3).dump());
+  ASSERT_EQ(RunCommand("taskset -c 0 '" STING_BINARY "' study s.json --out one --jobs 0 --quiet", dir.path()).exit_code, 0);
+  EXPECT_EQ(json::parse(ReadText(dir.path() / "one/results.json"))["jobs"], 1);
+  ASSERT_EQ(RunSting("study s.json --out two --jobs 2 --quiet", dir.path()).exit_code, 0);
+  EXPECT_EQ(json::parse(ReadText(dir.path() / "two/results.json"))["jobs"], 2);
+  // The old spelling --threads still works, with a warning.
+  const CliResult old = RunSting("study s.json --out three --threads 1 --quiet", dir.path());
+  ASSERT_EQ(old.exit_code, 0) << old.err;
+  EXPECT_NE(old.err.find("warning: --threads is deprecated"), std::string::npos) << old.err;
+  EXPECT_EQ(json::parse(ReadText(dir.path() / "three/results.json"))["jobs"], 1);
+}
+
+// --force runs anew into a folder of earlier results (this study's or
+// another's), and refuses a folder that holds anything a study does not
+// write, removing nothing.
+TEST(StudyCli, ForceReRunsIntoAStudyFolderOnly) {
+  ScratchDir dir;
+  WriteText(dir.path() / "s.json", SmallStudy(2).dump());
+  ASSERT_EQ(RunSting("study s.json --out run --quiet --plot run/plots", dir.path()).exit_code, 0);
+  const std::string first = ReadText(dir.path() / "run/results.csv");
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "run/plots"));
+  // Without --force the folder is refused; with it, the same table again.
+  EXPECT_EQ(RunSting("study s.json --out run --quiet", dir.path()).exit_code, 2);
+  const CliResult again = RunSting("study s.json --out run --quiet --force", dir.path());
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(ReadText(dir.path() / "run/results.csv"), first);
+  EXPECT_EQ(Lines(dir.path() / "run/cases.jsonl").size(), 4u);
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "run/plots"));  // not asked for this time
+  // Another study's folder is run into too.
+  json other = SmallStudy(3);
+  WriteText(dir.path() / "other.json", other.dump());
+  ASSERT_EQ(RunSting("study other.json --out run --quiet --force", dir.path()).exit_code, 0);
+  EXPECT_EQ(Lines(dir.path() / "run/cases.jsonl").size(), 6u);
+  // A folder with a file of its own is no study's: refused, kept.
+  std::filesystem::create_directory(dir.path() / "mine");
+  WriteText(dir.path() / "mine/notes.txt", "keep me");
+  const CliResult refused = RunSting("study s.json --out mine --quiet --force", dir.path());
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("holds 'notes.txt'"), std::string::npos) << refused.err;
+  EXPECT_EQ(ReadText(dir.path() / "mine/notes.txt"), "keep me");
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "mine/cases.jsonl"));
+  // --force and --resume exclude each other.
+  EXPECT_EQ(RunSting("study s.json --out run --force --resume", dir.path()).exit_code, 2);
+}
+
+// --plot DIR puts the plots where it says; a bare --plot (the old flag)
+// still writes OUT/plots, with a warning.
+TEST(StudyCli, PlotTakesAFolderAndTheBareFlagWarns) {
+  ScratchDir dir;
+  WriteText(dir.path() / "s.json", SmallStudy(3).dump());
+  ASSERT_EQ(RunSting("study s.json --out a --quiet --plot figures", dir.path()).exit_code, 0);
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "figures/static_tip_rotation_deg_vs__masses_0_weight.csv"));
+  const CliResult bare = RunSting("study s.json --out b --quiet --plot", dir.path());
+  ASSERT_EQ(bare.exit_code, 0) << bare.err;
+  EXPECT_NE(bare.err.find("warning: a bare --plot is deprecated"), std::string::npos) << bare.err;
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "b/plots/static_tip_rotation_deg_vs__masses_0_weight.csv"));
+  // One line per material (the other factor), each rising with the weight's
+  // three levels: no line alternates between the materials.
+  const std::string plot = ReadText(dir.path() / "figures/static_tip_rotation_deg_vs__masses_0_weight.csv");
+  EXPECT_NE(plot.find("\"/sting/sections/0/material = steel\""), std::string::npos) << plot;
+  EXPECT_NE(plot.find("\"/sting/sections/0/material = carbide\""), std::string::npos) << plot;
+  EXPECT_EQ(std::count(plot.begin(), plot.end(), '\n'), 1 + 6);
+}
+
 }  // namespace sting::test

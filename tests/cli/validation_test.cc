@@ -457,6 +457,12 @@ const std::vector<Rule>& Rules() {
        "/optimize/constraints/max_failure_probability/load_cases/1"},
       {"failure probability without a Weibull material", Constrain({{"max_failure_probability", 1e-3}}),
        "/optimize/constraints/max_failure_probability"},
+      {"zero tip deflection limit", Constrain({{"max_tip_deflection", 0}}), "/optimize/constraints/max_tip_deflection"},
+      {"tip rotation limit of 90 deg", Constrain({{"max_tip_rotation", 90}}), "/optimize/constraints/max_tip_rotation"},
+      {"tip limit of an unknown load case", Constrain({{"max_tip_deflection", {{"value", 1}, {"load_case", "c9"}}}}),
+       "/optimize/constraints/max_tip_deflection/load_case"},
+      {"typo in a tip limit", Constrain({{"max_tip_rotation", {{"value", 1}, {"load_cas", "c7"}}}}),
+       "/optimize/constraints/max_tip_rotation/load_cas"},
       {"unknown candidate material", Optimize({{"materials", {{{"section", 1}, {"candidates", {"steel", "mithril"}}}}}}),
        "/optimize/materials/0/candidates/1"},
       {"candidate listed twice", Optimize({{"materials", {{{"section", 1}, {"candidates", {"ti", "ti"}}}}}}),
@@ -563,7 +569,9 @@ json FullOptimizeProblem() {
       "min_wall": 0.5,
       "total_length": 100,
       "settle_before_window": true,
-      "transient_stress": true
+      "transient_stress": true,
+      "max_tip_deflection": "12 in",
+      "max_tip_rotation": {"value": 10, "load_case": "c7"}
     },
     "materials": [{"section": "front", "candidates": ["carbide", "steel"]},
                   {"section": 1, "candidates": ["steel", "ti"]}],
@@ -628,7 +636,7 @@ const std::set<std::string>& StructuralRules() {
       "fractional segments", "fractional section index", "cg of wrong size",
       "one-point history table", "stress load case listed twice",
       "failure probability load case twice", "candidate listed twice",
-      "frequency model without a minimum",
+      "frequency model without a minimum", "typo in a tip limit",
   };
   return names;
 }
@@ -647,7 +655,7 @@ const std::set<std::string>& SchemaBoundRules() {
       "zero envelope radius", "zero minimum wall", "zero total length", "negative Weibull modulus",
       "Weibull modulus above 100", "zero characteristic strength", "negative effective volume",
       "failure probability of 1", "negative failure probability", "brittle safety factor below 1",
-      "tolerance of 0.1", "zero tolerance",
+      "tolerance of 0.1", "zero tolerance", "zero tip deflection limit",
   };
   return names;
 }
@@ -677,7 +685,7 @@ TEST(Validation, TheSchemaAgreesWithTheReader) {
   // Every name above is a rule of the table.
   EXPECT_EQ(structural, StructuralRules().size());
   EXPECT_EQ(bounds, SchemaBoundRules().size());
-  EXPECT_EQ(structural, 78u);
+  EXPECT_EQ(structural, 79u);
   const std::string check = std::string("'" STING_SCHEMA_PYTHON "' '") +
                             SourcePath("tests/tools/check_schema.py") + "' ";
   const std::string schema = "'" + SourcePath("docs/schema/problem.schema.json") + "' ";

@@ -18,7 +18,9 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "sting/beam/beam_model.h"
 #include "sting/beam/statics.h"
@@ -452,12 +454,89 @@ TEST(Optimize, AnalyticGradientsAgreeWithCentralDifferences) {
                 {"section": 1, "field": "r_hole", "equals": {"section": 0, "field": "r_hole"}}],
       "objective": [{"type": "frequency"}, {"type": "tip_rotation", "weight": 0.5}, {"type": "mass", "weight": 0.1}],
       "constraints": {"stress": true, "min_frequency": 5, "max_mass": 40, "min_wall": 0.004,
-                      "envelope": [{"x": 0, "r_max": 0.035}, {"x": 1.0, "r_max": 0.05}, {"x": 1.5, "r_max": 0.07}]}}})");
+                      "envelope": [{"x": 0, "r_max": 0.035}, {"x": 1.0, "r_max": 0.05}, {"x": 1.5, "r_max": 0.07}],
+                      "max_tip_deflection": 0.05, "max_tip_rotation": {"value": 5, "load_case": "c"}}}})");
   rows = 0;
   CompareGradients(ReadProblem(j, "tapered"), {}, 5u, 6, &rows);
   // All analytic: 4 variables x (objective + 2 walls + 3 envelope nodes and
-  // 1 envelope point + 2 stresses + frequency + mass) per design.
-  EXPECT_EQ(rows, 6 * 4 * 11);
+  // 1 envelope point + 2 stresses + 2 tip limits + frequency + mass) per
+  // design.
+  EXPECT_EQ(rows, 6 * 4 * 13);
+}
+
+// The lightest uniform solid cylinder (L = 1 m, steel) whose tip under a
+// 1 kN tip force moves at most delta, or turns at most theta: with
+// I = pi r^4 / 4, delta = F L^3 / (3 E I) and theta = F L^2 / (2 E I), so
+//   r*(delta) = (4 F L^3 / (3 pi E delta))^(1/4),
+//   r*(theta) = (2 F L^2 / (pi E theta))^(1/4),
+// the mass falls with r and the limit is active there. A second load case
+// (a tip moment) bends it the other way and further: the limit given
+// {"value", "load_case"} holds under the named case only.
+nlohmann::json TipLimitedCylinder(const nlohmann::json& constraints, const std::string& library) {
+  nlohmann::json solver = {{"library", library}, {"tolerance", 1e-10}, {"max_evaluations", 2000}};
+  if (library == "nlopt") solver["algorithm"] = "LD_SLSQP";
+  return {{"units", "SI"},
+          {"sting", {{"sections", {{{"length", 1.0}, {"r_start", 0.04}, {"r_end", 0.04}, {"material", "steel"}}}}}},
+          {"load_cases",
+           {{{"name", "tip"}, {"forces", {{{"x", 0.0}, {"fz", 1000.0}}}}},
+            {{"name", "moment"}, {"moments", {{{"x", 0.0}, {"my", -5000.0}}}}}}},
+          {"optimize",
+           {{"variables", {{{"section", 0}, {"field", "r_start"}, {"min", 0.005}, {"max", 0.08}}}},
+            {"links", {{{"section", 0}, {"field", "r_end"}, {"equals", {{"section", 0}, {"field", "r_start"}}}}}},
+            {"objective", "mass"},
+            {"constraints", constraints},
+            {"solver", solver}}}};
+}
+
+// The names of the rows that are not the walls' (always there).
+std::vector<std::string> NonWallRows(const Evaluation& e) {
+  std::vector<std::string> names;
+  for (const auto& c : e.constraints)
+    if (c.kind != ConstraintKind::kWall) names.push_back(c.name);
+  return names;
+}
+
+const ConstraintValue& Row(const Evaluation& e, const std::string& name) {
+  for (const auto& c : e.constraints)
+    if (c.name == name) return c;
+  throw std::runtime_error("no row " + name);
+}
+
+TEST(Optimize, TipLimitsAreActiveAtTheirClosedFormRadius) {
+  const double F = 1000.0, L = 1.0, delta = 0.005, theta = 0.5 * kPi / 180.0;
+  for (const std::string library : {"nlopt", "ipopt"}) {
+    SCOPED_TRACE(library);
+    const Problem pd = ReadProblem(
+        TipLimitedCylinder({{"max_tip_deflection", {{"value", delta}, {"load_case", "tip"}}}}, library), "d");
+    const double E = pd.sections[0].material.youngs_modulus_Pa;
+    const CandidateResult d = SolveOnly(pd);
+    ASSERT_TRUE(d.feasible) << d.status;
+    EXPECT_NEAR(d.x(0) / std::pow(4.0 * F * L * L * L / (3.0 * kPi * E * delta), 0.25), 1.0, 1e-6);
+    EXPECT_EQ(NonWallRows(d.evaluation), std::vector<std::string>{"tip_deflection[tip]"});
+    EXPECT_NEAR(Row(d.evaluation, "tip_deflection[tip]").value, 0.0, 1e-6);
+    EXPECT_NEAR(Row(d.evaluation, "tip_deflection[tip]").quantity, delta, 1e-6 * delta);
+
+    const Problem pt = ReadProblem(
+        TipLimitedCylinder({{"max_tip_rotation", {{"value", "0.5 deg"}, {"load_case", "tip"}}}}, library), "t");
+    const CandidateResult t = SolveOnly(pt);
+    ASSERT_TRUE(t.feasible) << t.status;
+    EXPECT_NEAR(t.x(0) / std::pow(2.0 * F * L * L / (kPi * E * theta), 0.25), 1.0, 1e-6);
+    EXPECT_EQ(NonWallRows(t.evaluation), std::vector<std::string>{"tip_rotation[tip]"});
+    EXPECT_NEAR(Row(t.evaluation, "tip_rotation[tip]").value, 0.0, 1e-6);
+  }
+  // A bare number holds under every load case: the moment case, theta =
+  // M L / (E I) and delta = M L^2 / (2 E I) in magnitude, governs both.
+  const Problem all = ReadProblem(
+      TipLimitedCylinder({{"max_tip_deflection", delta}, {"max_tip_rotation", 0.5}}, "nlopt"), "all");
+  const double E = all.sections[0].material.youngs_modulus_Pa, M = 5000.0;
+  const CandidateResult a = SolveOnly(all);
+  ASSERT_TRUE(a.feasible) << a.status;
+  EXPECT_EQ(NonWallRows(a.evaluation),
+            (std::vector<std::string>{"tip_deflection[tip]", "tip_deflection[moment]", "tip_rotation[tip]",
+                                      "tip_rotation[moment]"}));
+  const double r_delta = std::pow(4.0 * M * L * L / (2.0 * kPi * E * delta), 0.25);
+  const double r_theta = std::pow(4.0 * M * L / (kPi * E * theta), 0.25);
+  EXPECT_NEAR(a.x(0) / std::max(r_delta, r_theta), 1.0, 1e-6);
 }
 
 }  // namespace

@@ -169,7 +169,7 @@ def test_ctrl_c_stops_an_optimisation_with_its_best_design():
     timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
     timer.start()
     with pytest.raises(sting.Interrupted) as e:
-        sting.optimize(sizing, multistart=50)
+        sting.optimize(sizing, starts=51)
     timer.cancel()
     assert e.value.result["interrupted"] is True
 
@@ -192,8 +192,9 @@ def test_simulate_history_is_the_csv():
                          capture_output=True, text=True, check=True).stdout
     rows = list(csv.reader(out.splitlines()))
     header = rows[0]
-    assert list(r["history"]) == list(dict.fromkeys(header))
-    for i, name in enumerate(header):  # a repeated header holds the same values
+    assert list(r["history"]) == header
+    assert len(set(header)) == len(header)
+    for i, name in enumerate(header):
         assert r["history"][name] == [float(row[i]) for row in rows[1:]]
     del r["history"]
     assert r == cli(["simulate", composite, "--t-end", "0.2"])[1]

@@ -42,7 +42,7 @@ def main(sting, seed):
         with open(os.path.join(tmp, "run.csv")) as f:
             rows = list(csv.reader(f))
     header = rows[0]
-    t_col, th_col, z_col = 0, header.index("theta_1_deg"), header.index("z_1 [in]")
+    t_col, th_col, z_col = 0, header.index("theta_1_deg"), header.index("z_1_in")
     sigma_theta = 0.02 * summary["theta_1"]["oscillation_amplitude"]
     sigma_z = 0.02 * summary["z_1"]["oscillation_amplitude"]
     rng = random.Random(seed)

@@ -166,17 +166,11 @@ def _outcome(out, command, interrupted_result=None):
 
 
 def _read_history(path):
-    """A simulate CSV as a dict of columns (header: list of floats). A column whose
-    header came before (the model lump's theta_1 and z_1 stand among the lumps'
-    too, with the same values) is kept once, the first."""
+    """A simulate CSV as a dict of columns (header: list of floats)."""
     with open(path, newline="", encoding="utf-8") as f:
         rows = list(csv.reader(f))
     header, body = rows[0], rows[1:]
-    columns = {}
-    for i, name in enumerate(header):
-        if name not in columns:
-            columns[name] = [float(row[i]) for row in body]
-    return columns
+    return {name: [float(row[i]) for row in body] for i, name in enumerate(header)}
 
 
 def run(command, problem, *, base_dir=None, progress=False, history=False, **options):
@@ -185,7 +179,8 @@ def run(command, problem, *, base_dir=None, progress=False, history=False, **opt
     problem: a path (str or os.PathLike) or a dict, a problem held in memory whose
     relative paths (material library, traces) resolve against base_dir (default the
     working folder). options: the command's flags in snake_case. progress: print the
-    program's notes and warnings. history (simulate): add the time history, the
+    program's notes and warnings, and the progress line of a long command (simulate,
+    optimize, identify) on standard error. history (simulate): add the time history, the
     columns of the CSV, as result["history"].
     """
     if command not in COMMANDS:
@@ -208,6 +203,8 @@ def run(command, problem, *, base_dir=None, progress=False, history=False, **opt
         path = os.fspath(problem)
     # The input after "--": a path that starts with "-" is not an option.
     args = [command, "--json", "-"] + _arguments(command, options)
+    if progress and "--progress" in _options(command):
+        args.append("--progress")  # the long commands' progress line on stderr
     with tempfile.TemporaryDirectory(prefix="sting-") if history else contextlib.nullcontext() as work:
         if history:
             csv_path = os.path.join(work, "history.csv")
@@ -266,8 +263,9 @@ def study(study_file, out=None, jobs=0, resume=False, progress=False):
     """Runs `sting study STUDY --out OUT`; returns its rows, one dict per case in order.
 
     Each row holds "case", every factor by its JSON pointer, every response by its name,
-    "feasible" and "status", with the values as in results.csv but typed (numbers,
-    null for a response a case did not give). out: the study folder (default a
+    "feasible" and "status": each factor's level as the study gives it (results.csv
+    holds a level with a unit as a number in the factor's unit), the responses typed
+    (numbers, null for a response a case did not give). out: the study folder (default a
     temporary one, removed afterwards); jobs: cases in parallel (0: every core).
     """
     path = os.fspath(study_file)
@@ -276,8 +274,7 @@ def study(study_file, out=None, jobs=0, resume=False, progress=False):
         args = ["study", "--out", folder, "--jobs", str(jobs or 0)]
         if resume:
             args.append("--resume")
-        if not progress:
-            args.append("--quiet")
+        args.append("--progress" if progress else "--quiet")
         out_ = _call(args + ["--", path], progress)
         if out_["interrupted"] or out_["failure"] == "interrupted":
             # The finished cases are the result; in a temporary folder they go

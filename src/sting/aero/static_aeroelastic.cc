@@ -473,6 +473,61 @@ TrimResult TrySolveTrim(const Problem& problem, const BeamModel& model, const Ae
   }
 }
 
+double AlphaForNormalForce(const AeroBody& body, double q_Pa, double normal_N) {
+  if (!(q_Pa > 0.0)) throw NumericalError("a normal force needs a dynamic pressure above zero");
+  const double target = normal_N / (q_Pa * body.area_m2);  // the C_N to reach
+  const double limit = 0.5 * std::numbers::pi;
+  const CoefficientCurve& c = body.normal;
+  auto fail = [&](const std::string& range) {
+    return NumericalError(fmt::format("no angle of attack in {} gives the model the normal force "
+                                      "{:.6g} N (C_N = {:.6g} at q = {:.6g} Pa)",
+                                      range, normal_N, target, q_Pa));
+  };
+  if (!c.IsTable()) {
+    const double alpha = c.slope_per_rad != 0.0 ? target / c.slope_per_rad : (target == 0.0 ? 0.0 : kInf);
+    if (!(std::fabs(alpha) < limit)) throw fail("(-90, 90) deg");
+    return alpha;
+  }
+  // The table: the bracket nearest zero among its knots (a curve that is
+  // linear between knots has its roots between them), then bisection.
+  const std::vector<double>& a = c.alpha_rad;
+  const double lo = std::max(a.front(), -limit), hi = std::min(a.back(), limit);
+  auto g = [&](double alpha) { return EvaluateCurve(c, alpha, "", "C_N").value - target; };
+  std::vector<double> points = {lo, hi};
+  for (double k : a)
+    if (k > lo && k < hi) points.push_back(k);
+  // Extra points between the knots: a cubic interpolant can turn between them.
+  for (std::size_t i = 0; i + 1 < a.size(); ++i)
+    for (int j = 1; j < 8; ++j) {
+      const double x = a[i] + (a[i + 1] - a[i]) * j / 8.0;
+      if (x > lo && x < hi) points.push_back(x);
+    }
+  std::sort(points.begin(), points.end());
+  double best = kInf, root = kNaN;
+  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
+    double x0 = points[i], x1 = points[i + 1];
+    double g0 = g(x0), g1 = g(x1);
+    if (g0 == 0.0) {
+      if (std::fabs(x0) < best) best = std::fabs(x0), root = x0;
+      continue;
+    }
+    if ((g0 < 0.0) == (g1 < 0.0)) continue;
+    for (int it = 0; it < 200 && x1 - x0 > 1e-15 * std::max(1.0, std::fabs(x0)); ++it) {
+      const double xm = 0.5 * (x0 + x1), gm = g(xm);
+      if ((gm < 0.0) == (g0 < 0.0))
+        x0 = xm, g0 = gm;
+      else
+        x1 = xm;
+    }
+    const double x = 0.5 * (x0 + x1);
+    if (std::fabs(x) < best) best = std::fabs(x), root = x;
+  }
+  if (g(hi) == 0.0 && std::fabs(hi) < best) root = hi;
+  if (!std::isfinite(root))
+    throw fail(fmt::format("the table at {} ({:.6g} to {:.6g} deg)", c.pointer, lo / kDeg, hi / kDeg));
+  return root;
+}
+
 TrimResult SolveTrim(const Problem& problem, const BeamModel& model, const AeroSystem& s,
                      const Eigen::MatrixXd& C, const TrimRequest& req) {
   TrimResult r = TrySolveTrim(problem, model, s, C, req);

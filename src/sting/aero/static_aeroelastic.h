@@ -146,6 +146,15 @@ struct TrimResult {
 TrimResult TrySolveTrim(const Problem& problem, const BeamModel& model,
                         const AeroSystem& system, const Eigen::MatrixXd& C,
                         const TrimRequest& request);
+// The angle of attack alpha_T at which the model, bodies[0], carries the
+// normal force `normal_N` at dynamic pressure q > 0: the root of
+// q S C_N(alpha_T) = N nearest zero, in the coefficient table's range or
+// (-90, 90) deg for the linear form (exact there: N / (q S C_N_alpha)). A
+// static trim's alpha_T is alpha_p + theta_1 and the model's force depends
+// on it alone, so a trim to this alpha_T carries exactly that force.
+// Throws NumericalError when no angle gives it.
+double AlphaForNormalForce(const AeroBody& model, double q_Pa, double normal_N);
+
 // TrySolveTrim, with a failure thrown as NumericalError (its message).
 TrimResult SolveTrim(const Problem& problem, const BeamModel& model,
                      const AeroSystem& system, const Eigen::MatrixXd& C,

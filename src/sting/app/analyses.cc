@@ -137,7 +137,10 @@ AnalysisOutcome Analyse(Analysis a, const Problem& problem, const nlohmann::json
     case Analysis::kStatic: {
       const BeamModel model(problem);
       std::vector<StaticResult> results;
-      for (const auto& c : LoadCasesOrSelfWeight(problem)) results.push_back(SolveLoadCase(problem, model, c));
+      StaticOptions options;
+      options.governing_stations = true;  // as `sting static` reports them
+      for (const auto& c : LoadCasesOrSelfWeight(problem))
+        results.push_back(SolveLoadCase(problem, model, c, options));
       out.json = StaticJson(problem, model, results, RayleighFrequency(problem, model));
       break;
     }

@@ -22,6 +22,7 @@
 
 #include "sting/app/analyses.h"
 #include "sting/core/errors.h"
+#include "sting/core/parallel.h"
 #include "sting/io/atomic_file.h"
 #include "sting/io/json_reader.h"
 #include "sting/io/problem_reader.h"
@@ -243,12 +244,43 @@ FolderLock::~FolderLock() {
   if (fd_ >= 0) ::close(fd_);
 }
 
+namespace {
+// What a run writes into its folder (plots/: `--plot` without a folder).
+constexpr const char* kRunFiles[] = {".lock", "study.json", "cases.jsonl", "results.csv", "results.json", "plots"};
+}  // namespace
+
+void CheckForcedFolder(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec) || fs::is_empty(dir, ec)) return;
+  if (!fs::is_directory(dir, ec)) throw InputError(dir, "", "is not a folder: --force runs only into a study's folder");
+  bool study = false, only_lock = true;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name == "study.json") study = true;
+    if (name != ".lock") only_lock = false;
+    if (std::none_of(std::begin(kRunFiles), std::end(kRunFiles), [&](const char* k) { return name == k; }))
+      throw InputError(dir, "",
+                       fmt::format("holds '{}', which no study run writes: --force empties only a study's "
+                                   "folder; choose another --out",
+                                   name));
+  }
+  if (!study && !only_lock)
+    throw InputError(StudyJsonPath(dir), "",
+                     "no such file: the folder holds no study's results, and --force empties only a study's "
+                     "folder; choose another --out");
+}
+
 StudyFolder::StudyFolder(const Study& study, const StudyRunOptions& options) : dir_(options.out_dir) {
   std::error_code ec;
   fs::create_directories(dir_, ec);
   if (ec || !fs::is_directory(dir_))
     throw OutputError(fmt::format("{}: cannot create the output folder", dir_));
   lock_ = std::make_unique<FolderLock>(dir_);
+  if (options.force) {
+    CheckForcedFolder(dir_);
+    for (const char* name : kRunFiles)
+      if (std::string(name) != ".lock") fs::remove_all(fs::path(dir_) / name, ec);
+  }
   const std::string cases_path = CasesPath(dir_);
   const bool have = CheckSameStudy(study, dir_, "; use another --out");
   const bool cases_exist = fs::exists(cases_path) && fs::file_size(cases_path, ec) > 0;
@@ -332,7 +364,7 @@ StudyRunSummary RunStudy(const Study& study, const StudyRunOptions& options, Stu
 
   const int fd = ::open(cases_path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) throw OutputError(fmt::format("{}: cannot open for appending", cases_path));
-  int jobs = options.jobs > 0 ? options.jobs : static_cast<int>(std::thread::hardware_concurrency());
+  int jobs = WorkerCount(options.jobs);
   jobs = std::max(1, std::min<int>(jobs, static_cast<int>(std::max<std::size_t>(pending.size(), 1))));
 
   std::atomic<std::size_t> next{0};
@@ -410,6 +442,7 @@ StudyRunSummary RunStudy(const Study& study, const StudyRunOptions& options, Stu
   if (!write_error.empty()) throw OutputError(write_error);
 
   summary.run = completed;
+  summary.jobs = jobs;
   summary.interrupted = interrupted && static_cast<long>(records->size()) < summary.in_shard;
   std::sort(records->begin(), records->end(),
             [](const CaseRecord& a, const CaseRecord& b) { return a.index < b.index; });

@@ -46,8 +46,17 @@ struct StudyRunOptions {
   int jobs = 0;  // 0: every core
   int shard = 1, shards = 1;
   bool resume = false;
+  // --force: a folder of earlier results (of this or another study) is
+  // emptied of them and run into anew (CheckForcedFolder first).
+  bool force = false;
   bool progress = true;
 };
+
+// Whether `dir` may be run into with --force: missing, empty, or holding a
+// study's results (study.json) and nothing but the files a run writes
+// (study.json, cases.jsonl, results.csv, results.json, plots/). Throws
+// InputError naming the first other file otherwise.
+void CheckForcedFolder(const std::string& dir);
 
 struct StudyRunSummary {
   long in_shard = 0;   // cases of this shard
@@ -56,6 +65,7 @@ struct StudyRunSummary {
   long failed = 0;     // of all recorded in this shard
   bool interrupted = false;
   double seconds = 0.0;
+  int jobs = 0;  // the cases run at once (--jobs, 0: AvailableCpus())
 };
 
 // An exclusive lock on DIR/.lock: two runs appending to one cases.jsonl
@@ -77,7 +87,8 @@ class FolderLock {
 // The output folder of a run, created and locked for as long as the object
 // lives: InputError when it holds another study, holds cases without
 // --resume, or holds cases.jsonl without study.json. On --resume it holds
-// the records found (of every shard).
+// the records found (of every shard). With --force the earlier results are
+// removed first.
 class StudyFolder {
  public:
   StudyFolder(const Study& study, const StudyRunOptions& options);

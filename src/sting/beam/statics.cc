@@ -436,6 +436,25 @@ StaticResult SolveLoadCase(const Problem& problem, const BeamModel& model,
   stations.insert(stations.end(), options.extra_stations_m.begin(),
                   options.extra_stations_m.end());
   StaticResult result = SolveStatic(model, loads, stations);
+  if (options.governing_stations) {
+    const double L = model.length();
+    auto listed = [&](double x) {
+      return std::any_of(result.stations.begin(), result.stations.end(),
+                         [&](const StationResult& s) { return SameStation(s.x_m, x, L); });
+    };
+    const bool more = !listed(result.max_stress.x_m) || !listed(result.min_margin.x_m);
+    if (more) {
+      // The extremes stay the first solve's: a flat maximum's search places
+      // x only to about 1e-8 L, and the stations must hold the x reported.
+      stations.push_back(result.max_stress.x_m);
+      stations.push_back(result.min_margin.x_m);
+      StaticResult with = SolveStatic(model, loads, stations);
+      with.max_stress = result.max_stress;
+      with.min_margin = result.min_margin;
+      with.section_max = result.section_max;
+      result = std::move(with);
+    }
+  }
   result.name = load_case.name;
   return result;
 }

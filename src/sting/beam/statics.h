@@ -105,6 +105,10 @@ struct StaticOptions {
   // Stations to report besides the section ends, load points and mass
   // stations (which are always reported). Must lie at or ahead of the root.
   std::vector<double> extra_stations_m;
+  // Whether the stations of the largest stress and of the smallest margin
+  // are reported too (`sting static`: the governing point is always in the
+  // table), at the cost of a second solve when they are not among them.
+  bool governing_stations = false;
 };
 
 // Throws std::invalid_argument if a load or station lies beyond the root.

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <exception>
 #include <mutex>
+#include <sched.h>
 #include <thread>
 #include <vector>
 
@@ -11,9 +12,20 @@
 
 namespace sting {
 
+int AvailableCpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (::sched_getaffinity(0, sizeof(set), &set) == 0) {
+    const int n = CPU_COUNT(&set);
+    if (n > 0) return n;
+  }
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+int WorkerCount(int jobs) { return jobs > 0 ? jobs : AvailableCpus(); }
+
 void RunParallel(std::size_t count, int threads, const std::function<void(std::size_t)>& job) {
-  const auto workers = static_cast<std::size_t>(
-      std::max(1, threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency())));
+  const auto workers = static_cast<std::size_t>(WorkerCount(threads));
   std::atomic<std::size_t> next{0};
   std::vector<std::thread> pool;
   std::exception_ptr failure;

@@ -18,6 +18,7 @@
 #include "sting/aero/static_aeroelastic.h"
 #include "sting/core/constants.h"
 #include "sting/core/errors.h"
+#include "sting/core/progress.h"
 #include "sting/core/hermite.h"
 #include "sting/dynamics/friction_events.h"
 #include "sting/dynamics/transient.h"
@@ -841,7 +842,14 @@ void TransientModel::Run::Execute() {
   while (running && next < samples) {
     // Ctrl-C in `sting simulate` from Python (an InterruptibleScope on this
     // thread): the run stops within 256 steps instead of finishing.
-    if ((res_.steps & 255) == 0 && InterruptedHere()) throw InterruptedError();
+    if ((res_.steps & 255) == 0) {
+      if (InterruptedHere()) throw InterruptedError();
+      // `sting simulate --progress` (progress.h): simulated time and steps.
+      if (ProgressWanted())
+        ReportProgress([&] {
+          return fmt::format("t = {:.4g} of {:.4g} s, {} steps", res_.t.back(), S_.t_end_s, res_.steps);
+        });
+    }
     if (res_.steps >= S_.max_steps)
       throw NumericalError(fmt::format(
           "{} steps (simulation.max_steps) reach only t = {:.6g} s of the run to {:.6g} s: the "

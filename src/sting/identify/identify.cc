@@ -17,6 +17,7 @@
 #include "sting/beam/statics.h"
 #include "sting/core/constants.h"
 #include "sting/core/errors.h"
+#include "sting/core/progress.h"
 #include "sting/core/hermite.h"
 #include "sting/core/parallel.h"
 #include "sting/core/random.h"
@@ -300,8 +301,10 @@ struct BestPoint {
   long evaluations = 0;
 };
 
+// `label` names the start in the progress line (`sting identify --progress`).
 StageOutcome FitFrom(ResidualModel* model, const IdentifySettings& s, const std::vector<int>& free,
-                     const std::vector<double>& values, const std::vector<double>& u0) {
+                     const std::vector<double>& values, const std::vector<double>& u0,
+                     const std::string& label) {
   const std::size_t n = free.size();
   std::vector<double> trial = values;
   Eigen::VectorXd r;
@@ -322,6 +325,11 @@ StageOutcome FitFrom(ResidualModel* model, const IdentifySettings& s, const std:
       best.objective = f;
       best.values = trial;
     }
+    if (ProgressWanted())
+      ReportProgress([&] {
+        return fmt::format("{}: evaluation {}, residual sum of squares {:.6g} (best {:.6g})", label,
+                           best.evaluations, f, best.objective);
+      });
     return f;
   };
   problem.stop_on_interrupt = true;
@@ -360,9 +368,12 @@ StageOutcome FitStage(const Problem& problem, const IdentifySettings& s, const s
     for (std::size_t j = 0; j < points.size(); ++j) u0[j + 1] = points[j];
   }
   std::vector<StageOutcome> outcomes(static_cast<std::size_t>(starts));
+  std::atomic<int> finished{0};
   RunParallel(outcomes.size(), s.threads, [&](std::size_t j) {
     ResidualModel model(problem, traces, statics);
-    outcomes[j] = FitFrom(&model, s, free, values, u0[j]);
+    outcomes[j] = FitFrom(&model, s, free, values, u0[j],
+                          fmt::format("start {} of {} ({} finished)", j + 1, starts, finished.load()));
+    ++finished;
   });
   std::size_t best = outcomes.size();
   for (std::size_t j = 0; j < outcomes.size(); ++j) {

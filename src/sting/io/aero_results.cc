@@ -267,12 +267,40 @@ std::string TrimTable(const Problem& problem, const BeamModel& model,
   return r;
 }
 
+std::string DivergenceCsv(const Problem& problem, const nlohmann::json& json) {
+  const Units o{problem.units};
+  std::string c = fmt::format("lump,{},{},theta_deg\n", o.csv("x", QK::kLength), o.csv("z", QK::kLength));
+  const nlohmann::json& shape = json["divergence"]["shape"];
+  for (std::size_t i = 0; i < shape["stations"].size(); ++i)
+    c += fmt::format("{},{:.10g},{:.10g},{:.10g}\n", i + 1, shape["stations"][i].get<double>(),
+                     shape["z"][i].get<double>(), shape["theta_deg"][i].get<double>());
+  return c;
+}
+
+std::vector<PlotOutcome> PlotDivergence(const std::string& directory, const Problem& problem,
+                                        const nlohmann::json& json) {
+  const Units o{problem.units};
+  const nlohmann::json& d = json["divergence"];
+  std::vector<PlotOutcome> out;
+  if (!d["diverges"].get<bool>()) return out;
+  const nlohmann::json& shape = d["shape"];
+  const std::vector<double> x = shape["stations"].get<std::vector<double>>();
+  const std::string title = fmt::format("Divergent shape at q_D = {:.4g} {} (largest |theta| = 1 deg)",
+                                        d["q_divergence"].get<double>(), o.label(QK::kStress));
+  const std::string x_label = fmt::format("x [{}] (model end at 0, root at the right)", o.label(QK::kLength));
+  out.push_back(WritePlot(directory, {"divergence_z", title, x_label, fmt::format("z [{}]", o.label(QK::kLength)),
+                                      {{"z at the lumps", x, shape["z"].get<std::vector<double>>(), false, 1}}}));
+  out.push_back(WritePlot(directory, {"divergence_theta", title, x_label, "theta [deg]",
+                                      {{"theta at the lumps", x, shape["theta_deg"].get<std::vector<double>>(),
+                                        false, 2}}}));
+  return out;
+}
+
 std::string TrimCsv(const Problem& problem, const std::vector<Lump>& lumps, const TrimResult& t) {
   const Units o{problem.units};
   const int n = static_cast<int>(lumps.size());
-  std::string c = fmt::format("lump,x [{}],z [{}],theta [deg],Q_z [{}],Q_theta [{}]\n",
-                              o.label(QK::kLength), o.label(QK::kLength), o.label(QK::kForce),
-                              o.label(QK::kMoment));
+  std::string c = fmt::format("lump,{},{},theta_deg,{},{}\n", o.csv("x", QK::kLength), o.csv("z", QK::kLength),
+                              o.csv("Q_z", QK::kForce), o.csv("Q_theta", QK::kMoment));
   for (int i = 0; i < n; ++i)
     c += fmt::format("{},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n", i + 1,
                      o(lumps[static_cast<std::size_t>(i)].x_m, QK::kLength), o(t.x(i), QK::kLength),

@@ -13,6 +13,12 @@ namespace sting {
 
 nlohmann::json DivergenceJson(const Problem& problem, const std::vector<Lump>& lumps,
                               const AeroSystem& system, const DivergenceResult& d);
+// `sting divergence --csv`, `--plot DIR`: the divergent shape of `json`
+// (DivergenceJson), a row per lump: lump, x, z, theta_deg; its plot of z and
+// theta along the sting. Empty CSV rows and no plot when it does not diverge.
+std::string DivergenceCsv(const Problem& problem, const nlohmann::json& json);
+std::vector<PlotOutcome> PlotDivergence(const std::string& directory, const Problem& problem,
+                                        const nlohmann::json& json);
 std::string DivergenceTable(const Problem& problem, const std::vector<Lump>& lumps,
                             const AeroSystem& system, const DivergenceResult& d);
 

@@ -143,9 +143,9 @@ std::string AeroelasticTable(const Problem& problem, const AeroelasticContext& c
 
 std::string AeroelasticCsv(const Problem& problem, const AeroelasticResult& r) {
   const UnitConverter o{problem.units};
-  std::string t = fmt::format("q [{}],state", o.label(QK::kStress));
+  std::string t = o.csv("q", QK::kStress) + ",state";
   for (std::size_t k = 0; k < r.modes.size(); ++k)
-    t += fmt::format(",f{0} [Hz],f_n{0} [Hz],zeta{0},real_part{0} [1/s]", k + 1);
+    t += fmt::format(",f{0}_Hz,f_n{0}_Hz,zeta{0},real_part{0}_per_s", k + 1);
   t += "\n";
   auto cell = [](double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : std::string(); };
   for (std::size_t i = 0; i < r.q_Pa.size(); ++i) {
@@ -187,7 +187,7 @@ std::vector<PlotOutcome> PlotAeroelastic(const std::string& directory, const Pro
       if (std::isfinite(q) && std::isfinite(lo) && q <= r.q_Pa.back() * (1.0 + 1e-9))
         spec.series.push_back({label, {o(q, QK::kStress), o(q, QK::kStress)}, {lo, hi}, false});
     };
-    mark("q_{max}", q_max_Pa);
+    mark("q_max", q_max_Pa);
     mark("q_D", r.q_divergence_Pa);
     out.push_back(WritePlot(directory, spec));
   };

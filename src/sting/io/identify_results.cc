@@ -266,7 +266,7 @@ std::vector<PlotOutcome> PlotIdentify(const std::string& directory, const Proble
   std::vector<PlotOutcome> out;
   for (const SignalFit& f : r.signals) {
     const QK q = SignalQuantity(f.quantity);
-    const std::string label = fmt::format("{} ({})", ToString(f.quantity), Unit(u, q));
+    const std::string label = fmt::format("{} [{}]", ToString(f.quantity), Unit(u, q));
     PlotSeries measured{"measured", f.t, {}, true}, fitted{"fitted", f.t, {}, false},
         residual{"fitted - measured", f.t, {}, false};
     for (std::size_t i = 0; i < f.t.size(); ++i) {
@@ -277,9 +277,9 @@ std::vector<PlotOutcome> PlotIdentify(const std::string& directory, const Proble
     const std::string stem = fmt::format("identify_run{}_{}", f.run + 1, ToString(f.quantity));
     const std::string run = s.runs[static_cast<std::size_t>(f.run)].name;
     out.push_back(WritePlot(directory, {stem, fmt::format("{}: {} measured and fitted", run, ToString(f.quantity)),
-                                        "t (s)", label, {measured, fitted}}));
+                                        "t [s]", label, {measured, fitted}}));
     out.push_back(WritePlot(directory, {stem + "_residual", fmt::format("{}: {} residual", run, ToString(f.quantity)),
-                                        "t (s)", label, {residual}}));
+                                        "t [s]", label, {residual}}));
   }
   return out;
 }

@@ -174,16 +174,20 @@ std::string ModesCsv(const Problem&, const ModesReport& r) {
   const auto& ref = r.reference.solution;
   const auto le = RelativeErrors(r.lumped.frequencies_Hz, ref.frequencies_Hz);
   const auto te = RelativeErrors(r.translational.frequencies_Hz, ref.frequencies_Hz);
-  std::string t = "mode,reference_hz,lumped_hz,lumped_error,translational_hz,translational_error\n";
+  // Errors in percent, as the table shows them.
+  std::string t = "mode,reference_Hz,lumped_Hz,lumped_error_percent,translational_Hz,translational_error_percent\n";
   const std::size_t rows = std::max({ref.frequencies_Hz.size(), r.lumped.frequencies_Hz.size(),
                                      r.translational.frequencies_Hz.size()});
   auto cell = [](const std::vector<double>& v, std::size_t k) {
     return k < v.size() && std::isfinite(v[k]) ? fmt::format("{:.12g}", v[k]) : std::string();
   };
+  auto percent = [](const std::vector<double>& v, std::size_t k) {
+    return k < v.size() && std::isfinite(v[k]) ? fmt::format("{:.12g}", 100.0 * v[k]) : std::string();
+  };
   for (std::size_t k = 0; k < rows; ++k)
     t += fmt::format("{},{},{},{},{},{}\n", k + 1, cell(ref.frequencies_Hz, k),
-                     cell(r.lumped.frequencies_Hz, k), cell(le, k),
-                     cell(r.translational.frequencies_Hz, k), cell(te, k));
+                     cell(r.lumped.frequencies_Hz, k), percent(le, k),
+                     cell(r.translational.frequencies_Hz, k), percent(te, k));
   return t;
 }
 
@@ -200,6 +204,7 @@ PlotOutcome PlotModeShapes(const std::string& directory, const Problem& problem,
   const int modes = std::min<int>(4, static_cast<int>(ref.frequencies_Hz.size()));
   for (int k = 0; k < modes; ++k) {
     PlotSeries line;
+    line.color = k + 1;
     line.title = fmt::format("mode {} reference {:.4g} Hz", k + 1, ref.frequencies_Hz[k]);
     const double scale = ref.z_shapes.col(k).cwiseAbs().maxCoeff();
     for (Eigen::Index i = 0; i < ref.z_shapes.rows(); ++i) {
@@ -210,6 +215,7 @@ PlotOutcome PlotModeShapes(const std::string& directory, const Problem& problem,
     if (k < r.lumped.shapes.cols()) {
       PlotSeries points;
       points.points = true;
+      points.color = k + 1;
       points.title = fmt::format("mode {} lumped {:.4g} Hz", k + 1, r.lumped.frequencies_Hz[k]);
       const double s = r.lumped.shapes.col(k).head(n).cwiseAbs().maxCoeff();
       for (int i = 0; i < n; ++i) {

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <numbers>
 #include <cmath>
 #include <set>
 #include <utility>
@@ -344,6 +345,22 @@ class Reader {
     }
   }
 
+  // A tip limit: a positive quantity (under every load case), or
+  // {"value", "load_case"} (under that one).
+  double ReadTipLimit(const JsonNode& node, QK kind, std::string* load_case) const {
+    if (problem_.load_cases.empty())
+      node.Fail("a tip limit holds under the load cases: the problem has none");
+    const bool object = node.value().is_object();
+    if (object) node.ExpectObject({"value", "load_case"});
+    const JsonNode value = object ? node.At("value") : node;
+    const double limit = value.PositiveQuantity(kind);
+    if (kind == QK::kAngle && !(limit < 0.5 * std::numbers::pi))
+      value.Fail("a tip rotation limit must be below 90 deg");
+    if (object)
+      if (auto c = node.Find("load_case")) *load_case = LoadCase(*c);
+    return limit;
+  }
+
   static double PlausibleLength(const JsonNode& node) {
     return Plausible(node, node.PositiveQuantity(QK::kLength));
   }
@@ -394,7 +411,7 @@ class Reader {
     node.ExpectObject({"stress", "brittle_safety_factor", "divergence_margin", "min_frequency",
                        "frequency_model", "max_mass", "max_weight", "envelope", "min_wall",
                        "total_length", "settle_before_window", "transient_stress",
-                       "max_failure_probability"});
+                       "max_failure_probability", "max_tip_deflection", "max_tip_rotation"});
     OptimizeConstraints& c = out_.constraints;
     if (auto s = node.Find("stress")) ReadStress(*s);
     if (auto b = node.Find("brittle_safety_factor")) {
@@ -449,6 +466,10 @@ class Reader {
     }
     if (auto f = node.Find("max_failure_probability"))
       ReadMaxFailureProbability(*f, problem_, &c);
+    if (auto t = node.Find("max_tip_deflection"))
+      c.max_tip_deflection_m = ReadTipLimit(*t, QK::kLength, &c.tip_deflection_load_case);
+    if (auto t = node.Find("max_tip_rotation"))
+      c.max_tip_rotation_rad = ReadTipLimit(*t, QK::kAngle, &c.tip_rotation_load_case);
     if (auto s = node.Find("transient_stress")) {
       c.transient_stress = s->Bool();
       if (c.transient_stress && !problem_.simulation)

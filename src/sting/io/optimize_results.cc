@@ -27,6 +27,8 @@ QK KindOf(const ConstraintValue& c) {
     case ConstraintKind::kEnvelope:
     case ConstraintKind::kLength: return QK::kLength;
     case ConstraintKind::kSettling: return QK::kTime;
+    case ConstraintKind::kTipDeflection: return QK::kLength;
+    case ConstraintKind::kTipRotation: return QK::kAngle;
     case ConstraintKind::kFailureProbability:
     case ConstraintKind::kDivergence: return QK::kDimensionless;
   }
@@ -192,7 +194,10 @@ std::vector<std::string> ReferencedFiles(const nlohmann::json& problem, const st
 
 namespace {
 
-nlohmann::json ObjectiveTermsJson(const OptimizeSettings& o, const Evaluation& e, const UnitConverter& u) {
+// Each term's physical value and the scale it is divided by in the objective
+// (objective = sum of weight * value / scale, minus for a frequency).
+nlohmann::json ObjectiveTermsJson(const OptimizeSettings& o, const Evaluation& e, const UnitConverter& u,
+                                  const std::vector<double>& scales) {
   nlohmann::json terms = nlohmann::json::array();
   for (std::size_t k = 0; k < o.objective.size(); ++k) {
     const ObjectiveTerm& t = o.objective[k];
@@ -200,6 +205,7 @@ nlohmann::json ObjectiveTermsJson(const OptimizeSettings& o, const Evaluation& e
     nlohmann::json tj = {{"type", ObjectiveName(t.kind)}, {"weight", t.weight}};
     if (k < e.terms.size()) tj["value"] = NumberOrNull(u(e.terms[k], kind));
     tj["unit"] = u.label(kind);
+    if (k < scales.size()) tj["scale"] = NumberOrNull(u(scales[k], kind));
     if (!t.load_case.empty()) tj["load_case"] = t.load_case;
     terms.push_back(tj);
   }
@@ -247,7 +253,10 @@ nlohmann::json ConstraintsJson(const Recheck& recheck, const std::vector<double>
   return cons;
 }
 
-nlohmann::json CandidatesJson(const std::vector<CandidateResult>& candidates) {
+// Each candidate with its physical objective terms (the objective itself is
+// the weighted sum of the terms over their scales: "objective_scales").
+nlohmann::json CandidatesJson(const OptimizeSettings& o, const std::vector<CandidateResult>& candidates,
+                              const UnitConverter& u, const std::vector<double>& scales) {
   nlohmann::json cands = nlohmann::json::array();
   for (const CandidateResult& c : candidates) {
     nlohmann::json cj = {{"materials", c.material_names},
@@ -260,6 +269,7 @@ nlohmann::json CandidatesJson(const std::vector<CandidateResult>& candidates) {
                          {"evaluations", c.evaluations},
                          {"active_constraints", ActiveConstraints(c.evaluation)},
                          {"interrupted", c.interrupted}};
+    cj["objective_terms"] = c.evaluation.ok ? ObjectiveTermsJson(o, c.evaluation, u, scales) : nlohmann::json::array();
     if (!c.error.empty()) cj["error"] = c.error;
     cands.push_back(cj);
   }
@@ -319,10 +329,10 @@ nlohmann::json OptimizeJson(const Problem& problem, const OptimizeResult& result
                  {"tolerance", o.solver.tolerance},
                  {"multistart", o.solver.multistart}};
   j["seconds"] = result.seconds;
-  j["objective_terms"] = ObjectiveTermsJson(o, recheck.evaluation, u);
+  j["objective_terms"] = ObjectiveTermsJson(o, recheck.evaluation, u, result.scales);
   j["variables"] = VariablesJson(o, w.x, u);
   j["constraints"] = ConstraintsJson(recheck, w.multipliers, u);
-  j["candidates"] = CandidatesJson(result.candidates);
+  j["candidates"] = CandidatesJson(o, result.candidates, u, result.scales);
   j["winner"] = result.winner;
   nlohmann::json history = nlohmann::json::array();
   for (double f : w.history) history.push_back(NumberOrNull(f));
@@ -350,12 +360,18 @@ std::string OptimizeTable(const Problem& problem, const OptimizeResult& result,
   out += fmt::format("solver status: {}\n", w.status);
   out += fmt::format("feasible (exact re-check of the written design): {}, max violation {:.3g}\n",
                      recheck.feasible ? "yes" : "NO", recheck.evaluation.max_violation);
-  out += fmt::format("objective {:.6g}", recheck.evaluation.objective);
-  for (std::size_t k = 0; k < o.objective.size() && k < recheck.evaluation.terms.size(); ++k) {
-    const QK kind = ObjectiveKindUnit(o.objective[k].kind);
-    out += fmt::format("; {} {:.6g} {}", ObjectiveName(o.objective[k].kind),
-                       u(recheck.evaluation.terms[k], kind), u.label(kind));
-  }
+  // The physical terms beside the scaled objective (sum of weight x term /
+  // scale), for the winner and each candidate.
+  auto terms = [&](const Evaluation& e) {
+    std::string t;
+    for (std::size_t k = 0; k < o.objective.size() && k < e.terms.size(); ++k) {
+      const QK kind = ObjectiveKindUnit(o.objective[k].kind);
+      t += fmt::format("; {} {:.6g} {}", ObjectiveName(o.objective[k].kind), u(e.terms[k], kind), u.label(kind));
+    }
+    return t;
+  };
+  out += fmt::format("objective {:.6g} (scaled: the sum of weight x term / scale)", recheck.evaluation.objective);
+  out += terms(recheck.evaluation);
   out += "\n\nsection  material   length      r_start     r_end       r_hole\n";
   const Problem design = [&] {
     const DesignSpace space(problem, w.materials);
@@ -379,9 +395,10 @@ std::string OptimizeTable(const Problem& problem, const OptimizeResult& result,
   }
   out += "\ncandidates:\n";
   for (const CandidateResult& c : result.candidates)
-    out += fmt::format("  {:<40} objective {:>12}  {}  {}{}\n",
+    out += fmt::format("  {:<40} objective {:>12}{}  {}  {}{}\n",
                        fmt::format("{}", fmt::join(c.material_names, "/")),
                        c.evaluation.ok ? fmt::format("{:.6g}", c.evaluation.objective) : "-",
+                       c.evaluation.ok ? terms(c.evaluation) : "",
                        c.feasible ? "feasible  " : "infeasible", c.status,
                        c.error.empty() ? "" : ": " + c.error);
   return out;
@@ -394,8 +411,8 @@ std::vector<PlotOutcome> PlotOptimum(const std::string& directory, const Problem
   PlotSpec radius;
   radius.name = "optimum_radius";
   radius.title = "Optimal sting: radius along the sting";
-  radius.x_label = fmt::format("x ({})", u.label(QK::kLength));
-  radius.y_label = fmt::format("radius ({})", u.label(QK::kLength));
+  radius.x_label = fmt::format("x [{}]", u.label(QK::kLength));
+  radius.y_label = fmt::format("radius [{}]", u.label(QK::kLength));
   PlotSeries outer{"outer radius", {}, {}}, hole{"hole", {}, {}};
   double x0 = 0.0;
   for (const Section& s : design.sections) {
@@ -425,7 +442,7 @@ std::vector<PlotOutcome> PlotOptimum(const std::string& directory, const Problem
     stress.name = "optimum_stress";
     stress.title = "Optimal sting: bending stress against the allowable";
     stress.x_label = radius.x_label;
-    stress.y_label = fmt::format("stress ({})", u.label(QK::kStress));
+    stress.y_label = fmt::format("stress [{}]", u.label(QK::kStress));
     StaticOptions so;
     const double L = design.Length();
     for (int i = 1; i < 400; ++i) so.extra_stations_m.push_back(L * i / 400.0);

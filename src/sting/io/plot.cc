@@ -85,21 +85,27 @@ PlotOutcome WritePlot(const std::string& directory, const PlotSpec& spec) {
   WriteFileAtomically(data_file, dat);
   std::string plot;
   for (std::size_t s = 0; s < spec.series.size(); ++s) {
-    plot += fmt::format("{}{} index {} using 1:2 with {} title {}", s == 0 ? "plot " : ", ",
-                        GnuplotString(data_file), s,
-                        spec.series[s].points ? "points pt 7 ps 1.2" : "lines lw 2",
-                        GnuplotString(spec.series[s].title));
+    const PlotSeries& series = spec.series[s];
+    plot += fmt::format("{}{} index {} using 1:2 with {}{} title {}", s == 0 ? "plot " : ", ",
+                        GnuplotString(data_file), s, series.points ? "points pt 7 ps 1.2" : "lines lw 2",
+                        series.color > 0 ? fmt::format(" lc {}", series.color) : std::string(),
+                        series.title.empty() ? std::string("\"\" notitle") : GnuplotString(series.title));
   }
+  // Long legend entries squeeze the plot when they stand to its right.
+  std::string key = spec.key;
+  if (key == "outside right")
+    for (const PlotSeries& series : spec.series)
+      if (series.title.size() > 32) key = "below";
   for (const auto& [terminal, extension] :
        {std::pair<std::string, std::string>{"pngcairo size 1000,600 font \"Sans,11\"", "png"},
         {"svg size 1000,600 dynamic", "svg"}}) {
     const std::string target = base.string() + "." + extension;
     const std::string tmp = target + ".tmp";
     std::string script = fmt::format(
-        "set terminal {}\nset output {}\nset title {}\nset xlabel {}\nset ylabel {}\n"
-        "set grid\nset key {}\nset zeroaxis\n{}\nset output\n",
+        "set terminal {}\nset termoption noenhanced\nset output {}\nset title {}\nset xlabel {}\nset ylabel {}\n"
+        "set grid\nset key {}\nset zeroaxis\nset offsets 0, 0, graph 0.05, graph 0.05\n{}\nset output\n",
         terminal, GnuplotString(tmp), GnuplotString(spec.title), GnuplotString(spec.x_label),
-        GnuplotString(spec.y_label), spec.key, plot);
+        GnuplotString(spec.y_label), key, plot);
     const std::string script_file = base.string() + ".gp.tmp";
     WriteFileAtomically(script_file, script);
     const std::string command = Quote(gnuplot) + " " + Quote(script_file) + " 2>/dev/null";

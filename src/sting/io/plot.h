@@ -1,6 +1,7 @@
 // Line plots through gnuplot (a Debian package): every plot writes its data
 // as CSV (series,x,y), then, when gnuplot is on the PATH, a PNG and an SVG
-// beside it. Without gnuplot the CSV is still written and the outcome says
+// beside it. Text is drawn as written (no enhanced-text markup: theta_1 is
+// not a subscript), axis labels read "name [unit]". Without gnuplot the CSV is still written and the outcome says
 // so. Each file is written atomically.
 #pragma once
 
@@ -13,6 +14,9 @@ struct PlotSeries {
   std::string title;
   std::vector<double> x, y;  // a NaN point breaks the line
   bool points = false;  // markers only (lumped stations) instead of a line
+  // gnuplot's line colour index (1, 2, ...): series that belong together
+  // (a mode's line and its lumped points) share one; 0 takes the next.
+  int color = 0;
 };
 
 struct PlotSpec {

@@ -9,6 +9,7 @@
 #include "sting/aero/aero_system.h"
 #include "sting/core/constants.h"
 #include "sting/core/errors.h"
+#include "sting/core/station.h"
 #include "sting/io/weibull_results.h"
 
 namespace sting {
@@ -415,15 +416,35 @@ std::string StaticTable(const Problem& problem, const BeamModel& model,
                      "x [" + L + "]", "z [" + L + "]", "theta [deg]",
                      "M [" + M + "]", "stress [" + S + "]", "strain", "margin",
                      "material");
+    const double length = model.length();
+    auto row = [&](const StationResult& s, int section, double stress, double allowable,
+                   const std::string& where) {
+      const double margin = Margin(allowable, stress);
+      const double E = model.section(section).material.youngs_modulus_Pa;
+      // The governing stations, marked: always in the table
+      // (StaticOptions::governing_stations).
+      const bool at_max = SameStation(s.x_m, ms.x_m, length) && section == ms.section;
+      const bool at_min = SameStation(s.x_m, mm.x_m, length) && section == mm.section;
+      const std::string mark = at_max && at_min ? "  <- max stress, min margin"
+                               : at_max         ? "  <- max stress"
+                               : at_min         ? "  <- min margin"
+                                                : "";
+      t += fmt::format("  {:>11.5g} {:>13.6g} {:>12.6g} {:>14.6g} {:>12.6g} {:>11.4e} {:>9}  {}{}{}\n",
+                       o(s.x_m, QK::kLength), o(s.deflection_m, QK::kLength),
+                       s.rotation_rad * kRadToDeg, o(s.moment_Nm, QK::kMoment),
+                       o(stress, QK::kStress), stress / E,
+                       std::isfinite(margin) ? fmt::format("{:.3f}", margin) : "-",
+                       MaterialOf(model, section), where, mark);
+    };
     for (const auto& s : c.stations) {
       if (s.on_sting) {
-        const double margin = Margin(s.allowable_Pa, s.stress_Pa);
-        t += fmt::format("  {:>11.5g} {:>13.6g} {:>12.6g} {:>14.6g} {:>12.6g} {:>11.4e} {:>9}  {}\n",
-                         o(s.x_m, QK::kLength), o(s.deflection_m, QK::kLength),
-                         s.rotation_rad * kRadToDeg, o(s.moment_Nm, QK::kMoment),
-                         o(s.stress_Pa, QK::kStress), s.strain,
-                         std::isfinite(margin) ? fmt::format("{:.3f}", margin) : "-",
-                         MaterialOf(model, s.section));
+        // A joint reports the root-side section; where an extreme is on the
+        // model side of it, that side gets a row of its own.
+        for (const StressExtreme* e : {&ms, &mm})
+          if (SameStation(s.x_m, e->x_m, length) && e->section != s.section &&
+              (e == &ms || mm.section != ms.section || !SameStation(ms.x_m, mm.x_m, length)))
+            row(s, e->section, e->stress_Pa, e->allowable_Pa, " (model side)");
+        row(s, s.section, s.stress_Pa, s.allowable_Pa, "");
       } else {
         t += fmt::format("  {:>11.5g} {:>13.6g} {:>12.6g} {:>14.6g} {:>12} {:>11} {:>9}  {}\n",
                          o(s.x_m, QK::kLength), o(s.deflection_m, QK::kLength),
@@ -437,12 +458,82 @@ std::string StaticTable(const Problem& problem, const BeamModel& model,
   return t;
 }
 
+std::string CsvName(const std::string& name, const std::string& unit_label) {
+  if (unit_label.empty()) return name;
+  std::string unit;
+  for (const char ch : unit_label) {
+    if (ch == '*')
+      unit += '_';
+    else if (ch == '/')
+      unit = unit == "1" ? "per_" : unit + "_per_";  // 1/s -> per_s
+    else if (ch != '^' && ch != ' ')
+      unit += ch;
+  }
+  return name + "_" + unit;
+}
+
+std::vector<PlotOutcome> PlotStatic(const std::string& directory, const Problem& problem,
+                                    const BeamModel& model, const std::vector<LoadCase>& cases) {
+  const Out o{problem.units};
+  const double L = model.length();
+  // 400 stations along the sting, and each joint from both sides (the
+  // stress jumps there with the section).
+  StaticOptions so;
+  for (int i = 0; i <= 400; ++i) so.extra_stations_m.push_back(L * i / 400.0);
+  for (int k = 1; k < model.section_count(); ++k) {
+    const double xj = model.section_start(k);
+    so.extra_stations_m.push_back(xj - 1e-9 * L);
+    so.extra_stations_m.push_back(xj + 1e-9 * L);
+  }
+  const std::string x_label = fmt::format("x [{}] (model end at 0, root at the right)", o.label(QK::kLength));
+  PlotSpec deflection{"static_deflection", "Deflection along the sting", x_label,
+                      fmt::format("z [{}]", o.label(QK::kLength)), {}};
+  PlotSpec moment{"static_moment", "Bending moment along the sting", x_label,
+                  fmt::format("M [{}]", o.label(QK::kMoment)), {}};
+  PlotSpec stress{"static_stress", "Outer-fibre bending stress against the allowable", x_label,
+                  fmt::format("stress [{}]", o.label(QK::kStress)), {}};
+  PlotSeries allowable{"allowable (yield / safety factor)", {}, {}, false, 0};
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    const StaticResult r = SolveLoadCase(problem, model, cases[c], so);
+    const int color = static_cast<int>(c) + 1;
+    PlotSeries z{cases[c].name, {}, {}, false, color}, m{cases[c].name, {}, {}, false, color};
+    const StressExtreme& mm = r.min_margin;
+    PlotSeries sigma{fmt::format("{} (min margin {} at x = {:.4g} {}, {})", cases[c].name,
+                                 std::isfinite(mm.margin) ? fmt::format("{:+.3f}", mm.margin) : "none",
+                                 o(mm.x_m, QK::kLength), o.label(QK::kLength), MaterialOf(model, mm.section)),
+                     {}, {}, false, color};
+    for (const StationResult& st : r.stations) {
+      if (!st.on_sting) continue;
+      z.x.push_back(o(st.x_m, QK::kLength));
+      z.y.push_back(o(st.deflection_m, QK::kLength));
+      m.x.push_back(z.x.back());
+      m.y.push_back(o(st.moment_Nm, QK::kMoment));
+      sigma.x.push_back(z.x.back());
+      sigma.y.push_back(o(st.stress_Pa, QK::kStress));
+      if (c == 0) {
+        allowable.x.push_back(z.x.back());
+        allowable.y.push_back(o(st.allowable_Pa, QK::kStress));
+      }
+    }
+    deflection.series.push_back(z);
+    moment.series.push_back(m);
+    stress.series.push_back(sigma);
+  }
+  allowable.color = static_cast<int>(cases.size()) + 1;
+  stress.series.push_back(allowable);
+  stress.key = "below";
+  std::vector<PlotOutcome> out;
+  for (const PlotSpec* spec : {&deflection, &moment, &stress}) out.push_back(WritePlot(directory, *spec));
+  return out;
+}
+
 std::string StaticCsv(const Problem& problem, const BeamModel& model,
                       const std::vector<StaticResult>& cases) {
   const Out o{problem.units};
   std::string t = fmt::format(
-      "case,x_{0},deflection_{0},rotation_deg,moment_{1},shear_{2},stress_{3},strain,allowable_{3},margin,material\n",
-      o.label(QK::kLength), o.label(QK::kMoment), o.label(QK::kForce), o.label(QK::kStress));
+      "case,{},{},rotation_deg,{},{},{},strain,{},margin,material\n", o.csv("x", QK::kLength),
+      o.csv("deflection", QK::kLength), o.csv("moment", QK::kMoment), o.csv("shear", QK::kForce),
+      o.csv("stress", QK::kStress), o.csv("allowable", QK::kStress));
   auto quote = [](const std::string& s) {
     std::string q = "\"";
     for (char ch : s) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
@@ -560,9 +651,8 @@ std::string InfluenceCsv(const Problem& problem, const InfluenceResult& r,
   const Out o{problem.units};
   const int n = static_cast<int>(r.stations_m.size());
   const Eigen::MatrixXd C = FlexibilityInUnits(r.C, problem.units);
-  std::string t = fmt::format("i,x_{},mass_{},Iy_{},CTF_ii,CTM_ii,CAF_ii,CAM_ii,label\n",
-                              o.label(QK::kLength), o.label(QK::kMass),
-                              o.label(QK::kMassInertia));
+  std::string t = fmt::format("i,{},{},{},CTF_ii,CTM_ii,CAF_ii,CAM_ii,label\n", o.csv("x", QK::kLength),
+                              o.csv("mass", QK::kMass), o.csv("Iy", QK::kMassInertia));
   for (int i = 0; i < n; ++i) {
     const bool has_lump = static_cast<int>(lumps.size()) == n;
     t += fmt::format("{},{:.17g},{},{},{:.17g},{:.17g},{:.17g},{:.17g},\"{}\"\n", i + 1,

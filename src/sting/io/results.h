@@ -11,9 +11,16 @@
 #include "sting/beam/lumping.h"
 #include "sting/beam/rayleigh.h"
 #include "sting/beam/statics.h"
+#include "sting/io/plot.h"
 #include "sting/model/problem.h"
 
 namespace sting {
+
+// The one header style of every CSV the program writes: `name_unit`, the
+// unit as an identifier (lbf*in -> lbf_in, lbf*s^2/in -> lbf_s2_per_in,
+// 1/s -> per_s), so that pandas, MATLAB's readtable and Excel keep the
+// names as written; `name` alone for a dimensionless column.
+std::string CsvName(const std::string& name, const std::string& unit_label);
 
 // SI values in a file's unit system: o(value_si, kind) and o.label(kind).
 struct UnitConverter {
@@ -22,6 +29,8 @@ struct UnitConverter {
     return si / SystemUnit(units, kind).to_si;
   }
   std::string label(QuantityKind kind) const { return SystemUnit(units, kind).label; }
+  // A CSV column of this kind: "name_unit" (CsvName).
+  std::string csv(const std::string& name, QuantityKind kind) const { return CsvName(name, label(kind)); }
 };
 
 // A number, or null when it is not finite (no divergence, no margin).
@@ -51,6 +60,11 @@ std::string StaticTable(const Problem& problem, const BeamModel& model,
                         const RayleighResult& rayleigh);
 std::string StaticCsv(const Problem& problem, const BeamModel& model,
                       const std::vector<StaticResult>& cases);
+// `sting static --plot DIR` (the report's Fig. 3): deflection, bending
+// moment, and stress against the allowable along the sting, one line per
+// load case (the governing margin of each in its legend).
+std::vector<PlotOutcome> PlotStatic(const std::string& directory, const Problem& problem,
+                                    const BeamModel& model, const std::vector<LoadCase>& cases);
 
 // `sting influence`. Lumps may be empty (user-chosen stations).
 nlohmann::json InfluenceJson(const Problem& problem,

@@ -9,6 +9,7 @@
 #include <map>
 #include <sstream>
 
+#include "sting/io/results.h"
 #include "sting/study/pareto.h"
 #include "sting/study/sensitivity.h"
 
@@ -48,13 +49,26 @@ std::string FileStem(const std::string& text) {
 }  // namespace
 
 std::string StudyCsv(const Study& study, const std::vector<CaseRecord>& records) {
+  // A factor with a unit whose every level is a quantity: numbers in that
+  // unit, the unit in the header (pointer_unit, results.h CsvName).
+  std::vector<bool> in_unit(study.factors.size(), false);
+  for (std::size_t k = 0; k < study.factors.size(); ++k) {
+    const StudyFactor& f = study.factors[k];
+    in_unit[k] = !f.unit.empty() && std::all_of(records.begin(), records.end(), [&](const CaseRecord& r) {
+      return FactorNumber(f, r.factors[k], study.units).has_value();
+    });
+  }
   std::string out = "case";
-  for (const auto& f : study.factors) out += "," + CsvField(f.pointer);
+  for (std::size_t k = 0; k < study.factors.size(); ++k)
+    out += "," + CsvField(in_unit[k] ? CsvName(study.factors[k].pointer, study.factors[k].unit)
+                                     : study.factors[k].pointer);
   for (const auto& r : study.responses) out += "," + CsvField(r.name);
   out += ",feasible,status\n";
   for (const auto& rec : records) {
     out += fmt::format("{}", rec.index);
-    for (const auto& v : rec.factors) out += "," + CsvValue(v);
+    for (std::size_t k = 0; k < rec.factors.size(); ++k)
+      out += "," + (in_unit[k] ? fmt::format("{:.17g}", *FactorNumber(study.factors[k], rec.factors[k], study.units))
+                               : CsvValue(rec.factors[k]));
     for (const auto& v : rec.responses) out += "," + CsvValue(v);
     out += fmt::format(",{},{}\n", rec.feasible ? "true" : "false", CsvField(rec.status));
   }
@@ -167,35 +181,45 @@ std::vector<PlotOutcome> PlotStudy(const std::string& directory, const Study& st
   };
   for (std::size_t k = 0; k < study.factors.size(); ++k) {
     if (!numeric_factor(k)) continue;
-    // Series by the first other factor with few levels (materials against
-    // model weight, the report's Fig. 4).
-    std::optional<std::size_t> group;
+    // One line per combination of the other factors' levels (materials
+    // against model weight, the report's Fig. 4), so that a line is a slice
+    // in this factor alone; a Latin hypercube's cases share no levels and
+    // are points.
+    const bool scattered = study.design == "lhs";
+    std::vector<std::size_t> others;
     for (std::size_t g = 0; g < study.factors.size(); ++g)
-      if (g != k && distinct(g) >= 2 && distinct(g) <= 8) {
-        group = g;
-        break;
-      }
+      if (g != k && distinct(g) >= 2) others.push_back(g);
+    auto group_name = [&](const CaseRecord& rec) {
+      if (scattered || others.empty()) return std::string("cases");
+      std::string name;
+      for (std::size_t g : others)
+        name += fmt::format("{}{} = {}", name.empty() ? "" : ", ", study.factors[g].pointer, LevelText(rec.factors[g]));
+      return name;
+    };
     for (std::size_t i = 0; i < study.responses.size(); ++i) {
       std::map<std::string, std::vector<std::pair<double, double>>> series;
       for (const auto& rec : records) {
         if (!rec.ok) continue;
         const auto y = ResponseNumber(rec.responses[i]);
         if (!y || !std::isfinite(*y)) continue;
-        const std::string name =
-            group ? fmt::format("{} = {}", study.factors[*group].pointer, LevelText(rec.factors[*group])) : "cases";
-        series[name].emplace_back(*FactorNumber(study.factors[k], rec.factors[k], study.units), *y);
+        series[group_name(rec)].emplace_back(*FactorNumber(study.factors[k], rec.factors[k], study.units), *y);
       }
       if (series.empty()) continue;
       PlotSpec spec;
       spec.name = FileStem(study.responses[i].name + "_vs_" + study.factors[k].pointer);
       spec.title = fmt::format("{} against {}", study.responses[i].name, study.factors[k].pointer);
-      spec.x_label = study.factors[k].pointer + (study.factors[k].unit.empty() ? "" : " (" + study.factors[k].unit + ")");
+      spec.x_label = study.factors[k].pointer + (study.factors[k].unit.empty() ? "" : " [" + study.factors[k].unit + "]");
       spec.y_label = study.responses[i].name;
+      // More lines than a legend can name: the lines alone, said in the title.
+      if (series.size() > 12) {
+        spec.key = "off";
+        spec.title += fmt::format(" ({} lines, one per combination of the other factors)", series.size());
+      }
       for (auto& [name, pts] : series) {
         std::sort(pts.begin(), pts.end());
         PlotSeries s;
         s.title = name;
-        s.points = study.design == "lhs";
+        s.points = scattered || pts.size() == 1;
         for (const auto& [x, y] : pts) s.x.push_back(x), s.y.push_back(y);
         spec.series.push_back(std::move(s));
       }

@@ -133,12 +133,13 @@ std::string SimulateTable(const Problem& problem, const BeamModel& model,
 
 std::string SimulateCsv(const Problem& problem, const TransientResult& r) {
   const Units o{problem.units};
-  const std::string L = o.label(QK::kLength);
-  std::string c = fmt::format(
-      "t [s],theta_1_deg,z_1 [{0}],alpha_T_1_deg,alpha_plunge_1_deg,z_nose [{0}],root_moment "
-      "[{1}],max_stress [{2}]",
-      L, o.label(QK::kMoment), o.label(QK::kStress));
-  for (int i = 1; i <= r.n; ++i) c += fmt::format(",z_{} [{}],theta_{}_deg", i, L, i);
+  // The model's z_1 and theta_1 lead; the other lumps follow (each column
+  // once).
+  std::string c = fmt::format("t_s,theta_1_deg,{},alpha_T_1_deg,alpha_plunge_1_deg,{},{},{}",
+                              o.csv("z_1", QK::kLength), o.csv("z_nose", QK::kLength),
+                              o.csv("root_moment", QK::kMoment), o.csv("max_stress", QK::kStress));
+  for (int i = 2; i <= r.n; ++i)
+    c += fmt::format(",{},theta_{}_deg", o.csv(fmt::format("z_{}", i), QK::kLength), i);
   c += "\n";
   for (std::size_t k = 0; k < r.t.size(); ++k) {
     const auto& q = r.q[k];
@@ -146,7 +147,7 @@ std::string SimulateCsv(const Problem& problem, const TransientResult& r) {
                      q(r.n) * kRadToDeg, o(q(0), QK::kLength), r.alpha_T1[k] * kRadToDeg,
                      r.alpha_plunge1[k] * kRadToDeg, o(r.z_nose[k], QK::kLength),
                      o(r.root_moment[k], QK::kMoment), o(r.max_stress[k], QK::kStress));
-    for (int i = 0; i < r.n; ++i)
+    for (int i = 1; i < r.n; ++i)
       c += fmt::format(",{:.9g},{:.9g}", o(q(i), QK::kLength), q(r.n + i) * kRadToDeg);
     c += "\n";
   }
@@ -164,7 +165,7 @@ std::vector<PlotOutcome> PlotSimulation(const std::string& directory, const Prob
     spec.title = title;
     spec.x_label = "t [s]";
     spec.y_label = y_label;
-    PlotSeries trace{title, {}, {}, false};
+    PlotSeries trace{title, {}, {}, false, 1};
     for (std::size_t k = 0; k < r.t.size(); ++k) {
       trace.x.push_back(r.t[k]);
       trace.y.push_back(r.q[k](dof) * scale);
@@ -172,10 +173,12 @@ std::vector<PlotOutcome> PlotSimulation(const std::string& directory, const Prob
     spec.series.push_back(trace);
     const double m = s.mean * scale, a = s.oscillation_amplitude * scale;
     if (std::isfinite(m))
-      spec.series.push_back({"window mean", {r.window.first, r.window.second}, {m, m}, false});
+      spec.series.push_back({"window mean", {r.window.first, r.window.second}, {m, m}, false, 2});
     if (std::isfinite(m) && std::isfinite(a)) {
-      spec.series.push_back({"envelope", {r.window.first, r.window.second}, {m + a, m + a}, false});
-      spec.series.push_back({"", {r.window.first, r.window.second}, {m - a, m - a}, false});
+      // Both lines of the envelope in one colour under one legend entry.
+      spec.series.push_back({"envelope: mean +- oscillation amplitude", {r.window.first, r.window.second},
+                             {m + a, m + a}, false, 3});
+      spec.series.push_back({"", {r.window.first, r.window.second}, {m - a, m - a}, false, 3});
     }
     out.push_back(WritePlot(directory, spec));
   };

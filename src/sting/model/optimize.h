@@ -91,6 +91,12 @@ struct OptimizeConstraints {
   // under each of these load cases (all when empty) at most this.
   std::optional<double> max_failure_probability;
   std::vector<std::string> failure_probability_load_cases;
+  // |z(0)| and |theta(0)| at the tip at most these, under the named load
+  // case or every load case (tip_load_case empty).
+  std::optional<double> max_tip_deflection_m;
+  std::string tip_deflection_load_case;
+  std::optional<double> max_tip_rotation_rad;
+  std::string tip_rotation_load_case;
 };
 
 // Per-section material candidates, resolved from the library (with the

@@ -17,6 +17,7 @@
 #include "sting/beam/modes.h"
 #include "sting/beam/statics.h"
 #include "sting/core/errors.h"
+#include "sting/core/progress.h"
 #include "sting/dynamics/transient.h"
 #include "sting/optimize/failure_constraint.h"
 
@@ -34,6 +35,8 @@ const char* ToString(ConstraintKind k) {
     case ConstraintKind::kDivergence: return "divergence";
     case ConstraintKind::kSettling: return "run_time";  // the transient's, as named in the results
     case ConstraintKind::kTransientStress: return "run_time";
+    case ConstraintKind::kTipDeflection: return "tip_deflection";
+    case ConstraintKind::kTipRotation: return "tip_rotation";
   }
   return "?";
 }
@@ -333,6 +336,9 @@ class StaticSolutions {
   std::vector<std::pair<std::string, StaticResult>> solved_;
 };
 
+void StressRowsOf(const std::vector<std::string>& stress_cases, StaticSolutions& statics,
+                  std::vector<ConstraintValue>& rows);
+
 // The bending-stress rows: each section's largest stress over its
 // allowable, in each stress load case (all of them unless named).
 void StressRows(const Problem& p, const OptimizeSettings& o, StaticSolutions& statics,
@@ -345,6 +351,37 @@ void StressRows(const Problem& p, const OptimizeSettings& o, StaticSolutions& st
   if (stress_cases.empty())
     for (const auto& c : p.load_cases) stress_cases.push_back(c.name);
   for (const auto& name : stress_cases) statics.Of(name);
+  StressRowsOf(stress_cases, statics, rows);
+}
+
+// The tip rows: |z(0)| / limit - 1 and |theta(0)| / limit - 1 under the
+// named load case or each of them.
+void TipRows(const Problem& p, const OptimizeConstraints& oc, StaticSolutions& statics,
+             std::vector<ConstraintValue>& rows) {
+  auto add = [&](ConstraintKind kind, double limit, const std::string& only) {
+    for (const auto& lc : p.load_cases) {
+      if (!only.empty() && lc.name != only) continue;
+      const StaticResult& r = statics.Of(lc.name);
+      const bool z = kind == ConstraintKind::kTipDeflection;
+      ConstraintValue c;
+      c.name = fmt::format("{}[{}]", z ? "tip_deflection" : "tip_rotation", lc.name);
+      c.kind = kind;
+      c.quantity = std::fabs(z ? r.tip_deflection_m : r.tip_rotation_rad);
+      c.limit = limit;
+      c.value = c.quantity / limit - 1.0;
+      c.at_x_m = 0.0;
+      c.load_case = lc.name;
+      rows.push_back(c);
+    }
+  };
+  if (oc.max_tip_deflection_m)
+    add(ConstraintKind::kTipDeflection, *oc.max_tip_deflection_m, oc.tip_deflection_load_case);
+  if (oc.max_tip_rotation_rad)
+    add(ConstraintKind::kTipRotation, *oc.max_tip_rotation_rad, oc.tip_rotation_load_case);
+}
+
+void StressRowsOf(const std::vector<std::string>& stress_cases, StaticSolutions& statics,
+                  std::vector<ConstraintValue>& rows) {
   for (const auto& name : stress_cases) {
     const StaticResult& r = statics.Of(name);
     for (const StressExtreme& s : r.section_max) {
@@ -477,6 +514,7 @@ Evaluation Evaluator::AnalyseProblem(Problem p) const {
     const BeamModel model(p);
     StaticSolutions statics(p, model);
     StressRows(p, o, statics, e.constraints);
+    TipRows(p, oc, statics, e.constraints);
     for (FailureConstraintRow& row : FailureProbabilityConstraint(p, model, oc))
       e.constraints.push_back(std::move(row.value));
     const FirstFrequencies f = SolveFirstFrequencies(p, model, o);
@@ -565,6 +603,15 @@ Evaluation Evaluator::Evaluate(const Eigen::VectorXd& x) {
     best_f_ = e.objective;
     best_e_ = e;
   }
+  // `sting optimize --progress` (progress.h): this material assignment's
+  // evaluations, its objective (scaled, as minimised) and worst violation.
+  if (ProgressWanted())
+    ReportProgress([&] {
+      return fmt::format("{}: evaluation {}, objective {:.6g}, worst violation {:.3g}, best feasible {}",
+                         fmt::join(space_.MaterialNames(), "/"), evaluations_, e.objective,
+                         std::max(e.max_violation, 0.0),
+                         best_x_ ? fmt::format("{:.6g}", best_f_) : std::string("none yet"));
+    });
   return e;
 }
 

@@ -49,6 +49,8 @@ enum class ConstraintKind {
   kDivergence,          // the divergence margin
   kSettling,            // the transient settles before its window
   kTransientStress,     // the transient's least stress margin
+  kTipDeflection,       // a load case's |z| at the tip
+  kTipRotation,         // a load case's |theta| at the tip
 };
 const char* ToString(ConstraintKind k);
 

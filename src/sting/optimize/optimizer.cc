@@ -508,6 +508,7 @@ OptimizeResult Optimize(const Problem& problem) {
   OptimizeResult result;
   const std::vector<int> own = OwnMaterials(problem);
   const std::vector<double> scales = ObjectiveScales(problem);
+  result.scales = scales;
   long total = 1;
   for (const auto& c : o.materials)
     total = std::min(total * static_cast<long>(c.candidates.size()), 1L << 40);

@@ -63,6 +63,9 @@ struct OptimizeResult {
   std::optional<GradientCheck> gradient_check;
   long evaluations = 0;
   double seconds = 0.0;
+  // One per objective term, in the term's SI unit: the objective minimised
+  // is the sum of weight * term / scale (ObjectiveScales).
+  std::vector<double> scales;
   bool interrupted = false;  // Ctrl-C: the finished candidates and the best so far
 };
 

@@ -12,7 +12,9 @@
 // Flexibility: C_ij = int m_i m_j / EI dx (+ joint springs, fixed), linear in
 // 1/EI, so dC/dp = int m_i m_j d(1/EI)/dp dx (WeightedFlexibility).
 // Tip deflection and rotation under fixed loads: the tip row of C (stations
-// 0 and the load points) times the loads, so dz = dC(0, .) loads.
+// 0 and the load points) times the loads, so dz = dC(0, .) loads; the same
+// for the max_tip_deflection and max_tip_rotation rows |v| / limit - 1:
+// d = sign(v) dv / limit.
 // Stress at the section's maximum x* (envelope theorem: x* moves, but the
 // maximum's derivative is the partial one there): sigma = |M| r / I with M
 // fixed, d sigma / dp = sigma (dr/dp / r - dI/dp / I).
@@ -236,6 +238,23 @@ std::vector<TipRow> TipRows(const Problem& p, const BeamModel& model, const Opti
   return tips;
 }
 
+// The tip row of a max_tip_deflection / max_tip_rotation constraint row
+// (not ok for other rows, or a load case whose loads move with the design).
+TipRow ConstraintTip(const Problem& p, const BeamModel& model, const ConstraintValue& c) {
+  TipRow tip;
+  if (c.kind != ConstraintKind::kTipDeflection && c.kind != ConstraintKind::kTipRotation) return tip;
+  const LoadCase* lc = FindLoadCase(p, c.load_case);
+  if (!lc || !TipLoads(p, *lc, &tip.stations, &tip.loads)) return tip;
+  const Eigen::MatrixXd C = FlexibilityMatrix(model, tip.stations);
+  const auto ns = static_cast<Eigen::Index>(tip.stations.size());
+  tip.z = C.row(0).dot(tip.loads);
+  tip.theta = C.row(ns).dot(tip.loads);
+  const double v = c.kind == ConstraintKind::kTipDeflection ? tip.z : tip.theta;
+  // The same number as the statics, or no analytic row.
+  tip.ok = std::fabs(std::fabs(v) - c.quantity) <= 1e-8 * std::max(c.quantity, 1e-30);
+  return tip;
+}
+
 // The lumped first frequency f = sqrt(lambda)/(2 pi) and its derivative
 // (the header's d lambda formula).
 class LumpedFrequencySensitivity {
@@ -416,6 +435,8 @@ void Evaluator::AnalyticGradients(const Eigen::VectorXd& x, const Evaluation& e,
   std::vector<Fields> driven;
   for (int i = 0; i < n; ++i) driven.push_back(space_.driven(i));
   const std::vector<FailureConstraintRow> failure = FailureProbabilityConstraint(p, model, oc, &driven);
+  std::vector<TipRow> constraint_tips;
+  for (const ConstraintValue& c : e.constraints) constraint_tips.push_back(ConstraintTip(p, model, c));
 
   for (int i = 0; i < n; ++i) {
     const Fields& fields = space_.driven(i);
@@ -462,6 +483,19 @@ void Evaluator::AnalyticGradients(const Eigen::VectorXd& x, const Evaluation& e,
         case ConstraintKind::kTransientStress:
           ok = false;  // the transient's: by differences
           break;
+        case ConstraintKind::kTipDeflection:
+        case ConstraintKind::kTipRotation: {
+          // g = |v| / limit - 1, v = C(tip, .) loads: dg = sign(v) dC(tip, .) loads / limit.
+          const TipRow& tip = constraint_tips[j];
+          ok = tip.ok;
+          if (!ok) break;
+          const Eigen::MatrixXd dC = WeightedFlexibility(model, tip.stations, weight);
+          const bool is_z = c.kind == ConstraintKind::kTipDeflection;
+          const double value = is_z ? tip.z : tip.theta;
+          const double dvalue = dC.row(is_z ? 0 : static_cast<Eigen::Index>(tip.stations.size())).dot(tip.loads);
+          v = (value < 0 ? -dvalue : dvalue) / c.limit;
+          break;
+        }
       }
       if (ok) {
         (*J)(static_cast<Eigen::Index>(j), i) = v;
