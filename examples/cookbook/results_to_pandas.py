@@ -35,8 +35,8 @@ with tempfile.TemporaryDirectory() as work:
     sting("study", "examples/fig4_materials.study.json", "--out", os.path.join(work, "fig4"), "--quiet")
     cases = pd.read_csv(os.path.join(work, "fig4", "results.csv"))
     cases = cases[cases["status"] == "ok"]  # a failed case has empty cells (NaN)
-    # A factor with a unit is written with it ("100 lbf"): keep the number.
-    cases["weight_lbf"] = cases["/masses/0/weight"].str.split().str[0].astype(float)
+    # A factor with a unit is a number in that unit, the unit in its header.
+    cases = cases.rename(columns={"/masses/0/weight_lbf": "weight_lbf"})
     cases["materials"] = cases["/sting/sections/0/material"] + "/" + cases["/sting/sections/1/material"]
     fig4 = cases.pivot(index="weight_lbf", columns="materials", values="modes.reference.frequencies_hz[0]")
     print("\nlowest frequency, Hz (forward frustum/flare and root):")
