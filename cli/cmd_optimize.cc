@@ -122,12 +122,12 @@ void SetupOptimize(CLI::App& app, Runner* runner) {
   sub->add_option("--library", options->library, "nlopt or ipopt (overrides solver.library)");
   sub->add_option("--algorithm", options->algorithm,
                   "NLopt algorithm: LD_SLSQP, LD_MMA, LD_CCSAQ, LN_COBYLA, GN_ISRES");
-  sub->add_option("--starts", options->starts,
+  CLI::Option* starts = sub->add_option("--starts", options->starts,
                   "Starting points per material assignment: the design's own and N - 1 random (overrides "
                   "solver.multistart + 1)")
       ->type_name("N")
       ->check(CLI::Range(1, 1001));
-  AddDeprecated<int>(sub, "--multistart", "--starts N + 1", [options = options](const int& n) {
+  AddDeprecated<int>(sub, "--multistart", "--starts N + 1", starts, [options = options](const int& n) {
     if (n < 0 || n > 1000) throw InputError("", "--multistart", fmt::format("{} is not in [0, 1000]", n));
     options->starts = n + 1;
   });

@@ -194,7 +194,9 @@ int RunStudyCommand(const StudyCommandOptions& options) {
   // The plots' folder may lie inside --out, made with it.
   if (!options.plot.empty()) outputs.push_back({"--plot", options.plot, Output::Kind::kFolderTree});
   CheckOutputs(outputs, StudyInputs(study));
-  if (options.force) CheckForcedFolder(out);
+  if (options.force && !options.merge.empty())
+    throw InputError("", "--force", "--force runs anew: it takes no --merge");
+  if (options.force) CheckForcedFolder(out, options.plot, StudyInputs(study));
   if (!options.merge.empty()) return MergeFolders(study, options, out);
 
   StudyRunOptions run;
@@ -204,6 +206,8 @@ int RunStudyCommand(const StudyCommandOptions& options) {
   run.shards = shards;
   run.resume = options.resume;
   run.force = options.force;
+  run.plot_dir = options.plot;
+  run.inputs = StudyInputs(study);
   run.progress = !options.quiet && (options.progress || (::isatty(2) != 0 && CurrentCapture() == nullptr));
   std::vector<CaseRecord> records;
   // Ctrl-C or SIGTERM: no more cases are handed out; the finished ones stay.
@@ -261,6 +265,7 @@ void SetupStudy(CLI::App& app, Runner* runner) {
   AddProgress(sub, options.get(), "The progress bar");
   sub->callback([options, plot, runner] {
     if (plot->count() > 0 && options->plot.empty()) {
+      // (CLI11 gives a bare --plot and --plot "" alike: both are the old flag.)
       PrintMessage("warning: a bare --plot is deprecated and goes in version 0.3: use --plot DIR");
       options->plot_bare = true;
     }

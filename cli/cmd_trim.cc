@@ -58,7 +58,7 @@ int RunTrim(const TrimCommandOptions& options) {
     if (!(request.q_inf_Pa > 0.0))
       throw InputError("", "--target-normal-force", "a normal force needs a dynamic pressure above zero (--q)");
     try {
-      request.target_alpha_T_rad = AlphaForNormalForce(aero.bodies.front(), request.q_inf_Pa, n);
+      request.target_alpha_T_rad = AlphaForNormalForce(aero.bodies.front(), request.q_inf_Pa, n, units);
     } catch (const NumericalError& e) {
       throw InputError("", "--target-normal-force", e.what());
     }

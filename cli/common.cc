@@ -226,10 +226,10 @@ void AddPlot(CLI::App* sub, CommonOptions* options, const std::string& help) {
 }
 
 void AddJobs(CLI::App* sub, int* jobs, const std::string& what) {
-  sub->add_option("--jobs", *jobs, what + " in parallel (default 0: every CPU this process may use)")
-      ->type_name("N")
-      ->check(CLI::Range(0, 1024));
-  AddDeprecated<int>(sub, "--threads", "--jobs", [jobs](const int& n) {
+  CLI::Option* option = sub->add_option("--jobs", *jobs, what + " in parallel (default 0: every CPU this process may use)")
+                            ->type_name("N")
+                            ->check(CLI::Range(0, 1024));
+  AddDeprecated<int>(sub, "--threads", "--jobs", option, [jobs](const int& n) {
     if (n < 0 || n > 1024) throw InputError("", "--threads", fmt::format("{} is not in [0, 1024]", n));
     *jobs = n;
   });

@@ -127,11 +127,13 @@ void AddJobs(CLI::App* sub, int* jobs, const std::string& what);
 
 // An old spelling `name` of `replacement`, hidden from the help and read
 // until version 0.3 with a warning on standard error; `apply` stores the
-// value (converted where the meaning changed).
+// value (converted where the meaning changed). Given together with
+// `replacement_option` it is a usage error (which of the two would win is
+// not the order on the line).
 template <class T>
-void AddDeprecated(CLI::App* sub, const std::string& name, const std::string& replacement,
-                   std::function<void(const T&)> apply) {
-  sub->add_option_function<T>(
+CLI::Option* AddDeprecated(CLI::App* sub, const std::string& name, const std::string& replacement,
+                           CLI::Option* replacement_option, std::function<void(const T&)> apply) {
+  return sub->add_option_function<T>(
          name,
          [name, replacement, apply](const T& value) {
            PrintMessage(fmt::format("warning: {} is deprecated and goes in version 0.3: use {}", name,
@@ -139,7 +141,8 @@ void AddDeprecated(CLI::App* sub, const std::string& name, const std::string& re
            apply(value);
          },
          "")
-      ->group("");
+      ->group("")
+      ->excludes(replacement_option);
 }
 
 // --quiet and --progress of a long command: progress on standard error when

@@ -545,4 +545,30 @@ TEST(Trim, AxialFollowerForceConvergesToBeamColumn) {
 }
 
 }  // namespace
+// The angle of attack of a normal force (trim --target-normal-force):
+// N = q S C_N(alpha). Linear form: N / (q S C_N_alpha). A table of linear
+// pieces: the root within its piece, a table's end value itself, the root
+// nearest zero where two exist, and no root beyond the table's range.
+TEST(AlphaForNormalForce, InvertsTheNormalForceCurve) {
+  constexpr double kDegree = 3.14159265358979323846 / 180.0;
+  AeroBody b;
+  b.area_m2 = 0.5;
+  b.normal.slope_per_rad = 2.0;
+  const double q = 1000.0;
+  EXPECT_NEAR(AlphaForNormalForce(b, q, 100.0, UnitSystem::kSI), 100.0 / (q * 0.5 * 2.0), 1e-15);
+  EXPECT_THROW(AlphaForNormalForce(b, q, 1e6, UnitSystem::kSI), NumericalError);
+  b.normal.alpha_rad = {-10 * kDegree, 0.0, 30 * kDegree};
+  b.normal.value = {-0.4, 0.0, 1.2};
+  EXPECT_NEAR(AlphaForNormalForce(b, q, q * 0.5 * 0.6, UnitSystem::kSI), 15 * kDegree, 1e-12);
+  EXPECT_NEAR(AlphaForNormalForce(b, q, q * 0.5 * 1.2, UnitSystem::kSI), 30 * kDegree, 1e-12);
+  EXPECT_NEAR(AlphaForNormalForce(b, q, q * 0.5 * -0.4, UnitSystem::kSI), -10 * kDegree, 1e-12);
+  EXPECT_NEAR(AlphaForNormalForce(b, q, 0.0, UnitSystem::kSI), 0.0, 1e-15);
+  EXPECT_THROW(AlphaForNormalForce(b, q, q * 0.5 * 1.3, UnitSystem::kSI), NumericalError);
+  // A stall: C_N rises to 1.2 at 30 deg, falls to 0.6 at 60 deg; 0.9 is
+  // reached at 22.5 and 45 deg, and the trim takes the nearer.
+  b.normal.alpha_rad = {0.0, 30 * kDegree, 60 * kDegree};
+  b.normal.value = {0.0, 1.2, 0.6};
+  EXPECT_NEAR(AlphaForNormalForce(b, q, q * 0.5 * 0.9, UnitSystem::kSI), 22.5 * kDegree, 1e-12);
+}
+
 }  // namespace sting

@@ -678,6 +678,8 @@ TEST(StudyCli, JobsZeroFollowsTheAffinityMask) {
   EXPECT_EQ(json::parse(ReadText(dir.path() / "one/results.json"))["jobs"], 1);
   ASSERT_EQ(RunSting("study s.json --out two --jobs 2 --quiet", dir.path()).exit_code, 0);
   EXPECT_EQ(json::parse(ReadText(dir.path() / "two/results.json"))["jobs"], 2);
+  // An old spelling beside its replacement is a usage error.
+  EXPECT_EQ(RunSting("study s.json --out four --jobs 1 --threads 2 --quiet", dir.path()).exit_code, 2);
   // The old spelling --threads still works, with a warning.
   const CliResult old = RunSting("study s.json --out three --threads 1 --quiet", dir.path());
   ASSERT_EQ(old.exit_code, 0) << old.err;
@@ -711,11 +713,32 @@ TEST(StudyCli, ForceReRunsIntoAStudyFolderOnly) {
   WriteText(dir.path() / "mine/notes.txt", "keep me");
   const CliResult refused = RunSting("study s.json --out mine --quiet --force", dir.path());
   EXPECT_EQ(refused.exit_code, 2);
-  EXPECT_NE(refused.err.find("holds 'notes.txt'"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("mine/notes.txt: no study run writes it"), std::string::npos) << refused.err;
   EXPECT_EQ(ReadText(dir.path() / "mine/notes.txt"), "keep me");
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "mine/cases.jsonl"));
-  // --force and --resume exclude each other.
+  // --force and --resume exclude each other; --force takes no --merge.
   EXPECT_EQ(RunSting("study s.json --out run --force --resume", dir.path()).exit_code, 2);
+  EXPECT_EQ(RunSting("study s.json --out run --force --merge run", dir.path()).exit_code, 2);
+  // A plot folder inside --out, given with --plot, is the study's own; a
+  // file of the user's in a plot folder is not.
+  ASSERT_EQ(RunSting("study s.json --out p --quiet --plot p/figures", dir.path()).exit_code, 0);
+  ASSERT_EQ(RunSting("study s.json --out p --quiet --plot p/figures --force", dir.path()).exit_code, 0);
+  WriteText(dir.path() / "p/figures/notes.txt", "keep me");
+  EXPECT_EQ(RunSting("study s.json --out p --quiet --plot p/figures --force", dir.path()).exit_code, 2);
+  EXPECT_EQ(ReadText(dir.path() / "p/figures/notes.txt"), "keep me");
+  // An input of the run inside the folder: refused, kept.
+  std::filesystem::create_directory(dir.path() / "p2");
+  WriteText(dir.path() / "p2/s.json", SmallStudy(2).dump());
+  ASSERT_EQ(RunSting("study p2/s.json --out p2 --quiet", dir.path()).exit_code, 0);
+  const CliResult inside = RunSting("study p2/s.json --out p2 --quiet --force", dir.path());
+  EXPECT_EQ(inside.exit_code, 2);
+  EXPECT_NE(inside.err.find("is an input of this run inside the folder"), std::string::npos) << inside.err;
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "p2/s.json"));
+  // A study.json no run wrote (a hand-written study file) is not a study's folder.
+  std::filesystem::create_directory(dir.path() / "hand");
+  WriteText(dir.path() / "hand/study.json", SmallStudy(2).dump());
+  EXPECT_EQ(RunSting("study s.json --out hand --quiet --force", dir.path()).exit_code, 2);
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "hand/study.json"));
 }
 
 // --plot DIR puts the plots where it says; a bare --plot (the old flag)

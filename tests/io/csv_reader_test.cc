@@ -1,6 +1,7 @@
 // The trace CSV reader: header detection, separators, comments, and the
 // errors with their line.
 #include "sting/io/csv_reader.h"
+#include "sting/io/results.h"
 
 #include <gtest/gtest.h>
 
@@ -111,4 +112,20 @@ TEST(Csv, EchoedCellsAreEscapedAndCut) {
 }
 
 }  // namespace
+// The header style of the CSVs the program writes (results.h CsvName): the
+// unit as an identifier, whatever spelling of it the unit parser accepts.
+TEST(CsvName, SpellsTheUnitAsAnIdentifier) {
+  EXPECT_EQ(CsvName("x", "in"), "x_in");
+  EXPECT_EQ(CsvName("strain", ""), "strain");
+  EXPECT_EQ(CsvName("mass", "lbf*s^2/in"), "mass_lbf_s2_per_in");
+  EXPECT_EQ(CsvName("Iy", "lbf*in*s^2"), "Iy_lbf_in_s2");
+  EXPECT_EQ(CsvName("Iy", "lbf in s^2"), "Iy_lbf_in_s2");
+  EXPECT_EQ(CsvName("Iy", "kg\u00b7m^2"), "Iy_kg_m2");
+  EXPECT_EQ(CsvName("rate", "1/s"), "rate_per_s");
+  EXPECT_EQ(CsvName("k", "in^-1"), "k_per_in");
+  EXPECT_EQ(CsvName("CAM", "rad/(lbf*in)"), "CAM_rad_per_lbf_in");
+  EXPECT_EQ(CsvName("moment", "N*m"), "moment_N_m");
+  EXPECT_EQ(CsvName("/masses/0/weight", "lbf"), "/masses/0/weight_lbf");
+}
+
 }  // namespace sting

@@ -473,45 +473,53 @@ TrimResult TrySolveTrim(const Problem& problem, const BeamModel& model, const Ae
   }
 }
 
-double AlphaForNormalForce(const AeroBody& body, double q_Pa, double normal_N) {
+double AlphaForNormalForce(const AeroBody& body, double q_Pa, double normal_N, UnitSystem units) {
   if (!(q_Pa > 0.0)) throw NumericalError("a normal force needs a dynamic pressure above zero");
   const double target = normal_N / (q_Pa * body.area_m2);  // the C_N to reach
   const double limit = 0.5 * std::numbers::pi;
   const CoefficientCurve& c = body.normal;
   auto fail = [&](const std::string& range) {
-    return NumericalError(fmt::format("no angle of attack in {} gives the model the normal force "
-                                      "{:.6g} N (C_N = {:.6g} at q = {:.6g} Pa)",
-                                      range, normal_N, target, q_Pa));
+    const UnitInfo force = SystemUnit(units, QuantityKind::kForce), pressure = SystemUnit(units, QuantityKind::kStress);
+    return NumericalError(fmt::format("no angle of attack in {} gives the model the normal force {:.6g} {} "
+                                      "(C_N = {:.6g} at q = {:.6g} {})",
+                                      range, normal_N / force.to_si, force.label, target,
+                                      q_Pa / pressure.to_si, pressure.label));
   };
   if (!c.IsTable()) {
     const double alpha = c.slope_per_rad != 0.0 ? target / c.slope_per_rad : (target == 0.0 ? 0.0 : kInf);
     if (!(std::fabs(alpha) < limit)) throw fail("(-90, 90) deg");
     return alpha;
   }
-  // The table: the bracket nearest zero among its knots (a curve that is
-  // linear between knots has its roots between them), then bisection.
+  // The table: every bracket between its knots (and eight points between
+  // each pair, where a cubic interpolant can turn), bisected; the root
+  // nearest zero wins. A value within round-off of the target at a point
+  // is a root there (a table's end included).
   const std::vector<double>& a = c.alpha_rad;
   const double lo = std::max(a.front(), -limit), hi = std::min(a.back(), limit);
+  const double tol = 1e-12 * std::max(1.0, std::fabs(target));
   auto g = [&](double alpha) { return EvaluateCurve(c, alpha, "", "C_N").value - target; };
   std::vector<double> points = {lo, hi};
-  for (double k : a)
-    if (k > lo && k < hi) points.push_back(k);
-  // Extra points between the knots: a cubic interpolant can turn between them.
   for (std::size_t i = 0; i + 1 < a.size(); ++i)
-    for (int j = 1; j < 8; ++j) {
+    for (int j = 0; j < 8; ++j) {
       const double x = a[i] + (a[i + 1] - a[i]) * j / 8.0;
       if (x > lo && x < hi) points.push_back(x);
     }
   std::sort(points.begin(), points.end());
   double best = kInf, root = kNaN;
-  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
-    double x0 = points[i], x1 = points[i + 1];
-    double g0 = g(x0), g1 = g(x1);
-    if (g0 == 0.0) {
-      if (std::fabs(x0) < best) best = std::fabs(x0), root = x0;
+  auto keep = [&](double x) {
+    if (std::fabs(x) < best) best = std::fabs(x), root = x;
+  };
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    double x0 = points[i];
+    double g0 = g(x0);
+    if (std::fabs(g0) <= tol) {
+      keep(x0);
       continue;
     }
-    if ((g0 < 0.0) == (g1 < 0.0)) continue;
+    if (i + 1 == points.size()) break;
+    double x1 = points[i + 1];
+    const double g1 = g(x1);
+    if (std::fabs(g1) <= tol || (g0 < 0.0) == (g1 < 0.0)) continue;
     for (int it = 0; it < 200 && x1 - x0 > 1e-15 * std::max(1.0, std::fabs(x0)); ++it) {
       const double xm = 0.5 * (x0 + x1), gm = g(xm);
       if ((gm < 0.0) == (g0 < 0.0))
@@ -519,10 +527,8 @@ double AlphaForNormalForce(const AeroBody& body, double q_Pa, double normal_N) {
       else
         x1 = xm;
     }
-    const double x = 0.5 * (x0 + x1);
-    if (std::fabs(x) < best) best = std::fabs(x), root = x;
+    keep(0.5 * (x0 + x1));
   }
-  if (g(hi) == 0.0 && std::fabs(hi) < best) root = hi;
   if (!std::isfinite(root))
     throw fail(fmt::format("the table at {} ({:.6g} to {:.6g} deg)", c.pointer, lo / kDeg, hi / kDeg));
   return root;

@@ -34,6 +34,7 @@
 #include "sting/beam/lumping.h"
 #include "sting/beam/statics.h"
 #include "sting/core/enum_names.h"
+#include "sting/model/units.h"
 
 namespace sting {
 
@@ -153,7 +154,8 @@ TrimResult TrySolveTrim(const Problem& problem, const BeamModel& model,
 // static trim's alpha_T is alpha_p + theta_1 and the model's force depends
 // on it alone, so a trim to this alpha_T carries exactly that force.
 // Throws NumericalError when no angle gives it.
-double AlphaForNormalForce(const AeroBody& model, double q_Pa, double normal_N);
+// `units` names the force and the pressure in the message.
+double AlphaForNormalForce(const AeroBody& model, double q_Pa, double normal_N, UnitSystem units);
 
 // TrySolveTrim, with a failure thrown as NumericalError (its message).
 TrimResult SolveTrim(const Problem& problem, const BeamModel& model,

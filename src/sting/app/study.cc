@@ -245,29 +245,71 @@ FolderLock::~FolderLock() {
 }
 
 namespace {
-// What a run writes into its folder (plots/: `--plot` without a folder).
-constexpr const char* kRunFiles[] = {".lock", "study.json", "cases.jsonl", "results.csv", "results.json", "plots"};
+
+// What a run writes into its folder, besides its plot folders.
+constexpr const char* kRunFiles[] = {"study.json", "cases.jsonl", "results.csv", "results.json"};
+
+// The name, inside `dir`, of the folder `plot_dir` when it is one of its
+// entries ("" when it lies elsewhere).
+std::string PlotEntry(const std::string& dir, const std::string& plot_dir) {
+  if (plot_dir.empty()) return "";
+  std::error_code ec;
+  const fs::path d = fs::weakly_canonical(dir, ec), p = fs::weakly_canonical(plot_dir, ec);
+  return p.parent_path() == d ? p.filename().string() : std::string();
+}
+
+bool Inside(const fs::path& path, const fs::path& dir) {
+  std::error_code ec;
+  const fs::path p = fs::weakly_canonical(path, ec), d = fs::weakly_canonical(dir, ec);
+  auto [a, b] = std::mismatch(d.begin(), d.end(), p.begin(), p.end());
+  return a == d.end();
+}
+
 }  // namespace
 
-void CheckForcedFolder(const std::string& dir) {
+void CheckForcedFolder(const std::string& dir, const std::string& plot_dir,
+                       const std::vector<std::string>& inputs) {
   std::error_code ec;
-  if (!fs::exists(dir, ec) || fs::is_empty(dir, ec)) return;
+  if (!fs::exists(dir, ec)) return;
   if (!fs::is_directory(dir, ec)) throw InputError(dir, "", "is not a folder: --force runs only into a study's folder");
-  bool study = false, only_lock = true;
+  const auto refuse = [&](const fs::path& what, const std::string& why) {
+    throw InputError(what.string(), "",
+                     fmt::format("{}: --force empties only a study's own folder; choose another --out", why));
+  };
+  for (const std::string& input : inputs)
+    if (Inside(input, dir)) refuse(input, "is an input of this run inside the folder");
+  const std::string plots = PlotEntry(dir, plot_dir);
+  bool study = false, empty = true;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
     const std::string name = entry.path().filename().string();
-    if (name == "study.json") study = true;
-    if (name != ".lock") only_lock = false;
-    if (std::none_of(std::begin(kRunFiles), std::end(kRunFiles), [&](const char* k) { return name == k; }))
-      throw InputError(dir, "",
-                       fmt::format("holds '{}', which no study run writes: --force empties only a study's "
-                                   "folder; choose another --out",
-                                   name));
+    if (name == ".lock") continue;
+    empty = false;
+    if (name == "plots" || (!plots.empty() && name == plots)) {
+      if (entry.is_symlink() || !entry.is_directory()) refuse(entry.path(), "is no plot folder a run writes");
+      for (const auto& f : fs::directory_iterator(entry.path(), ec)) {
+        const std::string ext = f.path().extension().string();
+        if (f.is_symlink() || !f.is_regular_file() || (ext != ".csv" && ext != ".png" && ext != ".svg"))
+          refuse(f.path(), "is no plot a run writes");
+      }
+      continue;
+    }
+    if (std::none_of(std::begin(kRunFiles), std::end(kRunFiles), [&](const char* k) { return name == k; }) ||
+        entry.is_symlink() || !entry.is_regular_file())
+      refuse(entry.path(), "no study run writes it");
+    if (name == "study.json") {
+      // A study.json a run wrote: {"definition", "cases", "shard"}.
+      nlohmann::json header;
+      try {
+        header = ReadJsonFile(entry.path().string());
+      } catch (const Error&) {
+      }
+      if (!header.is_object() || !header.contains("definition") || !header.contains("cases"))
+        refuse(entry.path(), "is no study.json a study run wrote");
+      study = true;
+    }
   }
-  if (!study && !only_lock)
-    throw InputError(StudyJsonPath(dir), "",
-                     "no such file: the folder holds no study's results, and --force empties only a study's "
-                     "folder; choose another --out");
+  if (!empty && !study)
+    refuse(StudyJsonPath(dir), "no such file: the folder holds no study's results");
 }
 
 StudyFolder::StudyFolder(const Study& study, const StudyRunOptions& options) : dir_(options.out_dir) {
@@ -277,9 +319,19 @@ StudyFolder::StudyFolder(const Study& study, const StudyRunOptions& options) : d
     throw OutputError(fmt::format("{}: cannot create the output folder", dir_));
   lock_ = std::make_unique<FolderLock>(dir_);
   if (options.force) {
-    CheckForcedFolder(dir_);
+    // Checked again under the lock; study.json goes last, so that a failure
+    // on the way leaves a folder a study's --force still recognises.
+    CheckForcedFolder(dir_, options.plot_dir, options.inputs);
+    const std::string plots = PlotEntry(dir_, options.plot_dir);
+    std::vector<fs::path> doomed = {fs::path(dir_) / "plots"};
+    if (!plots.empty()) doomed.push_back(fs::path(dir_) / plots);
     for (const char* name : kRunFiles)
-      if (std::string(name) != ".lock") fs::remove_all(fs::path(dir_) / name, ec);
+      if (std::string(name) != "study.json") doomed.push_back(fs::path(dir_) / name);
+    doomed.push_back(StudyJsonPath(dir_));
+    for (const fs::path& p : doomed) {
+      fs::remove_all(p, ec);
+      if (ec) throw OutputError(fmt::format("{}: cannot remove the earlier results: {}", p.string(), ec.message()));
+    }
   }
   const std::string cases_path = CasesPath(dir_);
   const bool have = CheckSameStudy(study, dir_, "; use another --out");

@@ -47,16 +47,23 @@ struct StudyRunOptions {
   int shard = 1, shards = 1;
   bool resume = false;
   // --force: a folder of earlier results (of this or another study) is
-  // emptied of them and run into anew (CheckForcedFolder first).
+  // emptied of them and run into anew (CheckForcedFolder first), with the
+  // run's plot folder and inputs to check it against.
   bool force = false;
+  std::string plot_dir;
+  std::vector<std::string> inputs;
   bool progress = true;
 };
 
 // Whether `dir` may be run into with --force: missing, empty, or holding a
-// study's results (study.json) and nothing but the files a run writes
-// (study.json, cases.jsonl, results.csv, results.json, plots/). Throws
-// InputError naming the first other file otherwise.
-void CheckForcedFolder(const std::string& dir);
+// study's results (a study.json a run wrote) and nothing but the files a run
+// writes: study.json, cases.jsonl, results.csv, results.json, and the plot
+// folders (plots/, or `plot_dir` when it lies inside `dir`) holding only
+// CSV, PNG and SVG files. None of `inputs` (the study file, the base and the
+// files they read) may lie inside it. Throws InputError naming the first
+// file in the way otherwise.
+void CheckForcedFolder(const std::string& dir, const std::string& plot_dir,
+                       const std::vector<std::string>& inputs);
 
 struct StudyRunSummary {
   long in_shard = 0;   // cases of this shard

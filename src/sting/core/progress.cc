@@ -8,6 +8,8 @@
 #include <mutex>
 #include <utility>
 
+#include <sys/ioctl.h>
+
 namespace sting {
 namespace {
 
@@ -53,7 +55,7 @@ ProgressScope::~ProgressScope() {
 
 bool ProgressWanted() { return wanted.load(std::memory_order_relaxed); }
 
-void ReportProgress(const std::function<std::string()>& line, bool final) {
+void ReportProgress(const char* source, const std::function<std::string()>& line, bool final) {
   if (!ProgressWanted()) return;
   ProgressState& s = State();
   const Clock::time_point now = Clock::now();
@@ -62,10 +64,15 @@ void ReportProgress(const std::function<std::string()>& line, bool final) {
   if (!lock.owns_lock() && !final) return;
   if (!lock.owns_lock()) lock.lock();
   const auto interval = s.terminal ? std::chrono::milliseconds(200) : std::chrono::milliseconds(10000);
+  if (s.label != source) return;
   if (!final && now - s.last < interval) return;
   s.last = now;
-  const std::string text = line();
+  std::string text = line();
   if (s.terminal) {
+    winsize size{};
+    const std::size_t room = ::ioctl(2, TIOCGWINSZ, &size) == 0 && size.ws_col > 0 ? size.ws_col : 80;
+    if (s.label.size() + 2 + text.size() + 1 > room)
+      text.resize(room > s.label.size() + 3 ? room - s.label.size() - 3 : 0);
     // "\r" and the erase-to-end-of-line code redraw the line in place.
     fmt::print(stderr, "\r{}: {}\x1b[K", s.label, text);
     s.line_open = !final;

@@ -30,8 +30,10 @@ class ProgressScope {
 // Whether a ProgressScope is open.
 bool ProgressWanted();
 
-// Prints `line()` after the scope's label when the last line is old enough
-// (or always with `final`); `line` is called only then.
-void ReportProgress(const std::function<std::string()>& line, bool final = false);
+// Prints `line()` after the scope's label when the scope is `source`'s (a
+// transient inside an optimisation reports nothing) and the last line is
+// old enough (or always with `final`); `line` is called only then. On a
+// terminal the line is cut to its width.
+void ReportProgress(const char* source, const std::function<std::string()>& line, bool final = false);
 
 }  // namespace sting

@@ -846,7 +846,7 @@ void TransientModel::Run::Execute() {
       if (InterruptedHere()) throw InterruptedError();
       // `sting simulate --progress` (progress.h): simulated time and steps.
       if (ProgressWanted())
-        ReportProgress([&] {
+        ReportProgress("simulate", [&] {
           return fmt::format("t = {:.4g} of {:.4g} s, {} steps", res_.t.back(), S_.t_end_s, res_.steps);
         });
     }

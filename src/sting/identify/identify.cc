@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <functional>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -304,7 +305,7 @@ struct BestPoint {
 // `label` names the start in the progress line (`sting identify --progress`).
 StageOutcome FitFrom(ResidualModel* model, const IdentifySettings& s, const std::vector<int>& free,
                      const std::vector<double>& values, const std::vector<double>& u0,
-                     const std::string& label) {
+                     const std::function<std::string()>& label) {
   const std::size_t n = free.size();
   std::vector<double> trial = values;
   Eigen::VectorXd r;
@@ -326,8 +327,8 @@ StageOutcome FitFrom(ResidualModel* model, const IdentifySettings& s, const std:
       best.values = trial;
     }
     if (ProgressWanted())
-      ReportProgress([&] {
-        return fmt::format("{}: evaluation {}, residual sum of squares {:.6g} (best {:.6g})", label,
+      ReportProgress("identify", [&] {
+        return fmt::format("{}: evaluation {}, residual sum of squares {:.6g} (best {:.6g})", label(),
                            best.evaluations, f, best.objective);
       });
     return f;
@@ -371,8 +372,9 @@ StageOutcome FitStage(const Problem& problem, const IdentifySettings& s, const s
   std::atomic<int> finished{0};
   RunParallel(outcomes.size(), s.threads, [&](std::size_t j) {
     ResidualModel model(problem, traces, statics);
-    outcomes[j] = FitFrom(&model, s, free, values, u0[j],
-                          fmt::format("start {} of {} ({} finished)", j + 1, starts, finished.load()));
+    outcomes[j] = FitFrom(&model, s, free, values, u0[j], [&, j] {
+      return fmt::format("start {} of {} ({} finished)", j + 1, starts, finished.load());
+    });
     ++finished;
   });
   std::size_t best = outcomes.size();

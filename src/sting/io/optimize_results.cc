@@ -9,6 +9,7 @@
 
 #include "sting/beam/beam_model.h"
 #include "sting/beam/statics.h"
+#include "sting/core/constants.h"
 #include "sting/io/results.h"
 
 namespace sting {
@@ -389,9 +390,15 @@ std::string OptimizeTable(const Problem& problem, const OptimizeResult& result,
     const QK kind = KindOf(c);
     const bool active =
         std::find(recheck.active.begin(), recheck.active.end(), c.name) != recheck.active.end();
-    out += fmt::format("{:<38} {:>+10.3e} {:>11.5g} {:>11.5g} {}{}\n", c.name, c.value,
+    // A US mass (lbf*s^2/in) reads better as the weight beside it.
+    const std::string weight = kind == QK::kMass && problem.units == UnitSystem::kUS
+                                   ? fmt::format(" (weight {:.5g} of {:.5g} {})",
+                                                 u(c.quantity * kStandardGravity, QK::kForce),
+                                                 u(c.limit * kStandardGravity, QK::kForce), u.label(QK::kForce))
+                                   : "";
+    out += fmt::format("{:<38} {:>+10.3e} {:>11.5g} {:>11.5g} {}{}{}\n", c.name, c.value,
                        u(c.quantity, kind), u(c.limit, kind),
-                       kind == QK::kDimensionless ? "" : u.label(kind), active ? "  active" : "");
+                       kind == QK::kDimensionless ? "" : u.label(kind), weight, active ? "  active" : "");
   }
   out += "\ncandidates:\n";
   for (const CandidateResult& c : result.candidates)

@@ -459,16 +459,44 @@ std::string StaticTable(const Problem& problem, const BeamModel& model,
 }
 
 std::string CsvName(const std::string& name, const std::string& unit_label) {
-  if (unit_label.empty()) return name;
-  std::string unit;
-  for (const char ch : unit_label) {
-    if (ch == '*')
-      unit += '_';
-    else if (ch == '/')
-      unit = unit == "1" ? "per_" : unit + "_per_";  // 1/s -> per_s
-    else if (ch != '^' && ch != ' ')
-      unit += ch;
+  // The label's factors: separated by *, a space, a middle dot (U+00B7) or
+  // /, each with an optional ^exponent; a factor after / or with a negative
+  // exponent goes below the line.
+  std::vector<std::string> above, below;
+  std::string factor;
+  bool dividing = false;
+  auto flush = [&] {
+    if (factor.empty()) return;
+    std::string base = factor, exponent;
+    if (const std::size_t caret = factor.find('^'); caret != std::string::npos) {
+      base = factor.substr(0, caret);
+      exponent = factor.substr(caret + 1);
+    }
+    bool negative = !exponent.empty() && exponent[0] == '-';
+    if (!exponent.empty() && (exponent[0] == '-' || exponent[0] == '+')) exponent.erase(0, 1);
+    if (exponent == "1") exponent.clear();
+    if (base != "1") (dividing != negative ? below : above).push_back(base + exponent);
+    factor.clear();
+  };
+  for (std::size_t i = 0; i < unit_label.size(); ++i) {
+    const char ch = unit_label[i];
+    const bool dot = ch == '\xC2' && i + 1 < unit_label.size() && unit_label[i + 1] == '\xB7';
+    if (ch == '*' || ch == ' ' || dot) {
+      flush();
+      if (dot) ++i;
+    } else if (ch == '/') {
+      flush();
+      dividing = true;
+    } else if (ch != '(' && ch != ')') {
+      factor += ch;
+    }
   }
+  flush();
+  if (above.empty() && below.empty()) return name;
+  std::string unit;
+  for (const std::string& f : above) unit += (unit.empty() ? "" : "_") + f;
+  if (!below.empty()) unit += unit.empty() ? "per" : "_per";
+  for (const std::string& f : below) unit += "_" + f;
   return name + "_" + unit;
 }
 

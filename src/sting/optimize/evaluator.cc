@@ -606,7 +606,7 @@ Evaluation Evaluator::Evaluate(const Eigen::VectorXd& x) {
   // `sting optimize --progress` (progress.h): this material assignment's
   // evaluations, its objective (scaled, as minimised) and worst violation.
   if (ProgressWanted())
-    ReportProgress([&] {
+    ReportProgress("optimize", [&] {
       return fmt::format("{}: evaluation {}, objective {:.6g}, worst violation {:.3g}, best feasible {}",
                          fmt::join(space_.MaterialNames(), "/"), evaluations_, e.objective,
                          std::max(e.max_violation, 0.0),
