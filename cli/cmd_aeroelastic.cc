@@ -32,7 +32,7 @@ int RunAeroelastic(const AeroelasticCommandOptions& options) {
                      fmt::format("{} is not between 2 and 2001", options.q_points));
   if (options.count < 1)
     throw InputError("", "--count", fmt::format("{} is not a positive count", options.count));
-  const auto c = LoadAeroContext(options.problem, "aeroelastic", options.Outputs());
+  const auto c = LoadAeroContext(options, "aeroelastic", options.Outputs());
   const Problem& problem = c.problem;
   const Aerodynamics& aero = *problem.aerodynamics;
   AeroelasticContext context;
@@ -105,8 +105,8 @@ int RunAeroelastic(const AeroelasticCommandOptions& options) {
         "the lumped system's real root at q = {:.6g} {} does not converge as the stations are "
         "refined (the lumping's, not the sting's: see `sting divergence`); no divergence is "
         "claimed",
-        r.q_divergence_Pa / SystemUnit(problem.units, QuantityKind::kStress).to_si,
-        UnitConverter{problem.units}.label(QuantityKind::kStress));
+        UnitConverter{problem}(r.q_divergence_Pa, QuantityKind::kPressure),
+        UnitConverter{problem}.label(QuantityKind::kPressure));
     r.q_divergence_Pa = std::numeric_limits<double>::infinity();
   }
   const nlohmann::json json = AeroelasticJson(problem, context, r);

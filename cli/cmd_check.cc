@@ -15,7 +15,7 @@ namespace {
 struct CheckOptions : CommonOptions {};
 
 int RunCheck(const CheckOptions& options) {
-  const Problem problem = ReadProblemChecked(options.problem, options.Outputs());
+  const Problem problem = ReadProblemChecked(options, options.Outputs());
   const BeamModel model(problem);
   const std::vector<Lump> lumps = BuildLumps(problem, model);
   const nlohmann::json json = CheckJson(problem, model, lumps);

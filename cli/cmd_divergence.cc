@@ -26,7 +26,7 @@ struct DivergenceCommandOptions : CommonOptions {
 };
 
 int RunDivergence(const DivergenceCommandOptions& options) {
-  const auto c = LoadAeroContext(options.problem, "divergence", options.Outputs());
+  const auto c = LoadAeroContext(options, "divergence", options.Outputs());
   const Aerodynamics& aero = *c.problem.aerodynamics;
   double alpha_p = aero.flow.alpha_p.Value(0.0);
   if (!options.alpha_p.empty())

@@ -46,6 +46,7 @@ int RunIdentify(const IdentifyCommandOptions& options) {
   }
   Problem problem = ReadProblem(source, options.problem);
   problem.source_sha256 = sha256;
+  ApplyUnits(options.units, &problem);
   // Before the fit: an output it could not write would lose it.
   CheckOutputs(options.Outputs({{"--out-problem", options.out_problem}}), ProblemInputs(source, options.problem));
   if (!problem.identify)

@@ -21,7 +21,7 @@ struct InfluenceCommandOptions : CommonOptions {
 
 int RunInfluence(const InfluenceCommandOptions& options) {
   const Problem problem =
-      ReadProblemChecked(options.problem, options.Outputs());
+      ReadProblemChecked(options, options.Outputs());
   const BeamModel model(problem);
   std::vector<Lump> lumps;
   std::vector<double> stations;

@@ -36,7 +36,7 @@ int RunModes(const ModesCommandOptions& options) {
   } catch (const std::invalid_argument& e) {
     throw InputError("", "--theory", e.what());
   }
-  const Problem problem = ReadProblemChecked(options.problem, options.Outputs());
+  const Problem problem = ReadProblemChecked(options, options.Outputs());
   const BeamModel model(problem);
   ModesSettings settings;
   settings.count = options.count;

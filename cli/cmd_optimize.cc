@@ -32,7 +32,7 @@ struct OptimizeCommandOptions : CommonOptions, ProgressOptions {
 int RunOptimize(const OptimizeCommandOptions& options) {
   nlohmann::json source;
   Problem problem =
-      ReadProblemChecked(options.problem, options.Outputs({{"--out-problem", options.out_problem}}), &source);
+      ReadProblemChecked(options, options.Outputs({{"--out-problem", options.out_problem}}), &source);
   if (!problem.optimize)
     throw InputError(problem.file, "/optimize",
                      "`sting optimize` needs an optimize block (see docs/commands/optimize.md)");

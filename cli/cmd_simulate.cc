@@ -28,7 +28,7 @@ int RunSimulate(const SimulateCommandOptions& options) {
   // Ctrl-C from the Python module stops the run at once (the program's own
   // Ctrl-C ends the process: a transient keeps nothing).
   const InterruptibleScope interruptible;
-  Problem problem = ReadProblemChecked(options.problem, options.Outputs());
+  Problem problem = ReadProblemChecked(options, options.Outputs());
   if (!options.alpha_p.empty()) {
     if (!problem.aerodynamics)
       throw InputError(problem.file, "/aerodynamics", "--alpha-p needs an aerodynamics block");
@@ -93,9 +93,10 @@ int RunSimulate(const SimulateCommandOptions& options) {
     if (static_cast<double>(r.steps) < 5.0 * least)
       PrintMessage(fmt::format(
           "note: the highest lumped mode ({:.4g} Hz) held the step ({} steps, at least {:.3g} for "
-          "it): simulation.reduction {{\"cutoff\": \"{:.0f} Hz\"}} keeps the modes below a frequency "
-          "and runs in far fewer steps (docs/commands/simulate.md)",
-          f, r.steps, least, std::max(10.0, std::ceil(10.0 * system.lowest_frequency_hz()))));
+          "it): a modal reduction keeps the modes below a frequency and runs in far fewer steps, e.g. "
+          "simulation.reduction {{\"cutoff\": \"{:.2g} Hz\"}}, 50 times the first mode "
+          "(docs/commands/simulate.md)",
+          f, r.steps, least, 50.0 * system.lowest_frequency_hz()));
   }
   if (r.diverged) {
     return Fail(Failure::kCheck, r.message);

@@ -22,7 +22,7 @@ struct StaticCommandOptions : CommonOptions {
 
 int RunStatic(const StaticCommandOptions& options) {
   const Problem problem =
-      ReadProblemChecked(options.problem, options.Outputs());
+      ReadProblemChecked(options, options.Outputs());
   const BeamModel model(problem);
   StaticOptions static_options;
   static_options.governing_stations = true;

@@ -32,7 +32,7 @@ int RunTrim(const TrimCommandOptions& options) {
     throw InputError("", !options.target.empty() ? "--target-alpha" : "--target-normal-force",
                      "give one of --alpha-p, --target-alpha and --target-normal-force");
   const auto c =
-      LoadAeroContext(options.problem, "trim", options.Outputs());
+      LoadAeroContext(options, "trim", options.Outputs());
   const UnitSystem units = c.problem.units;
   const Aerodynamics& aero = *c.problem.aerodynamics;
   TrimRequest request;

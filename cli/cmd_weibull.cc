@@ -163,7 +163,8 @@ void SetupWeibull(CLI::App& app, Runner* runner) {
   CLI::App* sub = AddSubcommand(app, "weibull", &o->data);
   sub->add_option("--unit", o->unit, "Unit of the strengths (default psi, MPa with --units SI)");
   sub->add_option("--units", o->units,
-                  "US (in, in^3: the default) or SI (m, m^3): bare lengths and the reported sizes");
+                  "US (in, in^3: the default) or SI (m, m^3): bare lengths and the reported sizes")
+      ->type_name("US|SI");
   sub->add_option("--column", o->column, "The strength column, by header name or number (default 1)");
   sub->add_option("--suspended-column", o->suspended_column,
                   "A column marking suspended (censored) specimens with 1, failures with 0");

@@ -181,9 +181,25 @@ Problem ReadProblemChecked(const std::string& path, const std::vector<Output>& o
   return problem;
 }
 
-AeroContext LoadAeroContext(const std::string& path, const std::string& command,
-                                             const std::vector<Output>& outputs) {
-  return BuildAeroContext(ReadProblemChecked(path, outputs), command);
+Problem ReadProblemChecked(const CommonOptions& options, const std::vector<Output>& outputs,
+                           nlohmann::json* source) {
+  Problem problem = ReadProblemChecked(options.problem, outputs, source);
+  ApplyUnits(options.units, &problem);
+  return problem;
+}
+
+void ApplyUnits(const std::string& spec, Problem* problem) {
+  if (spec.empty()) return;
+  try {
+    problem->display = ParseDisplayUnits(spec, problem->units);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("", "--units", e.what());
+  }
+}
+
+AeroContext LoadAeroContext(const CommonOptions& options, const std::string& command,
+                            const std::vector<Output>& outputs) {
+  return BuildAeroContext(ReadProblemChecked(options, outputs), command);
 }
 
 Report::Report(const std::string& json_path, const nlohmann::json& json, const std::string& input_sha256) {
@@ -215,6 +231,13 @@ CLI::App* AddSubcommand(CLI::App& app, std::string_view name, std::string* input
 
 void AddJson(CLI::App* sub, CommonOptions* options, std::string_view what) {
   sub->add_option("--json", options->json, fmt::format("Write {} as JSON to FILE ('-': stdout)", what));
+}
+
+void AddUnits(CLI::App* sub, CommonOptions* options) {
+  sub->add_option("--units", options->units,
+                  "Units of the results: US, SI, US-ksi, SI-mm, KIND=UNIT,... or both (KIND: length, force, "
+                  "moment, stress, pressure, mass; overrides output_units)")
+      ->type_name("SPEC");
 }
 
 void AddCsv(CLI::App* sub, CommonOptions* options, const std::string& what) {

@@ -103,6 +103,7 @@ class Report {
 // (required) and --json; --csv and --plot where the command writes them.
 struct CommonOptions {
   std::string problem, json, csv, plot;
+  std::string units;  // --units SPEC: the units of the results
   // --json, --csv and --plot (and the command's `more`) as CheckOutputs
   // takes them.
   std::vector<Output> Outputs(std::vector<Output> more = {}) const {
@@ -116,6 +117,8 @@ struct CommonOptions {
 CLI::App* AddSubcommand(CLI::App& app, std::string_view name, std::string* input);
 // --json FILE (`what`: "the results", "the summary", ...).
 void AddJson(CLI::App* sub, CommonOptions* options, std::string_view what);
+// --units SPEC.
+void AddUnits(CLI::App* sub, CommonOptions* options);
 // --csv FILE (`what`: "the station table", ...) and --plot DIR (`help`).
 void AddCsv(CLI::App* sub, CommonOptions* options, const std::string& what);
 void AddPlot(CLI::App* sub, CommonOptions* options, const std::string& help);
@@ -171,6 +174,7 @@ std::pair<CLI::App*, Options*> AddCommand(CLI::App& app, Runner* runner, std::st
   auto options = std::make_shared<Options>();
   CLI::App* sub = AddSubcommand(app, name, &options->problem);
   AddJson(sub, options.get(), HelpOf(name).json_what);
+  AddUnits(sub, options.get());
   OnRun(sub, runner, options, run);
   return {sub, options.get()};
 }
@@ -195,11 +199,18 @@ std::vector<std::string> ProblemInputs(const nlohmann::json& source, const std::
 // `source`, when given, receives the file's JSON.
 Problem ReadProblemChecked(const std::string& path, const std::vector<Output>& outputs,
                            nlohmann::json* source = nullptr);
+// The same for options.problem, with --units applied (ApplyUnits).
+Problem ReadProblemChecked(const CommonOptions& options, const std::vector<Output>& outputs,
+                           nlohmann::json* source = nullptr);
+
+// --units SPEC (model/units.h ParseDisplayUnits) replaces the problem's
+// output_units; "" leaves them. Throws InputError naming --units.
+void ApplyUnits(const std::string& spec, Problem* problem);
 
 // Reads the problem and builds its lumped aeroelastic system (analyses.h),
 // with the outputs checked once the problem is read; a problem without an
 // `aerodynamics` block with a body is bad input for `command`.
-AeroContext LoadAeroContext(const std::string& path, const std::string& command,
-                                             const std::vector<Output>& outputs);
+AeroContext LoadAeroContext(const CommonOptions& options, const std::string& command,
+                            const std::vector<Output>& outputs);
 
 }  // namespace sting::cli

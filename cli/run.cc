@@ -42,7 +42,7 @@ void NameValues(CLI::App& app) {
       {"--q", "PRESSURE"},         {"--q-max", "PRESSURE"},
       {"--alpha-p", "ANGLE"},      {"--target-alpha", "ANGLE"},
       {"--target-normal-force", "FORCE"},
-      {"--unit", "UNIT"},          {"--units", "US|SI"},
+      {"--unit", "UNIT"},
       {"--column", "NAME|N"},      {"--suspended-column", "NAME|N"},
       {"--specimen", "NAME"},      {"--outer-span", "LENGTH"},
       {"--inner-span", "LENGTH"},  {"--radius", "LENGTH"},

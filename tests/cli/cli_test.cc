@@ -570,5 +570,67 @@ TEST(Cli, ProgressAndQuiet) {
   EXPECT_EQ(RunSting(run + " --quiet --progress", dir.path()).exit_code, 2);
 }
 
+// Display units: --units or the problem's output_units change what the
+// results are shown in, never the answer: the same run's numbers divided
+// by the unit's factor, the units block naming them, the dynamic pressure
+// in its own unit; a written problem file stays in the file's units.
+TEST(Cli, DisplayUnitsChangeTheUnitsNotTheAnswer) {
+  ScratchDir dir;
+  const std::string composite = "'" + SourcePath("problems/hirt_composite.json") + "'";
+  auto run = [&](const std::string& args) {
+    const CliResult r = RunSting(args + " --json out.json", dir.path());
+    EXPECT_EQ(r.exit_code, 0) << args << "\n" << r.err;
+    return nlohmann::json::parse(ReadText(dir.path() / "out.json"));
+  };
+  const auto us = run("static " + composite);
+  const auto ksi = run("static " + composite + " --units US-ksi");
+  EXPECT_EQ(ksi.at("units").at("stress"), "ksi");
+  EXPECT_EQ(ksi.at("units").at("display"), "US-ksi");
+  const auto& a = us.at("load_cases").at(0);
+  const auto& b = ksi.at("load_cases").at(0);
+  EXPECT_NEAR(b.at("max_stress").at("value").get<double>(), a.at("max_stress").at("value").get<double>() / 1000.0, 1e-9);
+  EXPECT_EQ(b.at("tip").at("deflection"), a.at("tip").at("deflection"));
+  EXPECT_EQ(b.at("max_stress").at("margin"), a.at("max_stress").at("margin"));
+  // SI-mm: lengths in mm, moments in N*mm, stresses in MPa, q in kPa.
+  const auto si = run("static " + composite + " --units SI");
+  const auto mm = run("static " + composite + " --units SI-mm");
+  const auto& c = si.at("load_cases").at(0);
+  const auto& d = mm.at("load_cases").at(0);
+  EXPECT_NEAR(d.at("tip").at("deflection").get<double>(), 1000.0 * c.at("tip").at("deflection").get<double>(), 1e-9);
+  EXPECT_NEAR(d.at("tip").at("deflection").get<double>(), 25.4 * a.at("tip").at("deflection").get<double>(), 1e-9);
+  EXPECT_NEAR(d.at("max_stress").at("value").get<double>(), c.at("max_stress").at("value").get<double>() / 1e6, 1e-9);
+  EXPECT_NEAR(d.at("stations").at(1).at("moment").get<double>(), 1000.0 * c.at("stations").at(1).at("moment").get<double>(),
+              1e-6);
+  const auto trim = run("trim " + composite + " --units SI-mm");
+  EXPECT_EQ(trim.at("units").at("dynamic_pressure"), "kPa");
+  EXPECT_NEAR(trim.at("trim").at("q").get<double>(), 20.0 * 6.894757293168361, 1e-9);
+  EXPECT_EQ(run("trim " + composite + " --units US-ksi").at("trim").at("q"), 20.0);  // psi, not ksi
+  // The CSV header carries the display unit; output_units in the file does
+  // what --units does, and --units replaces it.
+  ASSERT_EQ(RunSting("static " + composite + " --units US-ksi --csv out.csv", dir.path()).exit_code, 0);
+  EXPECT_NE(ReadText(dir.path() / "out.csv").find(",stress_ksi,"), std::string::npos);
+  auto problem = nlohmann::json::parse(ReadText(SourcePath("problems/hirt_composite.json")));
+  problem["output_units"] = {{"stress", "ksi"}};
+  WriteText(dir.path() / "p.json", problem.dump());
+  const auto file = run("static p.json");
+  EXPECT_EQ(file.at("units").at("stress"), "ksi");
+  EXPECT_EQ(file.at("load_cases"), ksi.at("load_cases"));
+  EXPECT_EQ(run("static p.json --units US").at("units").at("stress"), "psi");
+  // A written design stays in the file's units.
+  const std::string sizing = "'" + SourcePath("problems/hirt_sizing.json") + "'";
+  ASSERT_EQ(RunSting("optimize " + sizing + " --out-problem a.json --json -", dir.path()).exit_code, 0);
+  ASSERT_EQ(RunSting("optimize " + sizing + " --units SI-mm --out-problem b.json --json -", dir.path()).exit_code, 0);
+  EXPECT_EQ(nlohmann::json::parse(ReadText(dir.path() / "a.json")), nlohmann::json::parse(ReadText(dir.path() / "b.json")));
+  // Bad units are bad input naming the option or the JSON pointer.
+  const CliResult bad = RunSting("static " + composite + " --units stress=mm", dir.path());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--units"), std::string::npos) << bad.err;
+  problem["output_units"] = {{"stress", "in"}};
+  WriteText(dir.path() / "q.json", problem.dump());
+  const CliResult bad_file = RunSting("static q.json", dir.path());
+  EXPECT_EQ(bad_file.exit_code, 2);
+  EXPECT_NE(bad_file.err.find("/output_units/stress"), std::string::npos) << bad_file.err;
+}
+
 }  // namespace
 }  // namespace sting::test

@@ -91,6 +91,10 @@ const std::vector<Rule>& Rules() {
       {"missing units", Op("remove", "/units"), "/units"},
       {"unknown unit system", Op("replace", "/units", "metric"), "/units"},
       {"unknown top-level key", Op("add", "/stting", 1), "/stting"},
+      {"output unit of the wrong dimension", Op("add", "/output_units", json{{"stress", "mm"}}),
+       "/output_units/stress"},
+      {"unknown output units preset", Op("add", "/output_units", "metric"), "/output_units"},
+      {"typo in output units", Op("add", "/output_units", json{{"stres", "ksi"}}), "/output_units/stres"},
       {"typo in a section key", Op("add", "/sting/sections/0/r_strat", 1), "/sting/sections/0/r_strat"},
       {"negative length", Op("replace", "/sting/sections/0/length", -1), "/sting/sections/0/length"},
       {"zero length", Op("replace", "/sting/sections/1/length", 0), "/sting/sections/1/length"},
@@ -636,7 +640,7 @@ const std::set<std::string>& StructuralRules() {
       "fractional segments", "fractional section index", "cg of wrong size",
       "one-point history table", "stress load case listed twice",
       "failure probability load case twice", "candidate listed twice",
-      "frequency model without a minimum", "typo in a tip limit",
+      "frequency model without a minimum", "typo in a tip limit", "typo in output units",
   };
   return names;
 }
@@ -685,7 +689,7 @@ TEST(Validation, TheSchemaAgreesWithTheReader) {
   // Every name above is a rule of the table.
   EXPECT_EQ(structural, StructuralRules().size());
   EXPECT_EQ(bounds, SchemaBoundRules().size());
-  EXPECT_EQ(structural, 79u);
+  EXPECT_EQ(structural, 80u);
   const std::string check = std::string("'" STING_SCHEMA_PYTHON "' '") +
                             SourcePath("tests/tools/check_schema.py") + "' ";
   const std::string schema = "'" + SourcePath("docs/schema/problem.schema.json") + "' ";

@@ -80,5 +80,43 @@ TEST(Units, SystemNames) {
   EXPECT_THROW(UnitSystemFromString("imperial"), std::invalid_argument);
 }
 
+// Display units (output_units, --units): presets, choices over a system,
+// the kinds made of the chosen ones, and errors.
+TEST(DisplayUnits, PresetsChoicesAndDerivedKinds) {
+  const DisplayUnits us = DisplayOf(UnitSystem::kUS);
+  EXPECT_EQ(us.Of(QuantityKind::kStress).label, "psi");
+  EXPECT_EQ(us.Of(QuantityKind::kMass).label, "lbf*s^2/in");
+  const DisplayUnits ksi = ParseDisplayUnits("US-ksi", UnitSystem::kSI);
+  EXPECT_EQ(ksi.system, UnitSystem::kUS);
+  EXPECT_EQ(ksi.Of(QuantityKind::kStress).label, "ksi");
+  EXPECT_NEAR(ksi.Of(QuantityKind::kStress).to_si, 6894757.293168361, 1e-6);
+  EXPECT_EQ(ksi.Of(QuantityKind::kPressure).label, "psi");  // q stays in psi
+  EXPECT_EQ(ksi.Of(QuantityKind::kLength).label, "in");
+  const DisplayUnits mm = ParseDisplayUnits("SI-mm", UnitSystem::kUS);
+  EXPECT_EQ(mm.Of(QuantityKind::kLength).label, "mm");
+  EXPECT_DOUBLE_EQ(mm.Of(QuantityKind::kLength).to_si, 1e-3);
+  EXPECT_EQ(mm.Of(QuantityKind::kArea).label, "mm^2");
+  EXPECT_DOUBLE_EQ(mm.Of(QuantityKind::kArea).to_si, 1e-6);
+  EXPECT_EQ(mm.Of(QuantityKind::kMassInertia).label, "kg*mm^2");
+  EXPECT_DOUBLE_EQ(mm.Of(QuantityKind::kMassInertia).to_si, 1e-6);
+  EXPECT_EQ(mm.Of(QuantityKind::kTranslationalStiffness).label, "N/mm");
+  EXPECT_DOUBLE_EQ(mm.Of(QuantityKind::kTranslationalStiffness).to_si, 1e3);
+  EXPECT_EQ(mm.Of(QuantityKind::kMoment).label, "N*mm");
+  EXPECT_EQ(mm.Of(QuantityKind::kStress).label, "MPa");
+  EXPECT_EQ(mm.Of(QuantityKind::kPressure).label, "kPa");
+  // Choices over the file's system, and after a preset.
+  const DisplayUnits choice = ParseDisplayUnits("mass=lbm, length=ft", UnitSystem::kUS);
+  EXPECT_EQ(choice.system, UnitSystem::kUS);
+  EXPECT_NEAR(choice.Of(QuantityKind::kMass).to_si, 0.45359237, 1e-12);
+  EXPECT_EQ(choice.Of(QuantityKind::kForce).label, "lbf");
+  EXPECT_EQ(choice.Of(QuantityKind::kMassInertia).label, "lbm*ft^2");
+  EXPECT_EQ(ParseDisplayUnits("US-ksi,length=mm", UnitSystem::kSI).Of(QuantityKind::kLength).label, "mm");
+  EXPECT_THROW(ParseDisplayUnits("stress=mm", UnitSystem::kUS), std::invalid_argument);
+  EXPECT_THROW(ParseDisplayUnits("speed=m/s", UnitSystem::kUS), std::invalid_argument);
+  EXPECT_THROW(ParseDisplayUnits("metric", UnitSystem::kUS), std::invalid_argument);
+  EXPECT_THROW(ParseDisplayUnits("length=mm,SI", UnitSystem::kUS), std::invalid_argument);
+  EXPECT_THROW(ParseDisplayUnits("", UnitSystem::kUS), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace sting

@@ -41,7 +41,7 @@ nlohmann::json RefinementJson(const DivergenceRefinement& r, const Units& o) {
   for (const auto& l : r.levels)
     levels.push_back({{"factor", l.factor},
                       {"stations", l.stations},
-                      {"q_divergence", NumberOrNull(o(l.q_Pa, QK::kStress))},
+                      {"q_divergence", NumberOrNull(o(l.q_Pa, QK::kPressure))},
                       {"kL", std::isfinite(l.q_Pa) ? nlohmann::json(l.kL) : nlohmann::json()}});
   return {{"status", ToString(r.status)},
           {"tolerance", r.tolerance},
@@ -55,7 +55,7 @@ std::string Levels(const DivergenceRefinement& r, const Units& o, const std::str
   for (const auto& l : r.levels)
     t += std::isfinite(l.q_Pa)
              ? fmt::format("    {:>3} x stations ({:>3}): q = {:<12.6g} {}  kL = {:.4g}\n",
-                           l.factor, l.stations, o(l.q_Pa, QK::kStress), P, l.kL)
+                           l.factor, l.stations, o(l.q_Pa, QK::kPressure), P, l.kL)
              : fmt::format("    {:>3} x stations ({:>3}): no real root\n", l.factor, l.stations);
   return t;
 }
@@ -64,7 +64,7 @@ std::string Levels(const DivergenceRefinement& r, const Units& o, const std::str
 
 nlohmann::json DivergenceJson(const Problem& problem, const std::vector<Lump>& lumps,
                               const AeroSystem& s, const DivergenceResult& d) {
-  const Units o{problem.units};
+  const Units o{problem};
   nlohmann::json stations = nlohmann::json::array(), z = nlohmann::json::array(),
                  theta = nlohmann::json::array();
   for (int i = 0; i < s.n; ++i) {
@@ -74,21 +74,21 @@ nlohmann::json DivergenceJson(const Problem& problem, const std::vector<Lump>& l
   }
   nlohmann::json div = {
       {"diverges", d.diverges},
-      {"q_divergence", NumberOrNull(o(d.q_divergence_Pa, QK::kStress))},
-      {"q_max", o(d.q_max_Pa, QK::kStress)},
+      {"q_divergence", NumberOrNull(o(d.q_divergence_Pa, QK::kPressure))},
+      {"q_max", o(d.q_max_Pa, QK::kPressure)},
       {"margin", NumberOrNull(d.margin)},
       {"lambda", d.diverges ? d.q_max_Pa / d.q_divergence_Pa : 0.0},
       {"alpha_p_deg", d.alpha_p_rad * kRadToDeg},
       {"eigenproblem_size", d.reduced_size},
       {"complex_real_part", NumberOrNull(d.complex_real_part)},
       {"q_nonconservative", NumberOrNull(d.complex_real_part > 0
-                                       ? o(1.0 / d.complex_real_part, QK::kStress)
+                                       ? o(1.0 / d.complex_real_part, QK::kPressure)
                                        : std::numeric_limits<double>::infinity())},
       {"residual", d.residual},
       {"refinement", RefinementJson(d.refinement, o)},
       {"shape", {{"normalisation", "largest |theta| = 1 deg"},
                  {"stations", stations}, {"z", z}, {"theta_deg", theta}}}};
-  return {{"units", UnitsJson(problem.units)},
+  return {{"units", UnitsJson(problem)},
           {"lumps", s.n},
           {"divergence", div},
           {"sting_loads", StingLoadsJson(s, o)}};
@@ -96,20 +96,20 @@ nlohmann::json DivergenceJson(const Problem& problem, const std::vector<Lump>& l
 
 std::string DivergenceTable(const Problem& problem, const std::vector<Lump>& lumps,
                             const AeroSystem& s, const DivergenceResult& d) {
-  const Units o{problem.units};
-  const std::string P = o.label(QK::kStress), L = o.label(QK::kLength);
-  std::string t = fmt::format("{}: static divergence ({} lumps, {} units)\n\n", problem.name,
-                              s.n, ToString(problem.units));
+  const Units o{problem};
+  const std::string P = o.label(QK::kPressure), L = o.label(QK::kLength);
+  std::string t = fmt::format("{}: static divergence ({} lumps, {})\n\n", problem.name,
+                              s.n, UnitsCaption(problem));
   t += fmt::format("  linearised at alpha_p = {:.6g} deg; sting airloads sum C_i = {:.6g}\n",
                    d.alpha_p_rad * kRadToDeg, s.sum_C);
-  t += fmt::format("  q_max        {:.6g} {}\n", o(d.q_max_Pa, QK::kStress), P);
+  t += fmt::format("  q_max        {:.6g} {}\n", o(d.q_max_Pa, QK::kPressure), P);
   const DivergenceRefinement& ref = d.refinement;
   using Status = DivergenceRefinement::Status;
   const std::string complex_note =
       d.complex_real_part > 0
           ? fmt::format("  note: C A has a complex pair (non-conservative axial force); above\n"
                         "  q = {:.6g} {} the static analysis is not the whole story\n",
-                        o(1.0 / d.complex_real_part, QK::kStress), P)
+                        o(1.0 / d.complex_real_part, QK::kPressure), P)
           : std::string();
   if (!d.diverges && ref.status == Status::kNotConverged) {
     const double q1 = ref.levels.front().q_Pa;
@@ -119,7 +119,7 @@ std::string DivergenceTable(const Problem& problem, const std::vector<Lump>& lum
                            "  the roots change by {:.3g} against the tolerance {:.0e}. That is a\n"
                            "  discretisation artefact of the axial force (the lumps cannot follow\n"
                            "  the beam-column's cos kx at this kL), and no divergence is claimed:\n",
-                           o(q1, QK::kStress), P, ref.relative_change, ref.tolerance)
+                           o(q1, QK::kPressure), P, ref.relative_change, ref.tolerance)
              : fmt::format("  q_divergence none found: the refined models' roots do not converge\n"
                            "  (change {:.3g} against the tolerance {:.0e}):\n",
                            ref.relative_change, ref.tolerance);
@@ -135,7 +135,7 @@ std::string DivergenceTable(const Problem& problem, const std::vector<Lump>& lum
     }
     return t + complex_note;
   }
-  t += fmt::format("  q_divergence {:.6g} {}\n", o(d.q_divergence_Pa, QK::kStress), P);
+  t += fmt::format("  q_divergence {:.6g} {}\n", o(d.q_divergence_Pa, QK::kPressure), P);
   t += fmt::format("  margin       {:+.4f}  (q_D / q_max - 1){}\n", d.margin,
                    d.margin < 0 ? "  DIVERGES BELOW q_max" : "");
   t += fmt::format("  amplification at q_max: 1 / (1 - q_max/q_D) = {:.4g}\n",
@@ -165,7 +165,7 @@ std::string DivergenceTable(const Problem& problem, const std::vector<Lump>& lum
 nlohmann::json TrimJson(const Problem& problem, const BeamModel& model,
                         const std::vector<Lump>& lumps, const AeroSystem& s,
                         const TrimResult& t, const DivergenceResult& d) {
-  const Units o{problem.units};
+  const Units o{problem};
   nlohmann::json bodies = nlohmann::json::array();
   for (std::size_t k = 0; k < t.forces.bodies.size(); ++k) {
     const BodyLoads& b = t.forces.bodies[k];
@@ -195,7 +195,7 @@ nlohmann::json TrimJson(const Problem& problem, const BeamModel& model,
                                                : nlohmann::json(nullptr)}});
   const double lambda = d.diverges ? t.q_inf_Pa / d.q_divergence_Pa : 0.0;
   nlohmann::json trim = {
-      {"q", o(t.q_inf_Pa, QK::kStress)},
+      {"q", o(t.q_inf_Pa, QK::kPressure)},
       {"alpha_p_deg", t.alpha_p_rad * kRadToDeg},
       {"alpha_T_deg", t.forces.bodies.front().alpha_T_rad * kRadToDeg},
       {"theta_1_deg", t.x(s.n + s.bodies.front().lump) * kRadToDeg},
@@ -203,7 +203,7 @@ nlohmann::json TrimJson(const Problem& problem, const BeamModel& model,
       {"model_lump", s.bodies.front().lump + 1},
       {"complex_real_part", NumberOrNull(t.complex_real_part)},
       {"lambda", lambda},
-      {"q_divergence", NumberOrNull(o(d.q_divergence_Pa, QK::kStress))},
+      {"q_divergence", NumberOrNull(o(d.q_divergence_Pa, QK::kPressure))},
       {"stability", t.stability},
       {"iterations", t.iterations},
       {"alpha_p_iterations", t.outer_iterations},
@@ -212,24 +212,25 @@ nlohmann::json TrimJson(const Problem& problem, const BeamModel& model,
       {"sting_loads", {{"sum_C", s.sum_C}, {"normal_force", o(sting_total, QK::kForce)}}},
       {"lumps", lump_rows},
       {"root_moment", o(t.structure.stations.back().moment_Nm, QK::kMoment)},
-      {"max_stress", StressExtremeJson(problem.units, model, t.structure.max_stress, true)},
-      {"min_margin", StressExtremeJson(problem.units, model, t.structure.min_margin, false)},
+      {"max_stress", StressExtremeJson(problem, model, t.structure.max_stress, true)},
+      {"min_margin", StressExtremeJson(problem, model, t.structure.min_margin, false)},
       {"failure_probability",
-       FailureProbabilityJson(problem.units, model, t.structure.failure_probability)},
+       FailureProbabilityJson(problem, model, t.structure.failure_probability)},
       {"stations", stations}};
-  return {{"units", UnitsJson(problem.units)}, {"trim", trim}};
+  return {{"units", UnitsJson(problem)}, {"trim", trim}};
 }
 
 std::string TrimTable(const Problem& problem, const BeamModel& model,
                       const std::vector<Lump>& lumps, const AeroSystem& s, const TrimResult& t,
                       const DivergenceResult& d) {
-  const Units o{problem.units};
+  const Units o{problem};
   const std::string P = o.label(QK::kStress), L = o.label(QK::kLength),
                     F = o.label(QK::kForce), M = o.label(QK::kMoment);
-  std::string r = fmt::format("{}: static aeroelastic trim ({} lumps, {} units)\n\n",
-                              problem.name, s.n, ToString(problem.units));
-  r += fmt::format("  q = {:.6g} {}   q_D = {} {}   q/q_D = {:.4f}\n", o(t.q_inf_Pa, QK::kStress),
-                   P, Maybe(o(d.q_divergence_Pa, QK::kStress)), P,
+  std::string r = fmt::format("{}: static aeroelastic trim ({} lumps, {})\n\n",
+                              problem.name, s.n, UnitsCaption(problem));
+  const std::string Q = o.label(QK::kPressure);
+  r += fmt::format("  q = {:.6g} {}   q_D = {} {}   q/q_D = {:.4f}\n", o(t.q_inf_Pa, QK::kPressure),
+                   Q, Maybe(o(d.q_divergence_Pa, QK::kPressure)), Q,
                    d.diverges ? t.q_inf_Pa / d.q_divergence_Pa : 0.0);
   r += fmt::format("  alpha_p  {:10.5f} deg   (sting preset)\n", t.alpha_p_rad * kRadToDeg);
   const int m = s.bodies.front().lump;
@@ -256,7 +257,7 @@ std::string TrimTable(const Problem& problem, const BeamModel& model,
   const StressExtreme& mm = t.structure.min_margin;
   r += fmt::format("  min margin {:+.4f} at x = {:.6g} {} ({})\n", mm.margin,
                    o(mm.x_m, QK::kLength), L, model.section(mm.section).material.name);
-  r += FailureProbabilityTable(problem.units, model, t.structure.failure_probability);
+  r += FailureProbabilityTable(problem, model, t.structure.failure_probability);
   r += fmt::format("\n  {:>3} {:>10} {:>12} {:>11} {:>12} {:>12}  {}\n", "#", "x [" + L + "]",
                    "z [" + L + "]", "theta [deg]", "Q_z [" + F + "]", "Q_th [" + M + "]", "lump");
   for (int i = 0; i < s.n; ++i)
@@ -268,7 +269,7 @@ std::string TrimTable(const Problem& problem, const BeamModel& model,
 }
 
 std::string DivergenceCsv(const Problem& problem, const nlohmann::json& json) {
-  const Units o{problem.units};
+  const Units o{problem};
   std::string c = fmt::format("lump,{},{},theta_deg\n", o.csv("x", QK::kLength), o.csv("z", QK::kLength));
   const nlohmann::json& shape = json["divergence"]["shape"];
   for (std::size_t i = 0; i < shape["stations"].size(); ++i)
@@ -279,14 +280,14 @@ std::string DivergenceCsv(const Problem& problem, const nlohmann::json& json) {
 
 std::vector<PlotOutcome> PlotDivergence(const std::string& directory, const Problem& problem,
                                         const nlohmann::json& json) {
-  const Units o{problem.units};
+  const Units o{problem};
   const nlohmann::json& d = json["divergence"];
   std::vector<PlotOutcome> out;
   if (!d["diverges"].get<bool>()) return out;
   const nlohmann::json& shape = d["shape"];
   const std::vector<double> x = shape["stations"].get<std::vector<double>>();
   const std::string title = fmt::format("Divergent shape at q_D = {:.4g} {} (largest |theta| = 1 deg)",
-                                        d["q_divergence"].get<double>(), o.label(QK::kStress));
+                                        d["q_divergence"].get<double>(), o.label(QK::kPressure));
   const std::string x_label = fmt::format("x [{}] (model end at 0, root at the right)", o.label(QK::kLength));
   out.push_back(WritePlot(directory, {"divergence_z", title, x_label, fmt::format("z [{}]", o.label(QK::kLength)),
                                       {{"z at the lumps", x, shape["z"].get<std::vector<double>>(), false, 1}}}));
@@ -297,7 +298,7 @@ std::vector<PlotOutcome> PlotDivergence(const std::string& directory, const Prob
 }
 
 std::string TrimCsv(const Problem& problem, const std::vector<Lump>& lumps, const TrimResult& t) {
-  const Units o{problem.units};
+  const Units o{problem};
   const int n = static_cast<int>(lumps.size());
   std::string c = fmt::format("lump,{},{},theta_deg,{},{}\n", o.csv("x", QK::kLength), o.csv("z", QK::kLength),
                               o.csv("Q_z", QK::kForce), o.csv("Q_theta", QK::kMoment));

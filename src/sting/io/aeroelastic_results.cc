@@ -36,8 +36,8 @@ std::string Friction(const AeroelasticResult& r) {
 
 nlohmann::json AeroelasticJson(const Problem& problem, const AeroelasticContext& c,
                                const AeroelasticResult& r) {
-  const UnitConverter o{problem.units};
-  nlohmann::json units = UnitsJson(problem.units);
+  const UnitConverter o{problem};
+  nlohmann::json units = UnitsJson(problem);
   units["real_part"] = "1/s";
   units["damping_ratio"] = "1";
   nlohmann::json modes = nlohmann::json::array();
@@ -55,16 +55,16 @@ nlohmann::json AeroelasticJson(const Problem& problem, const AeroelasticContext&
   }
   nlohmann::json state = nlohmann::json::array();
   for (bool b : r.trimmed) state.push_back(b ? "trim" : "undeflected");
-  const double stress = 1.0 / SystemUnit(problem.units, QK::kStress).to_si;
+  const double stress = 1.0 / o.unit(QK::kPressure).to_si;
   return {{"units", units},
           {"q", Numbers(r.q_Pa, stress)},
           {"modes", modes},
-          {"q_divergence", NumberOrNull(o(r.q_divergence_Pa, QK::kStress))},
-          {"q_flutter", NumberOrNull(o(r.q_flutter_Pa, QK::kStress))},
+          {"q_divergence", NumberOrNull(o(r.q_divergence_Pa, QK::kPressure))},
+          {"q_flutter", NumberOrNull(o(r.q_flutter_Pa, QK::kPressure))},
           {"flutter_mode", r.flutter_mode >= 0 ? nlohmann::json(r.flutter_mode + 1)
                                                : nlohmann::json(nullptr)},
-          {"q_max", o(c.q_max_Pa, QK::kStress)},
-          {"q_divergence_search_to", o(r.q_search_Pa, QK::kStress)},
+          {"q_max", o(c.q_max_Pa, QK::kPressure)},
+          {"q_divergence_search_to", o(r.q_search_Pa, QK::kPressure)},
           {"divergence_check", c.divergence_check},
           {"divergence_note", c.divergence_note.empty() ? nlohmann::json(nullptr)
                                                         : nlohmann::json(c.divergence_note)},
@@ -88,26 +88,26 @@ nlohmann::json AeroelasticJson(const Problem& problem, const AeroelasticContext&
 
 std::string AeroelasticTable(const Problem& problem, const AeroelasticContext& c,
                              const AeroelasticResult& r) {
-  const UnitConverter o{problem.units};
-  const std::string P = o.label(QK::kStress);
-  std::string t = fmt::format("{}: aeroelastic modes against q ({} lumps, {} units)\n\n",
-                              problem.name, c.lumps, ToString(problem.units));
+  const UnitConverter o{problem};
+  const std::string P = o.label(QK::kPressure);
+  std::string t = fmt::format("{}: aeroelastic modes against q ({} lumps, {})\n\n",
+                              problem.name, c.lumps, UnitsCaption(problem));
   t += fmt::format("  flow       V = {:.6g} {}, alpha_p = {:.6g} deg ({})\n",
                    o(r.V_mps, QK::kVelocity), o.label(QK::kVelocity), r.alpha_p_rad * kRadToDeg,
                    c.flow_source);
   t += fmt::format("  damping    aerodynamic: {}; structural: {}; friction: {}\n",
                    r.V_mps > 0.0 ? "plunge and rate terms" : "none (no velocity V)",
                    c.structural_damping, Friction(r));
-  t += fmt::format("  q_max      {:.6g} {}\n", o(c.q_max_Pa, QK::kStress), P);
+  t += fmt::format("  q_max      {:.6g} {}\n", o(c.q_max_Pa, QK::kPressure), P);
   t += fmt::format("  q_D        {} (a real root crosses zero; searched to {:.6g} {})\n",
                    std::isfinite(r.q_divergence_Pa)
-                       ? fmt::format("{:.6g} {}", o(r.q_divergence_Pa, QK::kStress), P)
+                       ? fmt::format("{:.6g} {}", o(r.q_divergence_Pa, QK::kPressure), P)
                        : std::string("none"),
-                   o(r.q_search_Pa, QK::kStress), P);
+                   o(r.q_search_Pa, QK::kPressure), P);
   if (!c.divergence_note.empty()) t += fmt::format("             {}\n", c.divergence_note);
   t += fmt::format("  q_flutter  {}\n",
                    std::isfinite(r.q_flutter_Pa)
-                       ? fmt::format("{:.6g} {} (mode {})", o(r.q_flutter_Pa, QK::kStress), P,
+                       ? fmt::format("{:.6g} {} (mode {})", o(r.q_flutter_Pa, QK::kPressure), P,
                                      r.flutter_mode + 1)
                        : std::string("none in the range"));
   t += fmt::format("  modes      {} finite{}\n", r.finite_modes,
@@ -124,7 +124,7 @@ std::string AeroelasticTable(const Problem& problem, const AeroelasticContext& c
   t += "\n";
   bool untrimmed = false;
   for (std::size_t i = 0; i < r.q_Pa.size(); ++i) {
-    t += fmt::format("  {:>10.5g}", o(r.q_Pa[i], QK::kStress));
+    t += fmt::format("  {:>10.5g}", o(r.q_Pa[i], QK::kPressure));
     for (const AeroelasticMode& m : r.modes)
       t += fmt::format("  {:>9} {:>9} {:>8}", Cell(m.frequency_Hz[i], "{:.4f}"),
                        Cell(m.undamped_frequency_Hz[i], "{:.4f}"),
@@ -142,14 +142,14 @@ std::string AeroelasticTable(const Problem& problem, const AeroelasticContext& c
 }
 
 std::string AeroelasticCsv(const Problem& problem, const AeroelasticResult& r) {
-  const UnitConverter o{problem.units};
-  std::string t = o.csv("q", QK::kStress) + ",state";
+  const UnitConverter o{problem};
+  std::string t = o.csv("q", QK::kPressure) + ",state";
   for (std::size_t k = 0; k < r.modes.size(); ++k)
     t += fmt::format(",f{0}_Hz,f_n{0}_Hz,zeta{0},real_part{0}_per_s", k + 1);
   t += "\n";
   auto cell = [](double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : std::string(); };
   for (std::size_t i = 0; i < r.q_Pa.size(); ++i) {
-    t += fmt::format("{:.10g},{}", o(r.q_Pa[i], QK::kStress), r.trimmed[i] ? "trim" : "undeflected");
+    t += fmt::format("{:.10g},{}", o(r.q_Pa[i], QK::kPressure), r.trimmed[i] ? "trim" : "undeflected");
     for (const AeroelasticMode& m : r.modes)
       t += "," + cell(m.frequency_Hz[i]) + "," + cell(m.undamped_frequency_Hz[i]) + "," +
            cell(m.damping_ratio[i]) + "," + cell(m.real_part[i]);
@@ -160,8 +160,8 @@ std::string AeroelasticCsv(const Problem& problem, const AeroelasticResult& r) {
 
 std::vector<PlotOutcome> PlotAeroelastic(const std::string& directory, const Problem& problem,
                                          const AeroelasticResult& r, double q_max_Pa) {
-  const UnitConverter o{problem.units};
-  const std::string q_label = "q [" + o.label(QK::kStress) + "]";
+  const UnitConverter o{problem};
+  const std::string q_label = "q [" + o.label(QK::kPressure) + "]";
   std::vector<PlotOutcome> out;
   auto plot = [&](const char* name, const char* title, const char* y_label, auto value) {
     PlotSpec spec;
@@ -175,7 +175,7 @@ std::vector<PlotOutcome> PlotAeroelastic(const std::string& directory, const Pro
       for (std::size_t i = 0; i < r.q_Pa.size(); ++i) {
         const double v = value(r.modes[k], i);
         if (!std::isfinite(v)) continue;
-        s.x.push_back(o(r.q_Pa[i], QK::kStress));
+        s.x.push_back(o(r.q_Pa[i], QK::kPressure));
         s.y.push_back(v);
         lo = std::min(lo, v);
         hi = std::max(hi, v);
@@ -185,7 +185,7 @@ std::vector<PlotOutcome> PlotAeroelastic(const std::string& directory, const Pro
     // Vertical marks at q_max and q_D across the data's range.
     auto mark = [&](const std::string& label, double q) {
       if (std::isfinite(q) && std::isfinite(lo) && q <= r.q_Pa.back() * (1.0 + 1e-9))
-        spec.series.push_back({label, {o(q, QK::kStress), o(q, QK::kStress)}, {lo, hi}, false});
+        spec.series.push_back({label, {o(q, QK::kPressure), o(q, QK::kPressure)}, {lo, hi}, false});
     };
     mark("q_max", q_max_Pa);
     mark("q_D", r.q_divergence_Pa);

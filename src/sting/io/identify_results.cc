@@ -65,7 +65,7 @@ nlohmann::json FittedProblemJson(const nlohmann::json& source, const Problem& pr
   Problem fitted = problem;
   const int lumps = static_cast<int>(BuildLumps(problem, BeamModel(problem)).size());
   ApplyIdentified(s, Values(result), lumps, &fitted);
-  const UnitConverter u{problem.units};
+  const UnitConverter u{problem.units};  // a problem file: its own units, never the display's
   nlohmann::json out = source;
   bool scaled = false;
   std::vector<bool> joint_fitted(problem.joints.size(), false);
@@ -116,9 +116,9 @@ nlohmann::json FittedProblemJson(const nlohmann::json& source, const Problem& pr
 
 nlohmann::json IdentifyJson(const Problem& problem, const IdentifyResult& r) {
   const IdentifySettings& s = *problem.identify;
-  const UnitConverter u{problem.units};
+  const UnitConverter u{problem};
   nlohmann::json j;
-  j["units"] = UnitsJson(problem.units);
+  j["units"] = UnitsJson(problem);
   nlohmann::json params = nlohmann::json::object();
   for (std::size_t k = 0; k < r.parameters.size(); ++k) {
     const ParameterEstimate& p = r.parameters[k];
@@ -209,9 +209,9 @@ nlohmann::json IdentifyJson(const Problem& problem, const IdentifyResult& r) {
 
 std::string IdentifyTable(const Problem& problem, const IdentifyResult& r) {
   const IdentifySettings& s = *problem.identify;
-  const UnitConverter u{problem.units};
-  std::string out = fmt::format("{}: identification, {} parameters from {} measured values ({} units)\n\n",
-                                problem.name, r.parameters.size(), r.rows, ToString(problem.units));
+  const UnitConverter u{problem};
+  std::string out = fmt::format("{}: identification, {} parameters from {} measured values ({})\n\n",
+                                problem.name, r.parameters.size(), r.rows, UnitsCaption(problem));
   out += fmt::format("  {:<28} {:>13} {:>12}   {:<24} {}\n", "parameter", "value", "+- 95 %", "range", "unit");
   for (std::size_t k = 0; k < r.parameters.size(); ++k) {
     const ParameterEstimate& p = r.parameters[k];
@@ -262,7 +262,7 @@ std::string IdentifyTable(const Problem& problem, const IdentifyResult& r) {
 std::vector<PlotOutcome> PlotIdentify(const std::string& directory, const Problem& problem,
                                       const IdentifyResult& r) {
   const IdentifySettings& s = *problem.identify;
-  const UnitConverter u{problem.units};
+  const UnitConverter u{problem};
   std::vector<PlotOutcome> out;
   for (const SignalFit& f : r.signals) {
     const QK q = SignalQuantity(f.quantity);

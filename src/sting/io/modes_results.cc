@@ -13,10 +13,12 @@ using QK = QuantityKind;
 
 struct OutUnits {
   double length, mass, energy;  // SI per output unit
-  explicit OutUnits(UnitSystem u)
-      : length(SystemUnit(u, QK::kLength).to_si),
-        mass(SystemUnit(u, QK::kMass).to_si),
-        energy(SystemUnit(u, QK::kMoment).to_si) {}
+  // The energy unit is mass x length^2 / s^2 (lbf*in in US), so that the
+  // shapes stay mass-normalised in any display units.
+  explicit OutUnits(const UnitConverter& u)
+      : length(u.unit(QK::kLength).to_si),
+        mass(u.unit(QK::kMass).to_si),
+        energy(mass * length * length) {}
 };
 
 nlohmann::json NullableNumbers(const std::vector<double>& v) {
@@ -79,7 +81,7 @@ std::vector<double> RelativeErrors(const std::vector<double>& f, const std::vect
 }
 
 nlohmann::json ModesJson(const Problem& problem, const ModesReport& r) {
-  const OutUnits u(problem.units);
+  const OutUnits u{UnitConverter{problem}};
   const auto& ref = r.reference.solution;
   const int n = static_cast<int>(r.lumped.stations_m.size());
   nlohmann::json x = nlohmann::json::array();
@@ -93,7 +95,7 @@ nlohmann::json ModesJson(const Problem& problem, const ModesReport& r) {
       mode.push_back(ref.z_shapes(i, k) * std::sqrt(u.energy) / u.length);
     ref_shapes.push_back(mode);
   }
-  nlohmann::json units = UnitsJson(problem.units);
+  nlohmann::json units = UnitsJson(problem);
   units["shapes"] = "mass-normalised in the file's units (phi^T M phi = 1); theta entries per rad";
   const double rayleigh_error =
       ref.frequencies_Hz.empty() ? NAN : r.rayleigh.frequency_Hz / ref.frequencies_Hz[0] - 1.0;
@@ -124,16 +126,16 @@ nlohmann::json ModesJson(const Problem& problem, const ModesReport& r) {
 }
 
 std::string ModesTable(const Problem& problem, const ModesReport& r) {
-  const OutUnits u(problem.units);
+  const OutUnits u{UnitConverter{problem}};
   const auto& ref = r.reference.solution;
   const auto lumped_err = RelativeErrors(r.lumped.frequencies_Hz, ref.frequencies_Hz);
   const auto trans_err = RelativeErrors(r.translational.frequencies_Hz, ref.frequencies_Hz);
-  std::string t = fmt::format("{}: natural frequencies ({} units)\n\n",
+  std::string t = fmt::format("{}: natural frequencies ({})\n\n",
                               problem.name.empty() ? problem.file : problem.name,
-                              ToString(problem.units));
+                              UnitsCaption(problem));
   t += fmt::format("  {:>4} {:>14} {:>14} {:>12} {:>14} {:>12} {:>14}\n", "mode", "reference Hz",
                    "lumped 2n Hz", "error", "Eq. 11 Hz", "error",
-                   "eff. mass [" + SystemUnit(problem.units, QK::kMass).label + "]");
+                   "eff. mass [" + UnitConverter{problem}.label(QK::kMass) + "]");
   const std::size_t rows = std::max({ref.frequencies_Hz.size(), r.lumped.frequencies_Hz.size(),
                                      r.translational.frequencies_Hz.size()});
   auto cell = [](const std::vector<double>& v, std::size_t k, const char* spec) {
@@ -193,12 +195,12 @@ std::string ModesCsv(const Problem&, const ModesReport& r) {
 
 PlotOutcome PlotModeShapes(const std::string& directory, const Problem& problem,
                            const ModesReport& r) {
-  const OutUnits u(problem.units);
+  const OutUnits u{UnitConverter{problem}};
   const auto& ref = r.reference.solution;
   PlotSpec spec;
   spec.name = "mode_shapes";
   spec.title = (problem.name.empty() ? std::string("sting") : problem.name) + ": mode shapes";
-  spec.x_label = "x [" + SystemUnit(problem.units, QK::kLength).label + "] (model end at 0, root at the right)";
+  spec.x_label = "x [" + UnitConverter{problem}.label(QK::kLength) + "] (model end at 0, root at the right)";
   spec.y_label = "z / max |z|";
   const int n = static_cast<int>(r.lumped.stations_m.size());
   const int modes = std::min<int>(4, static_cast<int>(ref.frequencies_Hz.size()));

@@ -117,7 +117,7 @@ nlohmann::json DesignJson(const nlohmann::json& source, const Problem& original,
                           const Problem& design, const std::string& source_file,
                           const std::string& target_file) {
   nlohmann::json out = source;
-  const UnitConverter u{design.units};
+  const UnitConverter u{design.units};  // a problem file: its own units, never the display's
   auto& sections = out["sting"]["sections"];
   for (std::size_t k = 0; k < design.sections.size(); ++k) {
     const Section& s = design.sections[k];
@@ -284,7 +284,7 @@ nlohmann::json ResponsesJson(const OptimizeSettings& o, const Evaluation& e, con
     if (t.kind == ObjectiveKind::kTipRotation) r["tip_rotation"] = u(e.tip_rotation_rad, QK::kAngle);
   }
   if (e.frequency_Hz > 0) r["frequency"] = e.frequency_Hz;
-  if (e.q_divergence_Pa) r["q_divergence"] = u(*e.q_divergence_Pa, QK::kStress);
+  if (e.q_divergence_Pa) r["q_divergence"] = u(*e.q_divergence_Pa, QK::kPressure);
   return r;
 }
 
@@ -306,7 +306,7 @@ std::string OutcomeMessage(const OptimizeResult& result, const CandidateResult& 
 
 nlohmann::json OptimizeJson(const Problem& problem, const OptimizeResult& result,
                             const nlohmann::json& design, const Recheck& recheck) {
-  const UnitConverter u{problem.units};
+  const UnitConverter u{problem};
   const OptimizeSettings& o = *problem.optimize;
   const CandidateResult& w = result.candidates[static_cast<std::size_t>(result.winner)];
   nlohmann::json j;
@@ -344,13 +344,13 @@ nlohmann::json OptimizeJson(const Problem& problem, const OptimizeResult& result
   j["responses"] = ResponsesJson(o, recheck.evaluation, u);
   j["message"] = OutcomeMessage(result, w, recheck);
   j["design"] = design;
-  j["units"] = UnitsJson(problem.units);
+  j["units"] = UnitsJson(problem);
   return j;
 }
 
 std::string OptimizeTable(const Problem& problem, const OptimizeResult& result,
                           const Recheck& recheck) {
-  const UnitConverter u{problem.units};
+  const UnitConverter u{problem};
   const OptimizeSettings& o = *problem.optimize;
   const CandidateResult& w = result.candidates[static_cast<std::size_t>(result.winner)];
   std::string out;
@@ -412,7 +412,7 @@ std::string OptimizeTable(const Problem& problem, const OptimizeResult& result,
 }
 
 std::vector<PlotOutcome> PlotOptimum(const std::string& directory, const Problem& design) {
-  const UnitConverter u{design.units};
+  const UnitConverter u{design};
   const OptimizeConstraints& oc = design.optimize->constraints;
   std::vector<PlotOutcome> out;
   PlotSpec radius;

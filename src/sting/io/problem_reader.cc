@@ -436,15 +436,48 @@ std::vector<Material> ReadMaterialLibrary(const nlohmann::json& json,
 
 Problem ReadProblemFile(const std::string& path) { return ReadJsonFileWithDigest(path, &ReadProblem); }
 
+// "output_units": a preset or system ("US-ksi"), or {"system"?, "length"?,
+// "force"?, "moment"?, "stress"?, "pressure"?, "mass"?} with units as
+// strings. The file's system when absent.
+DisplayUnits ReadOutputUnits(const std::optional<JsonNode>& node, UnitSystem file) {
+  if (!node) return DisplayOf(file);
+  std::string spec;
+  if (node->value().is_string()) {
+    spec = node->String();
+  } else {
+    if (!node->value().is_object()) node->Fail("expected a string such as \"US-ksi\" or an object of units");
+    node->ExpectObject({"system", "length", "force", "moment", "stress", "pressure", "mass"});
+    if (auto s = node->Find("system")) spec = s->String();
+    for (const char* kind : {"length", "force", "moment", "stress", "pressure", "mass"})
+      if (auto u = node->Find(kind)) {
+        const std::string unit = u->String();
+        try {
+          (void)ParseDisplayUnits(std::string(kind) + "=" + unit, file);
+        } catch (const std::invalid_argument& e) {
+          u->Fail(e.what());
+        }
+        spec += (spec.empty() ? "" : ",") + std::string(kind) + "=" + unit;
+      }
+    if (spec.empty()) node->Fail("no units chosen");
+  }
+  try {
+    return ParseDisplayUnits(spec, file);
+  } catch (const std::invalid_argument& e) {
+    node->Fail(e.what());
+  }
+}
+
 Problem ReadProblem(const nlohmann::json& json, const std::string& file) {
   JsonNode root(json, file, "", UnitSystem::kSI);
   root.ExpectObject({"$schema", "name", "description", "units", "materials", "sting",
                      "joints", "masses", "load_cases", "lumping",
-                     "safety_factor", "aerodynamics", "simulation", "optimize", "identify"});
+                     "safety_factor", "aerodynamics", "simulation", "optimize", "identify",
+                     "output_units"});
   Problem p;
   p.file = file;
   p.units = ReadUnits(root);
   root.set_units(p.units);
+  p.display = ReadOutputUnits(root.Find("output_units"), p.units);
   if (auto n = root.Find("name")) p.name = n->String();
   if (auto d = root.Find("description")) d->String();
   // An editor's pointer to the JSON Schema: accepted, not used.

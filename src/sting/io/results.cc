@@ -67,7 +67,7 @@ void CheckFinite(const nlohmann::json& document, const std::string& what, const 
   std::string where;
   if (std::isfinite(x)) {
     // The input that made it: the section holding the station.
-    const UnitInfo length = SystemUnit(problem.units, QK::kLength);
+    const UnitInfo length = UnitConverter{problem}.unit(QK::kLength);
     const double x_m = x * length.to_si;
     double start = 0.0;
     for (std::size_t k = 0; k < problem.sections.size(); ++k) {
@@ -91,11 +91,19 @@ nlohmann::json ProgramJson(const std::string& input_sha256) {
           {"problem_sha256", input_sha256.empty() ? nlohmann::json(nullptr) : nlohmann::json(input_sha256)}};
 }
 
-nlohmann::json UnitsJson(UnitSystem units) {
+std::string UnitsCaption(const Problem& problem) {
+  const std::string system = ToString(problem.units) + " units";
+  return problem.display.name.empty() ? system : system + ", results in " + problem.display.name;
+}
+
+nlohmann::json UnitsJson(const UnitConverter& units) {
   const Out o{units};
   const std::string f = o.label(QK::kForce), l = o.label(QK::kLength),
                     m = o.label(QK::kMoment);
-  return {{"system", ToString(units)},
+  // z per moment: 1/force when the moment unit is force x length.
+  const double F = o.unit(QK::kForce).to_si, L = o.unit(QK::kLength).to_si, M = o.unit(QK::kMoment).to_si;
+  const std::string ctm = std::fabs(M - F * L) <= 1e-12 * M ? "1/" + f : l + "/(" + m + ")";
+  nlohmann::json j = {{"system", ToString(units.display.system)},
           {"length", l},
           {"deflection", l},
           {"rotation", "deg"},
@@ -105,7 +113,7 @@ nlohmann::json UnitsJson(UnitSystem units) {
           {"shear", f},
           {"stress", o.label(QK::kStress)},
           {"strain", "1"},
-          {"dynamic_pressure", o.label(QK::kStress)},
+          {"dynamic_pressure", o.label(QK::kPressure)},
           {"area", o.label(QK::kArea)},
           {"volume", o.label(QK::kVolume)},
           {"velocity", o.label(QK::kVelocity)},
@@ -114,12 +122,14 @@ nlohmann::json UnitsJson(UnitSystem units) {
           {"inertia", o.label(QK::kMassInertia)},
           {"frequency", "Hz"},
           {"CTF", l + "/" + f},
-          {"CTM", "1/" + f},
+          {"CTM", ctm},
           {"CAF", "rad/" + f},
           {"CAM", "rad/(" + m + ")"},
-          {"K_zz", f + "/" + l},
+          {"K_zz", o.label(QK::kTranslationalStiffness)},
           {"K_ztheta", f + "/rad"},
-          {"K_thetatheta", m + "/rad"}};
+          {"K_thetatheta", o.label(QK::kRotationalStiffness)}};
+  if (!units.display.name.empty()) j["display"] = units.display.name;
+  return j;
 }
 
 // ---------------------------------------------------------------- check
@@ -143,9 +153,9 @@ const char* StingLoadsMode(StingAirloads::Mode m) { return NameOf(kStingLoadsMod
 nlohmann::json AerodynamicsJson(const Problem& problem, const BeamModel& model,
                                 const std::vector<Lump>& lumps) {
   if (!problem.aerodynamics) return nullptr;
-  const Out o{problem.units};
+  const Out o{problem};
   const Aerodynamics& a = *problem.aerodynamics;
-  nlohmann::json h = {{"q", HistoryJson(a.flow.q, QK::kStress, o)},
+  nlohmann::json h = {{"q", HistoryJson(a.flow.q, QK::kPressure, o)},
                       {"V", HistoryJson(a.flow.V, QK::kVelocity, o)},
                       {"alpha_p", HistoryJson(a.flow.alpha_p, QK::kAngle, o)},
                       {"x_o", HistoryJson(a.flow.x_o, QK::kLength, o)},
@@ -161,7 +171,7 @@ nlohmann::json AerodynamicsJson(const Problem& problem, const BeamModel& model,
     C.push_back(st.C[i]);
     area.push_back(o(st.planform_m2[i], QK::kArea));
   }
-  return {{"q_max", o(a.q_max_Pa, QK::kStress)},
+  return {{"q_max", o(a.q_max_Pa, QK::kPressure)},
           {"bodies", bodies},
           {"histories", h},
           {"sting_loads", {{"mode", StingLoadsMode(a.sting.mode)},
@@ -174,7 +184,7 @@ nlohmann::json AerodynamicsJson(const Problem& problem, const BeamModel& model,
 
 nlohmann::json CheckJson(const Problem& problem, const BeamModel& model,
                          const std::vector<Lump>& lumps) {
-  const Out o{problem.units};
+  const Out o{problem};
   nlohmann::json sections = nlohmann::json::array();
   for (int k = 0; k < model.section_count(); ++k) {
     const Section& s = model.section(k);
@@ -218,7 +228,7 @@ nlohmann::json CheckJson(const Problem& problem, const BeamModel& model,
                       {"k_z", NumberOrNull(o(j.k_z_N_per_m, QK::kTranslationalStiffness))}});
   const double mass = IntegrateSegment(model, 0.0, model.length()).mass_kg;
   return {{"name", problem.name},
-          {"units", UnitsJson(problem.units)},
+          {"units", UnitsJson(problem)},
           {"sting", {{"length", o(model.length(), QK::kLength)},
                      {"mass", o(mass, QK::kMass)},
                      {"weight", o(mass * kStandardGravity, QK::kForce)},
@@ -233,7 +243,7 @@ nlohmann::json CheckJson(const Problem& problem, const BeamModel& model,
 
 std::string CheckTable(const Problem& problem, const BeamModel& model,
                        const std::vector<Lump>& lumps) {
-  const Out o{problem.units};
+  const Out o{problem};
   const std::string L = o.label(QK::kLength), S = o.label(QK::kStress),
                     W = o.label(QK::kForce);
   std::string t;
@@ -333,7 +343,7 @@ nlohmann::json ExtremeJson(const Out& o, const BeamModel& model,
 }
 }  // namespace
 
-nlohmann::json StressExtremeJson(UnitSystem units, const BeamModel& model,
+nlohmann::json StressExtremeJson(const UnitConverter& units, const BeamModel& model,
                                  const StressExtreme& extreme, bool with_stress) {
   return ExtremeJson(Out{units}, model, extreme, with_stress);
 }
@@ -341,7 +351,7 @@ nlohmann::json StressExtremeJson(UnitSystem units, const BeamModel& model,
 nlohmann::json StaticJson(const Problem& problem, const BeamModel& model,
                           const std::vector<StaticResult>& cases,
                           const RayleighResult& rayleigh) {
-  const Out o{problem.units};
+  const Out o{problem};
   nlohmann::json out_cases = nlohmann::json::array();
   for (const auto& c : cases) {
     nlohmann::json stations = nlohmann::json::array();
@@ -372,11 +382,11 @@ nlohmann::json StaticJson(const Problem& problem, const BeamModel& model,
                   {"rotation_deg", c.tip_rotation_rad * kRadToDeg}}},
          {"max_stress", ExtremeJson(o, model, c.max_stress, true)},
          {"min_margin", ExtremeJson(o, model, c.min_margin, false)},
-         {"failure_probability", FailureProbabilityJson(problem.units, model, c.failure_probability)},
+         {"failure_probability", FailureProbabilityJson(problem, model, c.failure_probability)},
          {"stations", stations}});
   }
   const double mass = IntegrateSegment(model, 0.0, model.length()).mass_kg;
-  return {{"units", UnitsJson(problem.units)},
+  return {{"units", UnitsJson(problem)},
           {"sting", {{"length", o(model.length(), QK::kLength)},
                      {"mass", o(mass, QK::kMass)},
                      {"weight", o(mass * kStandardGravity, QK::kForce)}}},
@@ -389,12 +399,12 @@ nlohmann::json StaticJson(const Problem& problem, const BeamModel& model,
 std::string StaticTable(const Problem& problem, const BeamModel& model,
                         const std::vector<StaticResult>& cases,
                         const RayleighResult& rayleigh) {
-  const Out o{problem.units};
+  const Out o{problem};
   const std::string L = o.label(QK::kLength), S = o.label(QK::kStress),
                     M = o.label(QK::kMoment);
-  std::string t = fmt::format("{}: static analysis ({} units)\n",
+  std::string t = fmt::format("{}: static analysis ({})\n",
                               problem.name.empty() ? problem.file : problem.name,
-                              ToString(problem.units));
+                              UnitsCaption(problem));
   for (const auto& c : cases) {
     t += fmt::format("\nLoad case '{}'\n", c.name);
     t += fmt::format("  tip deflection {:.6g} {}, tip rotation {:.6g} deg\n",
@@ -411,7 +421,7 @@ std::string StaticTable(const Problem& problem, const BeamModel& model,
                      o(mm.x_m, QK::kLength), L, MaterialOf(model, mm.section));
     if (mm.margin < 0.0)
       t += "  WARNING: the stress exceeds the allowable (negative margin)\n";
-    t += FailureProbabilityTable(problem.units, model, c.failure_probability);
+    t += FailureProbabilityTable(problem, model, c.failure_probability);
     t += fmt::format("  {:>11} {:>13} {:>12} {:>14} {:>12} {:>11} {:>9}  {}\n",
                      "x [" + L + "]", "z [" + L + "]", "theta [deg]",
                      "M [" + M + "]", "stress [" + S + "]", "strain", "margin",
@@ -502,7 +512,7 @@ std::string CsvName(const std::string& name, const std::string& unit_label) {
 
 std::vector<PlotOutcome> PlotStatic(const std::string& directory, const Problem& problem,
                                     const BeamModel& model, const std::vector<LoadCase>& cases) {
-  const Out o{problem.units};
+  const Out o{problem};
   const double L = model.length();
   // 400 stations along the sting, and each joint from both sides (the
   // stress jumps there with the section).
@@ -557,7 +567,7 @@ std::vector<PlotOutcome> PlotStatic(const std::string& directory, const Problem&
 
 std::string StaticCsv(const Problem& problem, const BeamModel& model,
                       const std::vector<StaticResult>& cases) {
-  const Out o{problem.units};
+  const Out o{problem};
   std::string t = fmt::format(
       "case,{},{},rotation_deg,{},{},{},strain,{},margin,material\n", o.csv("x", QK::kLength),
       o.csv("deflection", QK::kLength), o.csv("moment", QK::kMoment), o.csv("shear", QK::kForce),
@@ -592,27 +602,30 @@ std::string StaticCsv(const Problem& problem, const BeamModel& model,
 namespace {
 // Diagonal conversion factors: generalised displacement (z: length, theta:
 // rad) and generalised force (force, moment) from SI to the system's units.
-void Scales(int n, UnitSystem units, Eigen::VectorXd* disp, Eigen::VectorXd* force) {
-  const double L = SystemUnit(units, QK::kLength).to_si;
-  const double F = SystemUnit(units, QK::kForce).to_si;
+// The generalised displacements (length, rad) and forces (force, moment) in
+// the display units; CTM and CAM follow the moment unit as chosen.
+void Scales(int n, const UnitConverter& units, Eigen::VectorXd* disp, Eigen::VectorXd* force) {
+  const double L = units.unit(QK::kLength).to_si;
+  const double F = units.unit(QK::kForce).to_si;
+  const double M = units.unit(QK::kMoment).to_si;
   disp->resize(2 * n);
   force->resize(2 * n);
   for (int i = 0; i < n; ++i) {
     (*disp)(i) = L;
     (*disp)(n + i) = 1.0;
     (*force)(i) = F;
-    (*force)(n + i) = F * L;
+    (*force)(n + i) = M;
   }
 }
 }  // namespace
 
-Eigen::MatrixXd FlexibilityInUnits(const Eigen::MatrixXd& C, UnitSystem units) {
+Eigen::MatrixXd FlexibilityInUnits(const Eigen::MatrixXd& C, const UnitConverter& units) {
   Eigen::VectorXd d, f;
   Scales(static_cast<int>(C.rows() / 2), units, &d, &f);
   return d.cwiseInverse().asDiagonal() * C * f.asDiagonal();
 }
 
-Eigen::MatrixXd StiffnessInUnits(const Eigen::MatrixXd& K, UnitSystem units) {
+Eigen::MatrixXd StiffnessInUnits(const Eigen::MatrixXd& K, const UnitConverter& units) {
   Eigen::VectorXd d, f;
   Scales(static_cast<int>(K.rows() / 2), units, &d, &f);
   return f.cwiseInverse().asDiagonal() * K * d.asDiagonal();
@@ -620,7 +633,7 @@ Eigen::MatrixXd StiffnessInUnits(const Eigen::MatrixXd& K, UnitSystem units) {
 
 nlohmann::json InfluenceJson(const Problem& problem, const InfluenceResult& r,
                              const std::vector<Lump>& lumps) {
-  const Out o{problem.units};
+  const Out o{problem};
   auto matrix = [](const Eigen::MatrixXd& m) {
     nlohmann::json rows = nlohmann::json::array();
     for (Eigen::Index i = 0; i < m.rows(); ++i) {
@@ -632,10 +645,10 @@ nlohmann::json InfluenceJson(const Problem& problem, const InfluenceResult& r,
   };
   nlohmann::json stations = nlohmann::json::array();
   for (double x : r.stations_m) stations.push_back(o(x, QK::kLength));
-  nlohmann::json j = {{"units", UnitsJson(problem.units)},
+  nlohmann::json j = {{"units", UnitsJson(problem)},
                       {"stations", stations},
-                      {"C", matrix(FlexibilityInUnits(r.C, problem.units))},
-                      {"K", matrix(StiffnessInUnits(r.K, problem.units))},
+                      {"C", matrix(FlexibilityInUnits(r.C, problem))},
+                      {"K", matrix(StiffnessInUnits(r.K, problem))},
                       {"symmetry_error", r.symmetry_error},
                       {"stiffness_symmetry_error", r.stiffness_symmetry_error},
                       {"identity_error", r.identity_error},
@@ -648,14 +661,14 @@ nlohmann::json InfluenceJson(const Problem& problem, const InfluenceResult& r,
 
 std::string InfluenceTable(const Problem& problem, const InfluenceResult& r,
                            const std::vector<Lump>& lumps) {
-  const Out o{problem.units};
+  const Out o{problem};
   const int n = static_cast<int>(r.stations_m.size());
-  const Eigen::MatrixXd C = FlexibilityInUnits(r.C, problem.units);
-  const Eigen::MatrixXd K = StiffnessInUnits(r.K, problem.units);
-  const auto u = UnitsJson(problem.units);
-  std::string t = fmt::format("{}: influence coefficients at {} station(s) ({} units)\n\n",
+  const Eigen::MatrixXd C = FlexibilityInUnits(r.C, problem);
+  const Eigen::MatrixXd K = StiffnessInUnits(r.K, problem);
+  const auto u = UnitsJson(problem);
+  std::string t = fmt::format("{}: influence coefficients at {} station(s) ({})\n\n",
                               problem.name.empty() ? problem.file : problem.name, n,
-                              ToString(problem.units));
+                              UnitsCaption(problem));
   t += fmt::format("  {:>3} {:>11} {:>13} {:>13} {:>13} {:>13} {:>13}  {}\n", "i",
                    "x [" + o.label(QK::kLength) + "]", "CTF_ii", "CTM_ii", "CAM_ii",
                    "K_zz,ii", "K_tt,ii", lumps.empty() ? "" : "lump");
@@ -676,9 +689,9 @@ std::string InfluenceTable(const Problem& problem, const InfluenceResult& r,
 
 std::string InfluenceCsv(const Problem& problem, const InfluenceResult& r,
                          const std::vector<Lump>& lumps) {
-  const Out o{problem.units};
+  const Out o{problem};
   const int n = static_cast<int>(r.stations_m.size());
-  const Eigen::MatrixXd C = FlexibilityInUnits(r.C, problem.units);
+  const Eigen::MatrixXd C = FlexibilityInUnits(r.C, problem);
   std::string t = fmt::format("i,{},{},{},CTF_ii,CTM_ii,CAF_ii,CAM_ii,label\n", o.csv("x", QK::kLength),
                               o.csv("mass", QK::kMass), o.csv("Iy", QK::kMassInertia));
   for (int i = 0; i < n; ++i) {

@@ -22,22 +22,30 @@ namespace sting {
 // names as written; `name` alone for a dimensionless column.
 std::string CsvName(const std::string& name, const std::string& unit_label);
 
-// SI values in a file's unit system: o(value_si, kind) and o.label(kind).
+// SI values in the units of the results: o(value_si, kind) and
+// o.label(kind); from a problem, its display units (output_units, --units),
+// from a unit system, that system's own.
 struct UnitConverter {
-  UnitSystem units;
-  double operator()(double si, QuantityKind kind) const {
-    return si / SystemUnit(units, kind).to_si;
-  }
-  std::string label(QuantityKind kind) const { return SystemUnit(units, kind).label; }
+  DisplayUnits display;
+  UnitConverter(UnitSystem system) : display(DisplayOf(system)) {}  // NOLINT: implicit by design
+  UnitConverter(const Problem& problem) : display(problem.display) {}  // NOLINT
+  double operator()(double si, QuantityKind kind) const { return si / display.Of(kind).to_si; }
+  std::string label(QuantityKind kind) const { return display.Of(kind).label; }
+  // The factor to SI and the label.
+  UnitInfo unit(QuantityKind kind) const { return display.Of(kind); }
   // A CSV column of this kind: "name_unit" (CsvName).
   std::string csv(const std::string& name, QuantityKind kind) const { return CsvName(name, label(kind)); }
 };
+
+// "US units", or "US units, results in US-ksi" when display units are
+// chosen: the tables' first line.
+std::string UnitsCaption(const Problem& problem);
 
 // A number, or null when it is not finite (no divergence, no margin).
 nlohmann::json NumberOrNull(double v);
 
 // {"system": "US", "length": "in", ...}: the unit of each kind of result.
-nlohmann::json UnitsJson(UnitSystem units);
+nlohmann::json UnitsJson(const UnitConverter& units);
 
 // The provenance every JSON result carries as "program": {"name": "sting",
 // "version", "commit", "problem_sha256"}, the last the SHA-256 of the input
@@ -78,13 +86,13 @@ std::string InfluenceCsv(const Problem& problem,
                          const std::vector<Lump>& lumps);
 
 // C and K converted from SI to the unit system (rows and columns z..., theta...).
-Eigen::MatrixXd FlexibilityInUnits(const Eigen::MatrixXd& C, UnitSystem units);
-Eigen::MatrixXd StiffnessInUnits(const Eigen::MatrixXd& K, UnitSystem units);
+Eigen::MatrixXd FlexibilityInUnits(const Eigen::MatrixXd& C, const UnitConverter& units);
+Eigen::MatrixXd StiffnessInUnits(const Eigen::MatrixXd& K, const UnitConverter& units);
 
 // A stress extreme in the file's units: {"value", "x", "material",
 // "allowable", "margin"} for the largest stress (with_stress), or
 // {"value" (the margin), "x", "material", "stress", "allowable"}.
-nlohmann::json StressExtremeJson(UnitSystem units, const BeamModel& model,
+nlohmann::json StressExtremeJson(const UnitConverter& units, const BeamModel& model,
                                  const StressExtreme& extreme, bool with_stress);
 
 // Throws NumericalError naming the first non-finite number in a result

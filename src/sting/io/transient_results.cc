@@ -38,8 +38,8 @@ std::string Opt(double v, const char* unit) {
 nlohmann::json SimulateJson(const Problem& problem, const BeamModel& model,
                             const TransientModel& system, const SimulationSettings& s,
                             const TransientResult& r) {
-  const Units o{problem.units};
-  const double to_len = 1.0 / SystemUnit(problem.units, QK::kLength).to_si;
+  const Units o{problem};
+  const double to_len = 1.0 / o.unit(QK::kLength).to_si;
   nlohmann::json lumps = nlohmann::json::array();
   for (const auto& l : system.lump_list())
     lumps.push_back({{"x", o(l.x_m, QK::kLength)}, {"label", l.label}});
@@ -84,7 +84,7 @@ nlohmann::json SimulateJson(const Problem& problem, const BeamModel& model,
       {"friction_events", r.friction_events},
       {"window", {r.window.first, r.window.second}},
       {"settling_amplitude_deg", r.settling_amplitude_rad * kRadToDeg}};
-  return {{"units", UnitsJson(problem.units)},
+  return {{"units", UnitsJson(problem)},
           {"simulation", sim},
           {"lumps", lumps},
           {"summary", summary}};
@@ -93,10 +93,10 @@ nlohmann::json SimulateJson(const Problem& problem, const BeamModel& model,
 std::string SimulateTable(const Problem& problem, const BeamModel& model,
                           const TransientModel& system, const SimulationSettings& s,
                           const TransientResult& r) {
-  const Units o{problem.units};
+  const Units o{problem};
   const std::string L = o.label(QK::kLength), P = o.label(QK::kStress);
-  std::string t = fmt::format("{}: transient, {} lumps, {} to {} s ({} units)\n", problem.name,
-                              system.lumps(), s.t_start_s, s.t_end_s, ToString(problem.units));
+  std::string t = fmt::format("{}: transient, {} lumps, {} to {} s ({})\n", problem.name,
+                              system.lumps(), s.t_start_s, s.t_end_s, UnitsCaption(problem));
   t += fmt::format("  {} steps, {} evaluations, {} friction events; lumped frequencies "
                    "{:.4g} to {:.4g} Hz\n",
                    r.steps, r.rhs_evaluations, r.friction_events, system.lowest_frequency_hz(),
@@ -110,7 +110,7 @@ std::string SimulateTable(const Problem& problem, const BeamModel& model,
         Opt(x.frequency_hz, " Hz"), Opt(x.settling_time, " s"));
   };
   t += row("theta_1", r.theta_1, kRadToDeg, "deg");
-  t += row("z_1", r.z_1, 1.0 / SystemUnit(problem.units, QK::kLength).to_si, L);
+  t += row("z_1", r.z_1, 1.0 / UnitConverter{problem}.unit(QK::kLength).to_si, L);
   for (const auto* x : {&r.theta_1, &r.z_1})
     if (!x->oscillation_note.empty())
       t += fmt::format("  {}: {}\n", x == &r.theta_1 ? "theta_1" : "z_1", x->oscillation_note);
@@ -132,7 +132,7 @@ std::string SimulateTable(const Problem& problem, const BeamModel& model,
 }
 
 std::string SimulateCsv(const Problem& problem, const TransientResult& r) {
-  const Units o{problem.units};
+  const Units o{problem};
   // The model's z_1 and theta_1 lead; the other lumps follow (each column
   // once).
   std::string c = fmt::format("t_s,theta_1_deg,{},alpha_T_1_deg,alpha_plunge_1_deg,{},{},{}",
@@ -156,7 +156,7 @@ std::string SimulateCsv(const Problem& problem, const TransientResult& r) {
 
 std::vector<PlotOutcome> PlotSimulation(const std::string& directory, const Problem& problem,
                                         const TransientResult& r) {
-  const Units o{problem.units};
+  const Units o{problem};
   std::vector<PlotOutcome> out;
   auto plot = [&](const char* name, const char* title, const std::string& y_label,
                   const SeriesSummary& s, double scale, int dof) {
@@ -184,7 +184,7 @@ std::vector<PlotOutcome> PlotSimulation(const std::string& directory, const Prob
   };
   plot("theta_1", "theta_1 (model rotation)", "theta_1 [deg]", r.theta_1, kRadToDeg, r.n);
   plot("z_1", "z_1 (model deflection)", "z_1 [" + o.label(QK::kLength) + "]", r.z_1,
-       1.0 / SystemUnit(problem.units, QK::kLength).to_si, 0);
+       1.0 / UnitConverter{problem}.unit(QK::kLength).to_si, 0);
   return out;
 }
 

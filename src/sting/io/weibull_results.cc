@@ -21,7 +21,7 @@ double InUnit(double si, const WeibullReport& r) {
 
 }  // namespace
 
-nlohmann::json FailureProbabilityJson(UnitSystem units, const BeamModel& model,
+nlohmann::json FailureProbabilityJson(const UnitConverter& units, const BeamModel& model,
                                       const std::optional<FailureProbability>& f) {
   if (!f) return nullptr;
   const UnitConverter o{units};
@@ -46,7 +46,7 @@ nlohmann::json FailureProbabilityJson(UnitSystem units, const BeamModel& model,
   return {{"value", f->value}, {"sections", sections}};
 }
 
-std::string FailureProbabilityTable(UnitSystem units, const BeamModel& model,
+std::string FailureProbabilityTable(const UnitConverter& units, const BeamModel& model,
                                     const std::optional<FailureProbability>& f) {
   if (!f) return "";
   const UnitConverter o{units};

@@ -10,6 +10,7 @@
 #include "sting/beam/beam_model.h"
 #include "sting/beam/weibull.h"
 #include "sting/io/plot.h"
+#include "sting/io/results.h"
 #include "sting/io/weibull_reader.h"
 #include "sting/model/units.h"
 #include "sting/identify/weibull_estimate.h"
@@ -19,10 +20,10 @@ namespace sting {
 // {"value", "sections": [{"index", "material", "flaws", "value",
 // "effective_volume", "effective_area", "max_stress",
 // "equivalent_characteristic_strength"}]}, or null without a Weibull section.
-nlohmann::json FailureProbabilityJson(UnitSystem units, const BeamModel& model,
+nlohmann::json FailureProbabilityJson(const UnitConverter& units, const BeamModel& model,
                                       const std::optional<FailureProbability>& f);
 // The lines of the readable table ("" without a Weibull section).
-std::string FailureProbabilityTable(UnitSystem units, const BeamModel& model,
+std::string FailureProbabilityTable(const UnitConverter& units, const BeamModel& model,
                                     const std::optional<FailureProbability>& f);
 
 // `sting weibull`: what was asked and found.

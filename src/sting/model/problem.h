@@ -78,6 +78,9 @@ struct Problem {
   std::string file;  // where it was read from ("" if built in code)
   std::string source_sha256;  // SHA-256 of the file's bytes as read ("" if not read from a file)
   UnitSystem units = UnitSystem::kSI;
+  // The units of the results ("output_units", a command's --units): the
+  // file's system unless chosen.
+  DisplayUnits display;
   std::vector<Section> sections;  // model end to root
   std::optional<double> pitch_center_m;
   std::vector<Joint> joints;

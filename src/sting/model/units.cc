@@ -137,6 +137,7 @@ Dimension DimensionOf(QuantityKind kind) {
     case QuantityKind::kTime: return Dim(0, 0, 1, 0);
     case QuantityKind::kVelocity: return Dim(0, 1, -1, 0);
     case QuantityKind::kPerAngle: return Dim(0, 0, 0, -1);
+    case QuantityKind::kPressure: return Dim(1, -1, -2, 0);
   }
   return Dim(0, 0, 0, 0);
 }
@@ -163,6 +164,7 @@ std::string KindName(QuantityKind kind) {
     case QuantityKind::kTime: return "time";
     case QuantityKind::kVelocity: return "velocity";
     case QuantityKind::kPerAngle: return "slope per angle";
+    case QuantityKind::kPressure: return "pressure";
   }
   return "quantity";
 }
@@ -198,6 +200,7 @@ UnitInfo SystemUnit(UnitSystem system, QuantityKind kind) {
     case QuantityKind::kVelocity: return {L, us ? "in/s" : "m/s"};
     // Slopes are per radian in both systems ("0.1 1/deg" to say otherwise).
     case QuantityKind::kPerAngle: return {1.0, "1/rad"};
+    case QuantityKind::kPressure: return {F / (L * L), us ? "psi" : "Pa"};
   }
   return {1.0, ""};
 }
@@ -307,6 +310,133 @@ double ParseQuantity(std::string_view text, QuantityKind kind,
   if (!std::isfinite(value))
     throw std::invalid_argument("'" + EchoInput(buffer) + "' overflows");
   return value;
+}
+
+}  // namespace sting
+
+namespace sting {
+namespace {
+
+// A unit of `kind` from its text: the factor ParseUnit gives, the text as
+// the label. Throws std::invalid_argument for another dimension.
+UnitInfo DisplayUnit(std::string_view text, QuantityKind kind) {
+  const ParsedUnit u = ParseUnit(text);
+  if (!(u.dimension == DimensionOf(kind)))
+    throw std::invalid_argument("'" + EchoInput(text) + "' is no unit of " + KindName(kind));
+  return {u.to_si, std::string(Trim(text))};
+}
+
+// a * b^power, with the labels joined ("mm^2", "kg*mm^2", "N/mm").
+UnitInfo Compose(const UnitInfo& a, const UnitInfo& b, int power) {
+  const std::string b_label = power == 1 || power == -1 ? b.label : b.label + "^" + std::to_string(std::abs(power));
+  const double factor = std::pow(b.to_si, power);
+  if (a.label.empty()) return {factor, power > 0 ? b_label : "1/" + b_label};
+  return {a.to_si * factor, a.label + (power > 0 ? "*" : "/") + b_label};
+}
+
+}  // namespace
+
+std::optional<QuantityKind> DisplayKind(std::string_view name) {
+  if (name == "length") return QuantityKind::kLength;
+  if (name == "force") return QuantityKind::kForce;
+  if (name == "moment") return QuantityKind::kMoment;
+  if (name == "stress") return QuantityKind::kStress;
+  if (name == "pressure") return QuantityKind::kPressure;
+  if (name == "mass") return QuantityKind::kMass;
+  return std::nullopt;
+}
+
+DisplayUnits DisplayOf(UnitSystem system) {
+  DisplayUnits d;
+  d.system = system;
+  return d;
+}
+
+UnitInfo DisplayUnits::Of(QuantityKind kind) const {
+  if (const auto it = chosen.find(kind); it != chosen.end()) return it->second;
+  const bool length = chosen.count(QuantityKind::kLength) > 0, force = chosen.count(QuantityKind::kForce) > 0,
+             mass = chosen.count(QuantityKind::kMass) > 0;
+  // The base kinds, chosen or the system's (never derived: no recursion).
+  auto base = [&](QuantityKind k) {
+    const auto it = chosen.find(k);
+    return it != chosen.end() ? it->second : SystemUnit(system, k);
+  };
+  const UnitInfo L = base(QuantityKind::kLength), F = base(QuantityKind::kForce), M = base(QuantityKind::kMass);
+  const UnitInfo s{1.0, "s"}, none{1.0, ""};
+  switch (kind) {
+    case QuantityKind::kArea:
+      if (length) return Compose(none, L, 2);
+      break;
+    case QuantityKind::kVolume:
+      if (length) return Compose(none, L, 3);
+      break;
+    case QuantityKind::kVelocity:
+      if (length) return Compose(L, s, -1);
+      break;
+    case QuantityKind::kAcceleration:
+      if (length) return Compose(L, s, -2);
+      break;
+    case QuantityKind::kMassInertia:
+      if (length || mass) return Compose(M, L, 2);
+      break;
+    case QuantityKind::kTranslationalStiffness:
+      if (length || force) return Compose(F, L, -1);
+      break;
+    case QuantityKind::kRotationalStiffness:
+      if (chosen.count(QuantityKind::kMoment) > 0) return Compose(base(QuantityKind::kMoment), UnitInfo{1.0, "rad"}, -1);
+      break;
+    case QuantityKind::kSpecificWeight:
+      if (length || force) return Compose(F, L, -3);
+      break;
+    case QuantityKind::kDensity:
+      if (length || mass) return Compose(M, L, -3);
+      break;
+    default: break;
+  }
+  return SystemUnit(system, kind);
+}
+
+DisplayUnits ParseDisplayUnits(std::string_view spec, UnitSystem file) {
+  DisplayUnits d = DisplayOf(file);
+  d.name = std::string(Trim(spec));
+  std::string_view rest = Trim(spec);
+  if (rest.empty()) throw std::invalid_argument("no units given");
+  bool first = true;
+  while (!rest.empty()) {
+    const std::size_t comma = rest.find(',');
+    const std::string_view item = Trim(rest.substr(0, comma));
+    rest = comma == std::string_view::npos ? std::string_view() : rest.substr(comma + 1);
+    const std::size_t eq = item.find('=');
+    if (eq == std::string_view::npos) {
+      // A system or a preset, first only.
+      if (!first) throw std::invalid_argument("'" + EchoInput(item) + "': a unit system comes first");
+      if (item == "US" || item == "SI") {
+        d.system = UnitSystemFromString(item);
+      } else if (item == "US-ksi") {
+        d.system = UnitSystem::kUS;
+        d.chosen[QuantityKind::kStress] = DisplayUnit("ksi", QuantityKind::kStress);
+      } else if (item == "SI-mm") {
+        d.system = UnitSystem::kSI;
+        d.chosen[QuantityKind::kLength] = DisplayUnit("mm", QuantityKind::kLength);
+        d.chosen[QuantityKind::kMoment] = DisplayUnit("N*mm", QuantityKind::kMoment);
+        d.chosen[QuantityKind::kStress] = DisplayUnit("MPa", QuantityKind::kStress);
+        d.chosen[QuantityKind::kPressure] = DisplayUnit("kPa", QuantityKind::kPressure);
+      } else {
+        throw std::invalid_argument("unknown units '" + EchoInput(item) +
+                                    "' (US, SI, US-ksi, SI-mm, or KIND=UNIT with KIND length, force, "
+                                    "moment, stress, pressure or mass)");
+      }
+    } else {
+      const std::string_view name = Trim(item.substr(0, eq));
+      const auto kind = DisplayKind(name);
+      if (!kind)
+        throw std::invalid_argument("'" + EchoInput(name) +
+                                    "' is no kind of display unit (length, force, moment, stress, pressure, mass)");
+      d.chosen[*kind] = DisplayUnit(Trim(item.substr(eq + 1)), *kind);
+    }
+    first = false;
+  }
+  return d;
 }
 
 }  // namespace sting

@@ -7,6 +7,8 @@
 
 #include <array>
 #include <string>
+#include <optional>
+#include <map>
 #include <string_view>
 
 namespace sting {
@@ -37,6 +39,9 @@ enum class QuantityKind {
   kTime,
   kVelocity,
   kPerAngle,  // a slope such as C_N_alpha: per radian unless a unit says
+  // A dynamic pressure in the results (its own display unit, psi where the
+  // stresses are ksi); inputs read pressures as kStress.
+  kPressure,
 };
 
 enum class UnitSystem { kUS, kSI };
@@ -72,6 +77,33 @@ ParsedUnit ParseUnit(std::string_view text);
 // system's unit. Throws std::invalid_argument with a readable reason.
 double ParseQuantity(std::string_view text, QuantityKind kind,
                      UnitSystem system);
+
+// The units the results are shown in (a problem's "output_units", a
+// command's --units): a unit system, and over it units chosen kind by kind
+// for length, force, moment, stress, pressure and mass. Kinds made of these
+// follow them (area and volume the length, inertia the mass and length,
+// stiffness the force and length); a dynamic pressure stays in the system's
+// pressure unit unless chosen itself. Inputs are never affected.
+struct DisplayUnits {
+  UnitSystem system = UnitSystem::kSI;
+  std::map<QuantityKind, UnitInfo> chosen;
+  std::string name;  // the spec ("US-ksi", "SI,length=mm"), "" for the system alone
+
+  UnitInfo Of(QuantityKind kind) const;
+};
+
+// The system's own units.
+DisplayUnits DisplayOf(UnitSystem system);
+
+// "US", "SI", "US-ksi" (stresses in ksi), "SI-mm" (mm, N*mm, MPa, kPa), or
+// any of them followed by choices, "US-ksi,length=ft", or choices alone
+// over `file` ("stress=MPa,length=mm"). Each unit must have its kind's
+// dimension. Throws std::invalid_argument naming what is wrong.
+DisplayUnits ParseDisplayUnits(std::string_view spec, UnitSystem file);
+
+// The kinds a display unit may be chosen for, by their names in
+// output_units and --units: length, force, moment, stress, pressure, mass.
+std::optional<QuantityKind> DisplayKind(std::string_view name);
 
 // Standard gravity, m/s^2 (the conventional value that relates lbf to lbm).
 inline constexpr double kStandardGravity = 9.80665;
