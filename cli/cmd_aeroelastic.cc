@@ -116,17 +116,18 @@ int RunAeroelastic(const AeroelasticCommandOptions& options) {
   if (!options.plot.empty())
     for (const PlotOutcome& p : PlotAeroelastic(options.plot, problem, r, context.q_max_Pa))
       if (!p.message.empty()) PrintMessage(fmt::format("note: {}", p.message));
-  const double unit = SystemUnit(problem.units, QuantityKind::kStress).to_si;
+  const UnitConverter q{problem};
+  const std::string q_unit = q.label(QuantityKind::kPressure);
   if (r.q_divergence_Pa <= context.q_max_Pa) {
     return Fail(Failure::kCheck,
-                fmt::format("a real root crosses zero (divergence) at q = {:.6g}, below q_max",
-                            r.q_divergence_Pa / unit));
+                fmt::format("a real root crosses zero (divergence) at q = {:.6g} {}, below q_max",
+                            q(r.q_divergence_Pa, QuantityKind::kPressure), q_unit));
   }
   if (r.q_flutter_Pa <= context.q_max_Pa) {
     return Fail(Failure::kCheck,
                 fmt::format("mode {} flutters (a complex pair's real part passes zero) "
-                            "at q = {:.6g}, below q_max",
-                            r.flutter_mode + 1, r.q_flutter_Pa / unit));
+                            "at q = {:.6g} {}, below q_max",
+                            r.flutter_mode + 1, q(r.q_flutter_Pa, QuantityKind::kPressure), q_unit));
   }
   return 0;
 }

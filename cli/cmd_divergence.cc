@@ -50,8 +50,9 @@ int RunDivergence(const DivergenceCommandOptions& options) {
   if (d.diverges && d.margin < 0.0) {
     return Fail(
         Failure::kCheck,
-        fmt::format("the sting diverges at q = {:.6g}, below q_max",
-                    d.q_divergence_Pa / SystemUnit(c.problem.units, QuantityKind::kStress).to_si));
+        fmt::format("the sting diverges at q = {:.6g} {}, below q_max",
+                    UnitConverter{c.problem}(d.q_divergence_Pa, QuantityKind::kPressure),
+                    UnitConverter{c.problem}.label(QuantityKind::kPressure)));
   }
   return 0;
 }

@@ -94,7 +94,7 @@ int RunSimulate(const SimulateCommandOptions& options) {
       PrintMessage(fmt::format(
           "note: the highest lumped mode ({:.4g} Hz) held the step ({} steps, at least {:.3g} for "
           "it): a modal reduction keeps the modes below a frequency and runs in far fewer steps, e.g. "
-          "simulation.reduction {{\"cutoff\": \"{:.2g} Hz\"}}, 50 times the first mode "
+          "simulation.reduction {{\"cutoff\": \"{:.0f} Hz\"}}, 50 times the first mode "
           "(docs/commands/simulate.md)",
           f, r.steps, least, 50.0 * system.lowest_frequency_hz()));
   }

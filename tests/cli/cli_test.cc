@@ -621,6 +621,24 @@ TEST(Cli, DisplayUnitsChangeTheUnitsNotTheAnswer) {
   ASSERT_EQ(RunSting("optimize " + sizing + " --out-problem a.json --json -", dir.path()).exit_code, 0);
   ASSERT_EQ(RunSting("optimize " + sizing + " --units SI-mm --out-problem b.json --json -", dir.path()).exit_code, 0);
   EXPECT_EQ(nlohmann::json::parse(ReadText(dir.path() / "a.json")), nlohmann::json::parse(ReadText(dir.path() / "b.json")));
+  // The influence matrices with a chosen length: the moment follows force x
+  // length, so K stays symmetric and each block scales by its unit.
+  const std::string si_file = "'" + SourcePath("problems/tutorial_si.json") + "'";
+  const auto k_si = run("influence " + si_file);
+  const auto k_mm = run("influence " + si_file + " --units length=mm");
+  EXPECT_EQ(k_mm.at("units").at("CTM"), "1/N");
+  EXPECT_EQ(k_mm.at("units").at("K_zz"), "N/mm");
+  const std::size_t n = k_si.at("stations").size();
+  const auto& K0 = k_si.at("K");
+  const auto& K1 = k_mm.at("K");
+  EXPECT_NEAR(K1[0][0].get<double>(), 1e-3 * K0[0][0].get<double>(), 1e-9 * std::fabs(K0[0][0].get<double>()));
+  EXPECT_NEAR(K1[0][n].get<double>(), K0[0][n].get<double>(), 1e-9 * std::fabs(K0[0][n].get<double>()));
+  EXPECT_EQ(K1[0][n], K1[n][0]);
+  EXPECT_NEAR(K1[n][n].get<double>(), 1e3 * K0[n][n].get<double>(), 1e-9 * std::fabs(K0[n][n].get<double>()));
+  // A failure's message gives q in the units of the results, with its unit.
+  const CliResult diverges = RunSting("divergence '" + SourcePath("problems/tutorial_us.json") + "' --q-max 300 --units SI-mm", dir.path());
+  EXPECT_EQ(diverges.exit_code, 1);
+  EXPECT_NE(diverges.err.find(" kPa, below q_max"), std::string::npos) << diverges.err;
   // Bad units are bad input naming the option or the JSON pointer.
   const CliResult bad = RunSting("static " + composite + " --units stress=mm", dir.path());
   EXPECT_EQ(bad.exit_code, 2);

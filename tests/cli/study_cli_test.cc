@@ -741,6 +741,20 @@ TEST(StudyCli, ForceReRunsIntoAStudyFolderOnly) {
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "hand/study.json"));
 }
 
+// The units of the results are no factor: responses and constraints
+// compare numbers across cases.
+TEST(StudyCli, OutputUnitsCannotVaryBetweenCases) {
+  ScratchDir dir;
+  json study = SmallStudy(2);
+  study["set"] = {{"/output_units", "US"}};
+  study["factors"].push_back({{"pointer", "/output_units"}, {"values", {"US", "SI-mm"}}});
+  WriteText(dir.path() / "s.json", study.dump());
+  const CliResult r = RunSting("study s.json --out run --quiet", dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("/factors/2/pointer"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "run"));
+}
+
 // --plot DIR puts the plots where it says; a bare --plot (the old flag)
 // still writes OUT/plots, with a warning.
 TEST(StudyCli, PlotTakesAFolderAndTheBareFlagWarns) {

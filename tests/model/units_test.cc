@@ -116,6 +116,13 @@ TEST(DisplayUnits, PresetsChoicesAndDerivedKinds) {
   EXPECT_THROW(ParseDisplayUnits("metric", UnitSystem::kUS), std::invalid_argument);
   EXPECT_THROW(ParseDisplayUnits("length=mm,SI", UnitSystem::kUS), std::invalid_argument);
   EXPECT_THROW(ParseDisplayUnits("", UnitSystem::kUS), std::invalid_argument);
+  EXPECT_THROW(ParseDisplayUnits("US,", UnitSystem::kUS), std::invalid_argument);
+  EXPECT_THROW(ParseDisplayUnits("SI,,length=mm", UnitSystem::kUS), std::invalid_argument);
+  // The moment follows the force and length unless chosen.
+  const DisplayUnits si_mm = ParseDisplayUnits("SI,length=mm", UnitSystem::kUS);
+  EXPECT_EQ(si_mm.Of(QuantityKind::kMoment).label, "N*mm");
+  EXPECT_DOUBLE_EQ(si_mm.Of(QuantityKind::kMoment).to_si, 1e-3);
+  EXPECT_EQ(si_mm.Of(QuantityKind::kRotationalStiffness).label, "N*mm/rad");
 }
 
 }  // namespace

@@ -96,7 +96,7 @@ nlohmann::json ModesJson(const Problem& problem, const ModesReport& r) {
     ref_shapes.push_back(mode);
   }
   nlohmann::json units = UnitsJson(problem);
-  units["shapes"] = "mass-normalised in the file's units (phi^T M phi = 1); theta entries per rad";
+  units["shapes"] = "mass-normalised in the units of the results (phi^T M phi = 1); theta entries per rad";
   const double rayleigh_error =
       ref.frequencies_Hz.empty() ? NAN : r.rayleigh.frequency_Hz / ref.frequencies_Hz[0] - 1.0;
   return {{"units", units},

@@ -391,7 +391,7 @@ std::string OptimizeTable(const Problem& problem, const OptimizeResult& result,
     const bool active =
         std::find(recheck.active.begin(), recheck.active.end(), c.name) != recheck.active.end();
     // A US mass (lbf*s^2/in) reads better as the weight beside it.
-    const std::string weight = kind == QK::kMass && problem.units == UnitSystem::kUS
+    const std::string weight = kind == QK::kMass && u.label(QK::kMass) == "lbf*s^2/in"
                                    ? fmt::format(" (weight {:.5g} of {:.5g} {})",
                                                  u(c.quantity * kStandardGravity, QK::kForce),
                                                  u(c.limit * kStandardGravity, QK::kForce), u.label(QK::kForce))

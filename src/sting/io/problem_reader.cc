@@ -447,10 +447,20 @@ DisplayUnits ReadOutputUnits(const std::optional<JsonNode>& node, UnitSystem fil
   } else {
     if (!node->value().is_object()) node->Fail("expected a string such as \"US-ksi\" or an object of units");
     node->ExpectObject({"system", "length", "force", "moment", "stress", "pressure", "mass"});
-    if (auto s = node->Find("system")) spec = s->String();
+    if (auto s = node->Find("system")) {
+      spec = s->String();
+      if (spec.find_first_of(",=") != std::string::npos)
+        s->Fail("expected a system or a preset (US, SI, US-ksi, SI-mm); give the units by kind as keys");
+      try {
+        (void)ParseDisplayUnits(spec, file);
+      } catch (const std::invalid_argument& e) {
+        s->Fail(e.what());
+      }
+    }
     for (const char* kind : {"length", "force", "moment", "stress", "pressure", "mass"})
       if (auto u = node->Find(kind)) {
         const std::string unit = u->String();
+        if (unit.find_first_of(",=") != std::string::npos) u->Fail("expected one unit");
         try {
           (void)ParseDisplayUnits(std::string(kind) + "=" + unit, file);
         } catch (const std::invalid_argument& e) {

@@ -102,7 +102,12 @@ nlohmann::json UnitsJson(const UnitConverter& units) {
                     m = o.label(QK::kMoment);
   // z per moment: 1/force when the moment unit is force x length.
   const double F = o.unit(QK::kForce).to_si, L = o.unit(QK::kLength).to_si, M = o.unit(QK::kMoment).to_si;
-  const std::string ctm = std::fabs(M - F * L) <= 1e-12 * M ? "1/" + f : l + "/(" + m + ")";
+  const bool consistent = std::fabs(M - F * L) <= 1e-12 * M;
+  // A compound unit below the line in brackets ("rad/(lbf*in)").
+  auto below = [](const std::string& u) {
+    return u.find_first_of("*/") == std::string::npos ? u : "(" + u + ")";
+  };
+  const std::string ctm = consistent ? "1/" + below(f) : l + "/" + below(m);
   nlohmann::json j = {{"system", ToString(units.display.system)},
           {"length", l},
           {"deflection", l},
@@ -121,13 +126,16 @@ nlohmann::json UnitsJson(const UnitConverter& units) {
           {"mass", o.label(QK::kMass)},
           {"inertia", o.label(QK::kMassInertia)},
           {"frequency", "Hz"},
-          {"CTF", l + "/" + f},
+          {"CTF", l + "/" + below(f)},
           {"CTM", ctm},
-          {"CAF", "rad/" + f},
-          {"CAM", "rad/(" + m + ")"},
+          {"CAF", "rad/" + below(f)},
+          {"CAM", "rad/" + below(m)},
           {"K_zz", o.label(QK::kTranslationalStiffness)},
-          {"K_ztheta", f + "/rad"},
+          {"K_ztheta", below(f) + "/rad"},
           {"K_thetatheta", o.label(QK::kRotationalStiffness)}};
+  // The lower off-diagonal block of K, theta against z, where the moment
+  // unit is not force x length (a moment chosen apart).
+  if (!consistent) j["K_thetaz"] = m + "/" + below(l);
   if (!units.display.name.empty()) j["display"] = units.display.name;
   return j;
 }
@@ -249,7 +257,7 @@ std::string CheckTable(const Problem& problem, const BeamModel& model,
   std::string t;
   t += fmt::format("Problem: {}\nFile: {}\nUnits: {}\n\n",
                    problem.name.empty() ? "(unnamed)" : problem.name,
-                   problem.file, ToString(problem.units));
+                   problem.file, UnitsCaption(problem));
   const double mass = IntegrateSegment(model, 0.0, model.length()).mass_kg;
   t += fmt::format("Sting: length {:.6g} {}, weight {:.6g} {}, {} section(s)\n",
                    o(model.length(), QK::kLength), L,

@@ -249,6 +249,10 @@ void ReadFactorPointers(const JsonNode& f, const nlohmann::json& base, std::vect
       factor.with.push_back(w.String());
     }
   for (const auto& [ptr, node] : pointers) {
+    // The results' units are the study's, not a factor: responses and
+    // constraints compare numbers across cases.
+    if (!ptr.empty() && ptr.to_string().rfind("/output_units", 0) == 0)
+      node.Fail("the units of the results cannot vary between cases: set output_units in the base problem");
     if (!Contains(base, ptr))
       node.Fail(fmt::format("'{}' does not exist in the base problem (missing from {}; "
                             "\"set\" can add it first)",

@@ -364,6 +364,10 @@ UnitInfo DisplayUnits::Of(QuantityKind kind) const {
   const UnitInfo L = base(QuantityKind::kLength), F = base(QuantityKind::kForce), M = base(QuantityKind::kMass);
   const UnitInfo s{1.0, "s"}, none{1.0, ""};
   switch (kind) {
+    case QuantityKind::kMoment:
+      // Force x length unless chosen: K and C stay one matrix in one set of units.
+      if (length || force) return Compose(F, L, 1);
+      break;
     case QuantityKind::kArea:
       if (length) return Compose(none, L, 2);
       break;
@@ -383,7 +387,8 @@ UnitInfo DisplayUnits::Of(QuantityKind kind) const {
       if (length || force) return Compose(F, L, -1);
       break;
     case QuantityKind::kRotationalStiffness:
-      if (chosen.count(QuantityKind::kMoment) > 0) return Compose(base(QuantityKind::kMoment), UnitInfo{1.0, "rad"}, -1);
+      if (chosen.count(QuantityKind::kMoment) > 0 || length || force)
+        return Compose(Of(QuantityKind::kMoment), UnitInfo{1.0, "rad"}, -1);
       break;
     case QuantityKind::kSpecificWeight:
       if (length || force) return Compose(F, L, -3);
@@ -402,10 +407,12 @@ DisplayUnits ParseDisplayUnits(std::string_view spec, UnitSystem file) {
   std::string_view rest = Trim(spec);
   if (rest.empty()) throw std::invalid_argument("no units given");
   bool first = true;
-  while (!rest.empty()) {
+  for (bool more = true; more;) {
     const std::size_t comma = rest.find(',');
     const std::string_view item = Trim(rest.substr(0, comma));
-    rest = comma == std::string_view::npos ? std::string_view() : rest.substr(comma + 1);
+    more = comma != std::string_view::npos;
+    rest = more ? rest.substr(comma + 1) : std::string_view();
+    if (item.empty()) throw std::invalid_argument("'" + EchoInput(spec) + "' has an empty item between commas");
     const std::size_t eq = item.find('=');
     if (eq == std::string_view::npos) {
       // A system or a preset, first only.
