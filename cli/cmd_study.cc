@@ -11,8 +11,6 @@
 #include <map>
 #include <memory>
 
-#include <unistd.h>
-
 #include "common.h"
 #include "sting/app/study.h"
 #include "sting/core/errors.h"
@@ -208,7 +206,7 @@ int RunStudyCommand(const StudyCommandOptions& options) {
   run.force = options.force;
   run.plot_dir = options.plot;
   run.inputs = StudyInputs(study);
-  run.progress = !options.quiet && (options.progress || (::isatty(2) != 0 && CurrentCapture() == nullptr));
+  run.progress = options.Wanted();
   std::vector<CaseRecord> records;
   // Ctrl-C or SIGTERM: no more cases are handed out; the finished ones stay.
   const InterruptScope interrupt;

@@ -258,10 +258,13 @@ void AddJobs(CLI::App* sub, int* jobs, const std::string& what) {
   });
 }
 
+bool ProgressOptions::Wanted() const {
+  return !quiet && (progress || (::isatty(2) != 0 && CurrentCapture() == nullptr));
+}
+
 std::unique_ptr<ProgressScope> ProgressOptions::Open(const std::string& label) const {
-  const bool terminal = ::isatty(2) != 0;
-  if (quiet || !(progress || (terminal && CurrentCapture() == nullptr))) return nullptr;
-  return std::make_unique<ProgressScope>(label, terminal);
+  if (!Wanted()) return nullptr;
+  return std::make_unique<ProgressScope>(label, ::isatty(2) != 0);
 }
 
 void AddProgress(CLI::App* sub, ProgressOptions* options, const std::string& progress_help) {

@@ -153,8 +153,10 @@ CLI::Option* AddDeprecated(CLI::App* sub, const std::string& name, const std::st
 // leaves out the summary table (the files asked for are still written).
 struct ProgressOptions {
   bool quiet = false, progress = false;
-  // Opens the progress line `label` (progress.h) when it is wanted; inside
-  // a Capture (the Python module) only with --progress.
+  // Whether progress is shown: not --quiet, and --progress or a terminal
+  // (inside a Capture, the Python module, only with --progress).
+  bool Wanted() const;
+  // Opens the progress line `label` (progress.h) when it is Wanted().
   std::unique_ptr<ProgressScope> Open(const std::string& label) const;
 };
 void AddProgress(CLI::App* sub, ProgressOptions* options, const std::string& progress_help);

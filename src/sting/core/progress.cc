@@ -55,17 +55,16 @@ ProgressScope::~ProgressScope() {
 
 bool ProgressWanted() { return wanted.load(std::memory_order_relaxed); }
 
-void ReportProgress(const char* source, const std::function<std::string()>& line, bool final) {
+void ReportProgress(const char* source, const std::function<std::string()>& line) {
   if (!ProgressWanted()) return;
   ProgressState& s = State();
   const Clock::time_point now = Clock::now();
   std::unique_lock<std::mutex> lock(s.mutex, std::try_to_lock);
   // Another thread is printing: this report is not needed.
-  if (!lock.owns_lock() && !final) return;
-  if (!lock.owns_lock()) lock.lock();
+  if (!lock.owns_lock()) return;
   const auto interval = s.terminal ? std::chrono::milliseconds(200) : std::chrono::milliseconds(10000);
   if (s.label != source) return;
-  if (!final && now - s.last < interval) return;
+  if (now - s.last < interval) return;
   s.last = now;
   std::string text = line();
   if (s.terminal) {
@@ -75,8 +74,7 @@ void ReportProgress(const char* source, const std::function<std::string()>& line
       text.resize(room > s.label.size() + 3 ? room - s.label.size() - 3 : 0);
     // "\r" and the erase-to-end-of-line code redraw the line in place.
     fmt::print(stderr, "\r{}: {}\x1b[K", s.label, text);
-    s.line_open = !final;
-    if (final) std::fputc('\n', stderr);
+    s.line_open = true;
   } else {
     fmt::print(stderr, "{}: {}\n", s.label, text);
   }

@@ -21,7 +21,7 @@ class ProgressScope {
   // `label` starts every line ("simulate", "optimize", ...). `terminal`:
   // redraw one line in place (standard error is a terminal).
   ProgressScope(std::string label, bool terminal);
-  // Ends the line drawn in place; the last line is printed with `final`.
+  // Ends the line drawn in place.
   ~ProgressScope();
   ProgressScope(const ProgressScope&) = delete;
   ProgressScope& operator=(const ProgressScope&) = delete;
@@ -32,8 +32,8 @@ bool ProgressWanted();
 
 // Prints `line()` after the scope's label when the scope is `source`'s (a
 // transient inside an optimisation reports nothing) and the last line is
-// old enough (or always with `final`); `line` is called only then. On a
-// terminal the line is cut to its width.
-void ReportProgress(const char* source, const std::function<std::string()>& line, bool final = false);
+// old enough; `line` is called only then. On a terminal the line is cut to
+// its width.
+void ReportProgress(const char* source, const std::function<std::string()>& line);
 
 }  // namespace sting

@@ -212,28 +212,30 @@ struct TipRow {
   bool ok = false;  // the loads are fixed and the numbers those of the statics
 };
 
+// The tip row of `load_case` whose deflection (`is_z`) or rotation must
+// have the magnitude `statics` (the evaluation's), else not ok: the loads
+// move with the design, or the numbers are not the statics'.
+TipRow SolveTipRow(const Problem& p, const BeamModel& model, const std::string& load_case, bool is_z,
+                   double statics) {
+  TipRow tip;
+  const LoadCase* lc = FindLoadCase(p, load_case);
+  if (!lc || !TipLoads(p, *lc, &tip.stations, &tip.loads)) return tip;
+  const Eigen::MatrixXd C = FlexibilityMatrix(model, tip.stations);
+  const auto ns = static_cast<Eigen::Index>(tip.stations.size());
+  tip.z = C.row(0).dot(tip.loads);
+  tip.theta = C.row(ns).dot(tip.loads);
+  tip.ok = std::fabs(std::fabs(is_z ? tip.z : tip.theta) - statics) <= 1e-8 * std::max(std::fabs(statics), 1e-30);
+  return tip;
+}
+
 // One row per tip objective term, in the terms' order.
 std::vector<TipRow> TipRows(const Problem& p, const BeamModel& model, const OptimizeSettings& o,
                             const Evaluation& e) {
   std::vector<TipRow> tips;
   for (const auto& t : o.objective) {
     if (t.kind != ObjectiveKind::kTipDeflection && t.kind != ObjectiveKind::kTipRotation) continue;
-    TipRow tip;
-    const LoadCase* lc = FindLoadCase(p, t.load_case);
-    if (lc && TipLoads(p, *lc, &tip.stations, &tip.loads)) {
-      const Eigen::MatrixXd C = FlexibilityMatrix(model, tip.stations);
-      const auto ns = static_cast<Eigen::Index>(tip.stations.size());
-      tip.z = C.row(0).dot(tip.loads);
-      tip.theta = C.row(ns).dot(tip.loads);
-      // The same numbers as the statics, or no analytic row.
-      const double scale = std::max(std::fabs(e.tip_deflection_m), std::fabs(e.tip_rotation_rad));
-      const bool z_ok = t.kind != ObjectiveKind::kTipDeflection ||
-                        std::fabs(std::fabs(tip.z) - e.tip_deflection_m) <= 1e-8 * std::max(scale, 1e-30);
-      const bool th_ok = t.kind != ObjectiveKind::kTipRotation ||
-                         std::fabs(std::fabs(tip.theta) - e.tip_rotation_rad) <= 1e-8 * std::max(scale, 1e-30);
-      tip.ok = z_ok && th_ok;
-    }
-    tips.push_back(tip);
+    const bool is_z = t.kind == ObjectiveKind::kTipDeflection;
+    tips.push_back(SolveTipRow(p, model, t.load_case, is_z, is_z ? e.tip_deflection_m : e.tip_rotation_rad));
   }
   return tips;
 }
@@ -241,18 +243,8 @@ std::vector<TipRow> TipRows(const Problem& p, const BeamModel& model, const Opti
 // The tip row of a max_tip_deflection / max_tip_rotation constraint row
 // (not ok for other rows, or a load case whose loads move with the design).
 TipRow ConstraintTip(const Problem& p, const BeamModel& model, const ConstraintValue& c) {
-  TipRow tip;
-  if (c.kind != ConstraintKind::kTipDeflection && c.kind != ConstraintKind::kTipRotation) return tip;
-  const LoadCase* lc = FindLoadCase(p, c.load_case);
-  if (!lc || !TipLoads(p, *lc, &tip.stations, &tip.loads)) return tip;
-  const Eigen::MatrixXd C = FlexibilityMatrix(model, tip.stations);
-  const auto ns = static_cast<Eigen::Index>(tip.stations.size());
-  tip.z = C.row(0).dot(tip.loads);
-  tip.theta = C.row(ns).dot(tip.loads);
-  const double v = c.kind == ConstraintKind::kTipDeflection ? tip.z : tip.theta;
-  // The same number as the statics, or no analytic row.
-  tip.ok = std::fabs(std::fabs(v) - c.quantity) <= 1e-8 * std::max(c.quantity, 1e-30);
-  return tip;
+  if (c.kind != ConstraintKind::kTipDeflection && c.kind != ConstraintKind::kTipRotation) return {};
+  return SolveTipRow(p, model, c.load_case, c.kind == ConstraintKind::kTipDeflection, c.quantity);
 }
 
 // The lumped first frequency f = sqrt(lambda)/(2 pi) and its derivative
