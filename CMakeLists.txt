@@ -141,6 +141,7 @@ add_custom_target(sting_version_source
 sting_layer(core ""
   src/sting/core/errors.cc
   src/sting/core/parallel.cc
+  src/sting/core/process.cc
   src/sting/core/progress.cc
   src/sting/core/random.cc
   src/sting/core/sha256.cc
@@ -239,6 +240,7 @@ target_include_directories(sting_io PRIVATE ${PROJECT_BINARY_DIR}/generated)
 
 sting_layer(app io
   src/sting/app/analyses.cc
+  src/sting/app/slurm.cc
   src/sting/app/study.cc
 )
 

@@ -12,8 +12,10 @@
 #include <memory>
 
 #include "common.h"
+#include "sting/app/slurm.h"
 #include "sting/app/study.h"
 #include "sting/core/errors.h"
+#include "sting/core/process.h"
 #include "sting/io/optimize_results.h"
 #include "sting/io/results.h"
 #include "sting/io/study_reader.h"
@@ -32,6 +34,10 @@ struct StudyCommandOptions : ProgressOptions {
   bool resume = false, force = false;
   // `--plot` without a folder (the old flag): OUT/plots.
   bool plot_bare = false;
+  // --slurm and its settings.
+  bool slurm = false, dry_run = false;
+  int shards = 0;
+  SlurmSettings sbatch;
   std::vector<std::string> merge;
   // The plots' folder, "" for none.
   std::string PlotDir(const std::string& folder) const {
@@ -121,16 +127,31 @@ int WriteCaseProblem(const Study& study, const StudyCommandOptions& options) {
   return 0;
 }
 
+std::string AbsolutePath(const std::string& path) {
+  fs::path p = fs::absolute(path).lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();
+  return p.string();
+}
+
 // --merge: the finished folders' cases joined into `out`; exit 1 when a
 // case is in none of them.
 int MergeFolders(const Study& study, const StudyCommandOptions& options, const std::string& out) {
   // A folder that holds another study's results is not merged into:
   // empty, new, or this study's own (a shard's, an earlier merge's).
+  // The folder that holds the shards' folders (OUT/shards/K into OUT) is
+  // merged into too.
+  std::vector<std::string> merged;
+  for (const std::string& dir : options.merge) merged.push_back(AbsolutePath(dir) + "/");
+  auto holds_merged = [&](const fs::path& entry) {
+    const std::string prefix = AbsolutePath(entry.string()) + "/";
+    return std::any_of(merged.begin(), merged.end(),
+                       [&](const std::string& m) { return m.compare(0, prefix.size(), prefix) == 0; });
+  };
   if (fs::exists(out) &&
       !CheckSameStudy(study, out, "; merge into a new or empty folder, or one of this study's")) {
     std::error_code ec;
     for (const auto& entry : fs::directory_iterator(out, ec))
-      if (entry.path().filename() != ".lock")
+      if (entry.path().filename() != ".lock" && !holds_merged(entry.path()))
         throw InputError(out, "",
                          fmt::format("holds '{}' but no study.json: it is no folder of this study; merge into a "
                                      "new or empty folder, or one of this study's",
@@ -173,6 +194,66 @@ void CheckOnBase(const Study& study) {
   if (warnings.size() > 10) PrintMessage(fmt::format("warning: ... and {} more levels", warnings.size() - 10));
 }
 
+// What --slurm submitted (or, in a dry run, wrote), and how to follow it.
+std::string SlurmTable(const Study& study, const SlurmSubmission& s, const std::string& study_arg,
+                       const std::string& out) {
+  // (The command that goes on names the program and the study by absolute
+  // path, as the scripts do: it works from any folder.)
+  std::string text = fmt::format("Study {} ({} cases) on Slurm, {} shards, into {}\n", study.file,
+                                 study.cases.size(), s.shards, out);
+  const std::string resume = fmt::format("{} study {} --resume --slurm --out {}", ShellQuote(ProgramPath()),
+                                         ShellQuote(study_arg), ShellQuote(out));
+  if (s.complete) return text + "every case is merged in " + out + "/results.csv: nothing to submit\n";
+  const std::string tasks = ArrayRanges(s.tasks);
+  if (s.array_job.empty() && s.merge_job.empty()) {
+    text += fmt::format("wrote {} and {}; nothing submitted. To submit:\n", s.array_script, s.merge_script);
+    for (const std::string& c : s.commands) text += "  " + c + "\n";
+    return text;
+  }
+  if (!s.missing.empty()) {
+    text += "shards missing cases:";
+    for (const SlurmSubmission::Progress& p : s.missing)
+      text += fmt::format(" {} ({} of {})", p.shard, p.have, p.cases);
+    text += "\n";
+  }
+  if (!s.array_job.empty())
+    text += fmt::format("  array job {}, {} {}: {} (logs {}/slurm/shard-K.out)\n", s.array_job,
+                        s.tasks.size() == 1 ? "task" : "tasks", tasks, s.array_script, out);
+  text += fmt::format("  merge job {}{}: {} (log {}/slurm/merge.out)\n", s.merge_job,
+                      s.array_job.empty() ? "" : ", once every task succeeded", s.merge_script, out);
+  text += fmt::format("Follow them: squeue -j {}\n",
+                      s.array_job.empty() ? s.merge_job : s.array_job + "," + s.merge_job);
+  text += fmt::format("The results: {}/results.csv once job {} has ended.\n", out, s.merge_job);
+  if (!s.array_job.empty())
+    text += fmt::format("If a task fails or reaches its time limit, the merge waits; then\n  {}\n"
+                        "submits again the shards missing cases.\n",
+                        resume);
+  return text;
+}
+
+// --slurm: the study as a Slurm job array and a merge (app/slurm.h).
+int SubmitToSlurm(const Study& study, const StudyCommandOptions& options, const std::string& out) {
+  if (ProgramPath().empty())
+    throw InputError("", "--slurm",
+                     "the batch scripts run the sting program: submit from the command line (sting study --slurm)");
+  SlurmOptions slurm;
+  slurm.program = ProgramPath();
+  slurm.study = AbsolutePath(options.study);
+  slurm.out_dir = AbsolutePath(out);
+  const std::string plots = options.PlotDir(slurm.out_dir);
+  if (!plots.empty()) slurm.plot_dir = AbsolutePath(plots);
+  slurm.shards = options.shards;
+  slurm.settings = options.sbatch;
+  slurm.resume = options.resume;
+  slurm.dry_run = options.dry_run;
+  // A study the base refuses is refused here, not in every task.
+  if (!options.resume) CheckOnBase(study);
+  const SlurmSubmission submission = SubmitStudyToSlurm(study, slurm);
+  for (const std::string& note : submission.notes) PrintMessage("note: " + note);
+  if (!options.quiet) WriteOutputs({{"-", SlurmTable(study, submission, slurm.study, slurm.out_dir)}});
+  return 0;
+}
+
 int RunStudyCommand(const StudyCommandOptions& options) {
   const auto [shard, shards] = ParseShard(options.shard);
   if (!options.merge.empty() && (options.resume || !options.shard.empty()))
@@ -196,6 +277,7 @@ int RunStudyCommand(const StudyCommandOptions& options) {
     throw InputError("", "--force", "--force runs anew: it takes no --merge");
   if (options.force) CheckForcedFolder(out, options.plot, StudyInputs(study));
   if (!options.merge.empty()) return MergeFolders(study, options, out);
+  if (options.slurm) return SubmitToSlurm(study, options, out);
 
   StudyRunOptions run;
   run.out_dir = out;
@@ -235,6 +317,35 @@ int RunStudyCommand(const StudyCommandOptions& options) {
   return 0;
 }
 
+// --slurm and the options only it takes.
+void AddSlurm(CLI::App* sub, StudyCommandOptions* options) {
+  const std::string group = "Slurm (with --slurm)";
+  auto* slurm = sub->add_flag("--slurm", options->slurm,
+                              "Submit the study to Slurm as a job array of --shards N shards and a merge job "
+                              "after them (with --resume: the shards missing cases), then return");
+  for (const char* other : {"--merge", "--shard", "--jobs", "--threads", "--force", "--case-problem"})
+    slurm->excludes(sub->get_option(other));
+  auto needs = [&](CLI::Option* option) { option->needs(slurm)->group(group); };
+  needs(sub->add_option("--shards", options->shards,
+                        fmt::format("Shards, one array task each (default: the cases, at most {})",
+                                    kDefaultSlurmShards))
+            ->type_name("N")
+            ->check(CLI::Range(1, 100000)));
+  needs(sub->add_option("--partition", options->sbatch.partition, "The partition to submit to")
+            ->type_name("NAME"));
+  needs(sub->add_option("--time", options->sbatch.time, "Each job's time limit (minutes, HH:MM:SS, D-HH:MM:SS)")
+            ->type_name("TIME"));
+  needs(sub->add_option("--cpus-per-task", options->sbatch.cpus_per_task,
+                        "CPUs of each array task, its cases run on them")
+            ->type_name("N")
+            ->check(CLI::Range(1, 4096)));
+  needs(sub->add_option("--sbatch-arg", options->sbatch.sbatch_args,
+                        "One more sbatch option for both jobs, as --sbatch-arg=--account=NAME (repeatable)")
+            ->type_name("OPTION"));
+  needs(sub->add_flag("--dry-run", options->dry_run, "Write the batch scripts, print how to submit them, "
+                                                     "submit nothing"));
+}
+
 }  // namespace
 
 void SetupStudy(CLI::App& app, Runner* runner) {
@@ -261,6 +372,7 @@ void SetupStudy(CLI::App& app, Runner* runner) {
       ->type_name("K")
       ->check(CLI::Range(0L, 100000000L));
   AddProgress(sub, options.get(), "The progress bar");
+  AddSlurm(sub, options.get());
   sub->callback([options, plot, runner] {
     if (plot->count() > 0 && options->plot.empty()) {
       // (CLI11 gives a bare --plot and --plot "" alike: both are the old flag.)

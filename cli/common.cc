@@ -258,6 +258,16 @@ void AddJobs(CLI::App* sub, int* jobs, const std::string& what) {
   });
 }
 
+namespace {
+std::string& ProgramPathStore() {
+  static std::string path;
+  return path;
+}
+}  // namespace
+
+void SetProgramPath(const std::string& path) { ProgramPathStore() = path; }
+const std::string& ProgramPath() { return ProgramPathStore(); }
+
 bool ProgressOptions::Wanted() const {
   return !quiet && (progress || (::isatty(2) != 0 && CurrentCapture() == nullptr));
 }

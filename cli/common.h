@@ -53,6 +53,11 @@ class InterruptScope {
   void (*previous_term_)(int) = nullptr;
 };
 
+// The sting program that runs this command, an absolute path, as main()
+// sets it; "" inside the Python module (whose program is python).
+void SetProgramPath(const std::string& path);
+const std::string& ProgramPath();
+
 // Writes each (path, content) atomically, in order; empty paths are skipped.
 void WriteOutputs(const std::vector<std::pair<std::string, std::string>>& outputs);
 

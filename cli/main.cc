@@ -7,15 +7,25 @@
 
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "common.h"
 #include "run.h"
 #include "sting/core/errors.h"
+#include "sting/core/process.h"
 
 int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);
+  // The program's own file, for the scripts that run it again (study --slurm).
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    sting::cli::SetProgramPath(self.string());
+  } else if (const std::string found = sting::FindProgram(argv[0]); !found.empty()) {
+    sting::cli::SetProgramPath(std::filesystem::absolute(found).lexically_normal().string());
+  }
   try {
     // --help and --version end with status 0; a usage error with 2.
     return sting::cli::RunCommandLine(

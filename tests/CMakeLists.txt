@@ -71,7 +71,7 @@ add_dependencies(identify_test sting_cli)
 sting_test(cli_test cli/cli_test.cc cli/validation_test.cc cli/problems_test.cc cli/modes_cli_test.cc
   cli/aero_cli_test.cc cli/simulate_cli_test.cc cli/transient_cli_test.cc cli/optimize_cli_test.cc
   cli/identify_cli_test.cc cli/study_cli_test.cc cli/aeroelastic_cli_test.cc cli/weibull_cli_test.cc
-  cli/tutorial_test.cc)
+  cli/tutorial_test.cc cli/slurm_cli_test.cc)
 add_dependencies(cli_test sting_cli)
 
 # The fuzz corpora replayed as ordinary tests (tests/fuzz/run.sh fuzzes).
@@ -102,16 +102,15 @@ add_test(NAME schema_shipped
 set(STING_COOKBOOK ${PROJECT_SOURCE_DIR}/examples/cookbook)
 add_test(NAME cookbook_ci_gate COMMAND sh ${STING_COOKBOOK}/ci_gate.sh)
 add_test(NAME cookbook_parallel_trims COMMAND sh ${STING_COOKBOOK}/parallel_trims.sh)
-# (study_array.sbatch outside Slurm keeps its output in a folder of its own:
-# the test gives it one and removes it.)
-add_test(NAME cookbook_study_array
-         COMMAND sh -c [[d=$(mktemp -d) && bash "$0" "" "$d" 4; s=$?; rm -rf "$d"; exit $s]]
-                 ${STING_COOKBOOK}/study_array.sbatch)
+# The GNU parallel recipe for a study's shards, merged: equal to one run.
+add_test(NAME cookbook_study_shards_parallel
+         COMMAND sh -c [[d=$(mktemp -d) && sh "$0" "" "$d/p" 4 && "$STING" study examples/guide/lhs_radii.study.json --out "$d/l" --quiet && cmp "$d/p/results.csv" "$d/l/results.csv"; s=$?; rm -rf "$d"; exit $s]]
+                 ${STING_COOKBOOK}/study_shards_parallel.sh)
 add_test(NAME cookbook_results_to_pandas
          COMMAND ${STING_PANDAS_PYTHON} ${STING_COOKBOOK}/results_to_pandas.py)
 add_test(NAME cookbook_identify_seeds
          COMMAND ${Python3_EXECUTABLE} ${STING_COOKBOOK}/identify_seeds.py --starts 2 --seeds 1)
-set_tests_properties(cookbook_ci_gate cookbook_parallel_trims cookbook_study_array
+set_tests_properties(cookbook_ci_gate cookbook_parallel_trims cookbook_study_shards_parallel
                      cookbook_results_to_pandas cookbook_identify_seeds PROPERTIES
                      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} SKIP_RETURN_CODE 77
                      ENVIRONMENT "STING=$<TARGET_FILE:sting_cli>" LABELS docs)
@@ -128,6 +127,11 @@ if(sting_python_module)
   set_tests_properties(python_walkthrough PROPERTIES LABELS python SKIP_RETURN_CODE 77
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
 endif()
+# `sting study --slurm` on a real one-node Slurm that the script starts (as
+# root, with slurm-wlm and munge; 77, a skip, where Slurm cannot start).
+add_test(NAME cluster_slurm
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_study.sh $<TARGET_FILE:sting_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cluster_slurm PROPERTIES LABELS cluster SKIP_RETURN_CODE 77 TIMEOUT 900)
 add_test(NAME docs_links
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_links.py ${PROJECT_SOURCE_DIR})
 add_test(NAME function_lengths

@@ -7,8 +7,10 @@ In README.md, CHANGELOG.md and docs/**/*.md: every relative Markdown link
 [text](path#anchor) names a file that exists (relative to the page) and,
 for a Markdown page, an anchor that one of its headings makes (GitHub's
 rule: lowercase, punctuation other than '-' and '_' dropped, spaces to
-'-'); and every repository path written in backticks (`problems/...`,
-`examples/...`, `src/...`, ...) exists. Exit status 1, listing each
+'-'); every repository path written in backticks (`problems/...`,
+`examples/...`, `src/...`, ...) exists; and a code block that is not JSON
+under a line `<!-- file: PATH -->` (a script shown whole) equals that file
+(JSON blocks are compared by check_schema.py). Exit status 1, listing each
 broken reference with its page and line.
 """
 import os
@@ -39,14 +41,33 @@ def anchors(path):
     return out
 
 
+MARKER = re.compile(r"<!-- file: (\S+) -->")
+
+
 def check(root, page, errors):
     base = os.path.dirname(os.path.join(root, page))
     in_code = False
+    shown = None  # (file, first line, lines) of a block that shows a file whole
+    previous = ""
     with open(os.path.join(root, page), encoding="utf-8") as f:
         for number, line in enumerate(f, 1):
             if line.startswith("```"):
                 in_code = not in_code
+                marker = MARKER.fullmatch(previous.strip())
+                if in_code and marker and not line.startswith("```json"):
+                    shown = (marker.group(1), number, [])
+                elif not in_code and shown:
+                    path = os.path.join(root, shown[0])
+                    if not os.path.exists(path):
+                        errors.append(f"{page}:{shown[1]}: no such file {shown[0]}")
+                    elif open(path, encoding="utf-8").read().rstrip("\n") != "".join(shown[2]).rstrip("\n"):
+                        errors.append(f"{page}:{shown[1]}: the block differs from {shown[0]}")
+                    shown = None
                 continue
+            if line.strip():
+                previous = line
+            if shown:
+                shown[2].append(line)
             where = f"{page}:{number}"
             for target in LINK.findall(line):
                 if re.match(r"[a-z]+:", target):

@@ -1,26 +1,19 @@
 #include "sting/io/plot.h"
 
 #include <fmt/format.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <sstream>
 
 #include "sting/core/errors.h"
+#include "sting/core/process.h"
 #include "sting/io/atomic_file.h"
 
 namespace sting {
 namespace {
-
-std::string Quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
 
 std::string GnuplotString(const std::string& s) {
   std::string out = "\"";
@@ -36,16 +29,7 @@ std::string GnuplotString(const std::string& s) {
 std::string FindGnuplot() {
   if (const char* env = std::getenv("STING_GNUPLOT"))
     return ::access(env, X_OK) == 0 ? std::string(env) : std::string();
-  const char* path = std::getenv("PATH");
-  if (path == nullptr) return "";
-  std::stringstream dirs(path);
-  std::string dir;
-  while (std::getline(dirs, dir, ':')) {
-    if (dir.empty()) continue;
-    const std::string candidate = dir + "/gnuplot";
-    if (::access(candidate.c_str(), X_OK) == 0) return candidate;
-  }
-  return "";
+  return FindProgram("gnuplot");
 }
 
 PlotOutcome WritePlot(const std::string& directory, const PlotSpec& spec) {
@@ -108,8 +92,7 @@ PlotOutcome WritePlot(const std::string& directory, const PlotSpec& spec) {
         GnuplotString(spec.y_label), key, plot);
     const std::string script_file = base.string() + ".gp.tmp";
     WriteFileAtomically(script_file, script);
-    const std::string command = Quote(gnuplot) + " " + Quote(script_file) + " 2>/dev/null";
-    const int status = std::system(command.c_str());
+    const int status = RunProgram({gnuplot, script_file}, false).status;
     std::remove(script_file.c_str());
     if (status != 0 || !std::filesystem::exists(tmp)) {
       std::remove(tmp.c_str());
