@@ -241,9 +241,9 @@ int SubmitToSlurm(const Study& study, const StudyCommandOptions& options, const 
   slurm.study = AbsolutePath(options.study);
   slurm.out_dir = AbsolutePath(out);
   const std::string plots = options.PlotDir(slurm.out_dir);
-  if (!plots.empty()) slurm.plot_dir = AbsolutePath(plots);
   slurm.shards = options.shards;
   slurm.settings = options.sbatch;
+  if (!plots.empty()) slurm.settings.plot_dir = AbsolutePath(plots);
   slurm.resume = options.resume;
   slurm.dry_run = options.dry_run;
   // A study the base refuses is refused here, not in every task.

@@ -102,9 +102,10 @@ add_test(NAME schema_shipped
 set(STING_COOKBOOK ${PROJECT_SOURCE_DIR}/examples/cookbook)
 add_test(NAME cookbook_ci_gate COMMAND sh ${STING_COOKBOOK}/ci_gate.sh)
 add_test(NAME cookbook_parallel_trims COMMAND sh ${STING_COOKBOOK}/parallel_trims.sh)
-# The GNU parallel recipe for a study's shards, merged: equal to one run.
+# The GNU parallel recipe for a study's shards, merged: equal to one run
+# (into a folder whose name holds a space, a quote and a #).
 add_test(NAME cookbook_study_shards_parallel
-         COMMAND sh -c [[d=$(mktemp -d) && sh "$0" "" "$d/p" 4 && "$STING" study examples/guide/lhs_radii.study.json --out "$d/l" --quiet && cmp "$d/p/results.csv" "$d/l/results.csv"; s=$?; rm -rf "$d"; exit $s]]
+         COMMAND sh -c [[d=$(mktemp -d) && sh "$0" "" "$d/o'neil #1" 4 && "$STING" study examples/guide/lhs_radii.study.json --out "$d/l" --quiet && cmp "$d/o'neil #1/results.csv" "$d/l/results.csv"; s=$?; rm -rf "$d"; exit $s]]
                  ${STING_COOKBOOK}/study_shards_parallel.sh)
 add_test(NAME cookbook_results_to_pandas
          COMMAND ${STING_PANDAS_PYTHON} ${STING_COOKBOOK}/results_to_pandas.py)

@@ -18,8 +18,9 @@ n=${3:-4}
 hosts=${4:-:}
 mkdir -p "$out/shards"
 
-# --resume: a shard that stopped goes on; --joblog: one line per shard.
-parallel -S "$hosts" --workdir . --joblog "$out/shards/parallel.log" \
+# -q: each word as it is (a folder with spaces); --resume: a shard that
+# stopped goes on; --joblog: one line per shard.
+parallel -q -S "$hosts" --workdir . --joblog "$out/shards/parallel.log" \
   "$sting" study "$study" --out "$out/shards/{}" --shard "{}/$n" --resume --quiet ::: $(seq "$n") ||
   { echo "a shard failed; see $out/shards/parallel.log, then run this again with OUT $out" >&2; exit 1; }
 "$sting" study "$study" --merge "$out"/shards/*/ --out "$out" --quiet

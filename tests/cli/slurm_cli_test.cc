@@ -27,16 +27,26 @@ std::string LocalResults(const ScratchDir& dir) {
   return ReadText(dir.path() / "local" / "results.csv");
 }
 
+// A word of a POSIX shell command line, single-quoted: a quote inside
+// ends the quoting, is escaped and starts it again.
+std::string Quoted(const std::string& word) {
+  std::string q = "'";
+  for (char c : word) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
 // Runs shard k of the array script outside Slurm, as its task k would.
 CliResult RunTask(const fs::path& out, int k, const fs::path& dir) {
-  return RunCommand("SLURM_ARRAY_TASK_ID=" + std::to_string(k) + " bash '" + (out / "slurm/array.sbatch").string() + "'",
+  return RunCommand("SLURM_ARRAY_TASK_ID=" + std::to_string(k) + " bash " + Quoted((out / "slurm/array.sbatch").string()),
                     dir);
 }
 
 // Stand-ins for sbatch, squeue and scancel in DIR/bin: each appends its
 // name and arguments to DIR/calls.txt; sbatch prints "ID;cluster" with IDs
-// from 101 on (counted in DIR/ids.txt) (or, with DIR/refuse present, an error and exit status 1);
-// squeue prints DIR/queue.txt.
+// from 101 on (counted in DIR/ids.txt), or with DIR/refuse present an error
+// and exit status 1, or with DIR/garbage present a line without an id and
+// exit status 0; squeue prints DIR/queue.txt, or with DIR/squeue_error
+// present that text on stderr and exit status 1.
 std::string FakeSlurm(const ScratchDir& dir) {
   const fs::path bin = dir.path() / "bin";
   fs::create_directories(bin);
@@ -46,9 +56,12 @@ std::string FakeSlurm(const ScratchDir& dir) {
             "#!/bin/sh\necho \"sbatch $*\" >> '" + calls + "'\n"
             "if [ -e '" + (dir.path() / "refuse").string() + "' ]; then\n"
             "  echo 'sbatch: error: invalid partition specified: nope' >&2; exit 1\nfi\n"
+            "if [ -e '" + (dir.path() / "garbage").string() + "' ]; then echo 'Submitted batch job'; exit 0; fi\n"
             "echo x >> '" + ids + "'\necho \"$(( $(wc -l < '" + ids + "') + 100 ));cluster\"\n");
-  WriteText(bin / "squeue", "#!/bin/sh\necho \"squeue $*\" >> '" + calls + "'\ncat '" +
-                                (dir.path() / "queue.txt").string() + "' 2> /dev/null\n");
+  const std::string error = (dir.path() / "squeue_error").string();
+  WriteText(bin / "squeue", "#!/bin/sh\necho \"squeue $*\" >> '" + calls + "'\nif [ -e '" + error + "' ]; then cat '" +
+                                error + "' >&2; exit 1; fi\ncat '" + (dir.path() / "queue.txt").string() +
+                                "' 2> /dev/null\n");
   WriteText(bin / "scancel", "#!/bin/sh\necho \"scancel $*\" >> '" + calls + "'\n");
   for (const char* name : {"sbatch", "squeue", "scancel"})
     fs::permissions(bin / name, fs::perms::owner_all, fs::perm_options::add);
@@ -58,11 +71,13 @@ std::string FakeSlurm(const ScratchDir& dir) {
 TEST(SlurmCli, DryRunScriptsRunTheShardsAndTheMerge) {
   ScratchDir dir;
   const std::string expected = LocalResults(dir);
-  const CliResult r = RunSting("study '" + kStudy + "' --slurm --shards 3 --dry-run --out 'cluster run' --partition short "
-                               "--time 1:00:00 --cpus-per-task 2 --sbatch-arg=--account=acme",
+  // A folder name with a blank, a quote, a '#', a '$' and a '*'.
+  const std::string name = "run's #1 $x*";
+  const CliResult r = RunSting("study '" + kStudy + "' --slurm --shards 3 --dry-run --out " + Quoted(name) +
+                                   " --partition short --time 1:00:00 --cpus-per-task 2 --sbatch-arg=--account=acme",
                                dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const fs::path out = fs::canonical(dir.path()) / "cluster run";
+  const fs::path out = fs::canonical(dir.path()) / name;
   const std::string array = ReadText(out / "slurm/array.sbatch");
   const std::string merge = ReadText(out / "slurm/merge.sbatch");
   // The array: 3 tasks, task K runs shard K of 3 into OUT/shards/K, by the
@@ -72,7 +87,8 @@ TEST(SlurmCli, DryRunScriptsRunTheShardsAndTheMerge) {
                        " --shard \"$SLURM_ARRAY_TASK_ID/3\""),
             std::string::npos)
       << array;
-  EXPECT_NE(array.find("--out '" + (out / "shards").string() + "'/\"$SLURM_ARRAY_TASK_ID\""), std::string::npos);
+  EXPECT_NE(array.find("--out " + Quoted((out / "shards").string()) + "/\"$SLURM_ARRAY_TASK_ID\""), std::string::npos)
+      << array;
   EXPECT_NE(array.find("--jobs \"${SLURM_CPUS_PER_TASK:-0}\" --resume\n"), std::string::npos);
   for (const char* line : {"#SBATCH --partition=short\n", "#SBATCH --time=1:00:00\n", "#SBATCH --account=acme\n"}) {
     EXPECT_NE(array.find(line), std::string::npos) << line;
@@ -80,13 +96,15 @@ TEST(SlurmCli, DryRunScriptsRunTheShardsAndTheMerge) {
   }
   EXPECT_NE(array.find("#SBATCH --cpus-per-task=2\n"), std::string::npos);
   EXPECT_NE(array.find("#SBATCH --output=\"" + (out / "slurm/shard-%a.out").string() + "\"\n"), std::string::npos);
-  EXPECT_NE(merge.find("--merge '" + (out / "shards").string() + "'/* --out '" + out.string() + "'\n"),
+  EXPECT_NE(merge.find("--merge " + Quoted((out / "shards").string()) + "/* --out " + Quoted(out.string()) + "\n"),
             std::string::npos)
       << merge;
   // How to submit them: the merge after the array.
-  EXPECT_NE(r.out.find("jid=$(sbatch --parsable '" + (out / "slurm/array.sbatch").string() + "')"), std::string::npos)
+  EXPECT_NE(r.out.find("jid=$(sbatch --parsable " + Quoted((out / "slurm/array.sbatch").string()) +
+                       " | cut -d';' -f1)"),
+            std::string::npos)
       << r.out;
-  EXPECT_NE(r.out.find("sbatch --dependency=afterok:$jid '" + (out / "slurm/merge.sbatch").string() + "'"),
+  EXPECT_NE(r.out.find("sbatch --dependency=afterok:$jid " + Quoted((out / "slurm/merge.sbatch").string())),
             std::string::npos);
   EXPECT_EQ(nlohmann::json::parse(ReadText(out / "slurm/jobs.json"))["submissions"], nlohmann::json::array());
 
@@ -95,7 +113,7 @@ TEST(SlurmCli, DryRunScriptsRunTheShardsAndTheMerge) {
     const CliResult task = RunTask(out, k, dir.path());
     ASSERT_EQ(task.exit_code, 0) << task.err;
   }
-  const CliResult merged = RunCommand("bash '" + (out / "slurm/merge.sbatch").string() + "'", dir.path());
+  const CliResult merged = RunCommand("bash " + Quoted((out / "slurm/merge.sbatch").string()), dir.path());
   ASSERT_EQ(merged.exit_code, 0) << merged.err;
   EXPECT_EQ(ReadText(out / "results.csv"), expected);
 }
@@ -145,7 +163,7 @@ TEST(SlurmCli, SubmitsTheMergeAfterTheArrayAndResumesOnlyTheShardsMissingCases) 
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("cancelled the earlier merge job 102"), std::string::npos) << r.err;
   EXPECT_EQ(ReadText(dir.path() / "calls.txt"),
-            "squeue --noheader --format=%F|%i|%T|%r --jobs=101,102\nscancel 102\n"
+            "squeue --noheader --states=all --format=%F|%i|%T|%r --jobs=101,102\nscancel 102\n"
             "sbatch --parsable --array=2 " + (out / "slurm/array.sbatch").string() + "\n" +
                 "sbatch --parsable --dependency=afterok:103 " + (out / "slurm/merge.sbatch").string() + "\n");
   EXPECT_NE(ReadText(out / "slurm/array.sbatch").find("#SBATCH --time=10\n"), std::string::npos);
@@ -167,6 +185,69 @@ TEST(SlurmCli, SubmitsTheMergeAfterTheArrayAndResumesOnlyTheShardsMissingCases) 
   EXPECT_EQ(ReadText(dir.path() / "calls.txt").find("sbatch"), std::string::npos);
 }
 
+TEST(SlurmCli, ResumeWaitsForARunningMergeAndSubmitsTheMergeAloneAfterCompleteShards) {
+  ScratchDir dir;
+  const std::string expected = LocalResults(dir);
+  const std::string path = FakeSlurm(dir);
+  const fs::path out = fs::canonical(dir.path()) / "out";
+  const std::string sting = path + "'" STING_BINARY "' study '" + kStudy + "' ";
+  ASSERT_EQ(RunCommand(sting + "--slurm --shards 2 --out out", dir.path()).exit_code, 0);
+  for (int k = 1; k <= 2; ++k) ASSERT_EQ(RunTask(out, k, dir.path()).exit_code, 0);
+
+  // A merge that runs, or waits for anything but a failed array, will run:
+  // the resume waits for it (and cancels nothing).
+  for (const char* line : {"102|102|RUNNING|None\n", "102|102|PENDING|Priority\n"}) {
+    WriteText(dir.path() / "queue.txt", line);
+    fs::remove(dir.path() / "calls.txt");
+    const CliResult r = RunCommand(sting + "--resume --slurm --out out", dir.path());
+    EXPECT_EQ(r.exit_code, 2) << line;
+    EXPECT_NE(r.err.find("merge job 102 of the earlier submission is still in Slurm's queue"), std::string::npos)
+        << r.err;
+    EXPECT_EQ(ReadText(dir.path() / "calls.txt").find("scancel"), std::string::npos);
+  }
+  // Finished jobs that squeue still lists, or ids it no longer knows, are
+  // no obstacle; squeue failing otherwise is an error with its message.
+  WriteText(dir.path() / "queue.txt", "101|101_1|COMPLETED|None\n101|101_2|CANCELLED|None\n102|102|CANCELLED|None\n");
+  CliResult r = RunCommand(sting + "--resume --slurm --dry-run --out out", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("  sbatch " + (out / "slurm/merge.sbatch").string() + "\n"), std::string::npos) << r.out;
+  WriteText(dir.path() / "squeue_error", "squeue: error: Unable to contact slurm controller");
+  r = RunCommand(sting + "--resume --slurm --out out", dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("squeue failed (exit status 1): squeue: error: Unable to contact slurm controller"),
+            std::string::npos)
+      << r.err;
+  WriteText(dir.path() / "squeue_error", "slurm_load_jobs error: Invalid job id specified");
+  fs::remove(dir.path() / "calls.txt");
+  r = RunCommand(sting + "--resume --slurm --out out", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  fs::remove(dir.path() / "squeue_error");
+  // Every shard is complete: the merge alone, with no dependency.
+  EXPECT_NE(ReadText(dir.path() / "calls.txt").find("\nsbatch --parsable " + (out / "slurm/merge.sbatch").string() + "\n"),
+            std::string::npos)
+      << ReadText(dir.path() / "calls.txt");
+  EXPECT_EQ(ReadText(dir.path() / "calls.txt").find("array.sbatch"), std::string::npos);
+  EXPECT_NE(r.out.find("merge job 103"), std::string::npos) << r.out;
+
+  WriteText(dir.path() / "queue.txt", "103|103|COMPLETED|None\n");
+  ASSERT_EQ(RunCommand("bash '" + (out / "slurm/merge.sbatch").string() + "'", dir.path()).exit_code, 0);
+  EXPECT_EQ(ReadText(out / "results.csv"), expected);
+  // With the merge done, the shards may go: nothing to submit.
+  fs::remove_all(out / "shards");
+  r = RunCommand(sting + "--resume --slurm --out out", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("nothing to submit"), std::string::npos) << r.out;
+
+  // A jobs.json whose job id is no id: exit 2 naming it.
+  nlohmann::json jobs = nlohmann::json::parse(ReadText(out / "slurm/jobs.json"));
+  jobs["submissions"][0]["array"] = 5;
+  WriteText(out / "slurm/jobs.json", jobs.dump());
+  fs::remove(out / "cases.jsonl");
+  r = RunCommand(sting + "--resume --slurm --out out", dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("jobs.json: /submissions/0/array: not a job id"), std::string::npos) << r.err;
+}
+
 TEST(SlurmCli, SbatchRefusedOrMissingIsExit2WithItsMessage) {
   ScratchDir dir;
   const std::string path = FakeSlurm(dir);
@@ -183,6 +264,24 @@ TEST(SlurmCli, SbatchRefusedOrMissingIsExit2WithItsMessage) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("sbatch is not on PATH"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir.path() / "out"));
+
+  // Refused into a folder a dry run wrote: the folder stays as it was.
+  ASSERT_EQ(RunCommand(path + "'" STING_BINARY "' study '" + kStudy + "' --slurm --dry-run --out dry", dir.path()).exit_code, 0);
+  const std::string jobs = ReadText(dir.path() / "dry/slurm/jobs.json");
+  r = RunCommand(path + "'" STING_BINARY "' study '" + kStudy + "' --slurm --partition nope --out dry", dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(ReadText(dir.path() / "dry/slurm/jobs.json"), jobs) << "the refused settings were recorded";
+  fs::remove(dir.path() / "refuse");
+
+  // sbatch accepting but printing no id: exit 2, and the folder is kept
+  // (the job may be in the queue).
+  WriteText(dir.path() / "garbage", "");
+  r = RunCommand(path + "'" STING_BINARY "' study '" + kStudy + "' --slurm --out kept", dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("sbatch accepted the job array but printed no job id ('Submitted batch job')"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(fs::exists(dir.path() / "kept/slurm/array.sbatch"));
 }
 
 TEST(SlurmCli, RefusesWhatCannotBeSubmittedAndWritesNothing) {
@@ -202,6 +301,8 @@ TEST(SlurmCli, RefusesWhatCannotBeSubmittedAndWritesNothing) {
       {"--slurm --shard 1/2", "--shard excludes --slurm"},
       {"--slurm --merge x", "--merge excludes --slurm"},
       {"--resume --slurm", "no such file: the folder holds no submission"},
+      {"--slurm --sbatch-arg=--array=1-5", "the scripts set the array"},
+      {"--slurm --sbatch-arg=-o/tmp/x", "the scripts set the array"},
   };
   for (const Case& c : cases) {
     const CliResult r = RunCommand(path + "'" STING_BINARY "' study '" + kStudy + "' --out out " + c.args, dir.path());

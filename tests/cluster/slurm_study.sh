@@ -5,13 +5,17 @@
 # run on their own socket, ports and folders (a slurm.conf in a temporary
 # folder that SLURM_CONF names; nothing of the system's Slurm or munge is
 # used or changed). Then, with examples/guide/lhs_radii.study.json (20 cases):
-#  1. --slurm --shards 3 into a folder whose path holds a space: the merge job
+#  1. --slurm --shards 3 into a folder whose path holds a blank, a quote,
+#     a '#' and a '$' (each of them special to sbatch or the shell): the merge job
 #     completes, its results.csv equals a run on this machine byte for byte,
+#     each job's log holds its table,
 #     and each task ran its cases on the one CPU Slurm bound it to
 #     (task/affinity; the shard's results.json says "jobs": 1).
-#  2. The same submitted held; array task 2 is cancelled (the killed shard)
-#     and the others released: they finish, and the merge waits for ever.
-#     --resume --slurm cancels that merge, submits shard 2 alone and a new
+#  2. The same submitted held: --resume --slurm is refused while its tasks
+#     wait. Array task 2 is cancelled (the killed shard) and the rest
+#     released: they finish, and the merge waits for ever
+#     (DependencyNeverSatisfied). --resume --slurm cancels that merge,
+#     submits shard 2 alone and a new
 #     merge: results.csv equal again, shards 1 and 3 untouched, each case
 #     once in cases.jsonl. A second --resume has nothing to submit.
 # The daemons it started are stopped (by their PID files) at the end. Exit
@@ -108,7 +112,7 @@ same_results() { cmp "$work/local/results.csv" "$1/results.csv" || fail "$1/resu
 "$sting" study "$study" --out "$work/local" --quiet || fail "the local run"
 
 # 1. A submission that runs to the end.
-out="$work/cluster runs/a"
+out="$work/cluster runs/o'neil #1 \$x"
 "$sting" study "$study" --slurm --shards 3 --out "$out" || fail "the submission"
 array=$(job array "$out")
 merge=$(job merge "$out")
@@ -118,6 +122,9 @@ wait_gone "$array"
 wait_gone "$merge"
 [ "$(state "$merge")" = COMPLETED ] || { cat "$out/slurm/merge.out"; fail "merge job $merge ended $(state "$merge")"; }
 same_results "$out"
+for log in shard-1 shard-2 shard-3 merge; do
+  grep -q "^Study " "$out/slurm/$log.out" || fail "no table in the log $out/slurm/$log.out"
+done
 for k in 1 2 3; do
   grep -q '"jobs": 1,' "$out/shards/$k/results.json" || fail "shard $k did not run on the one CPU of its task"
 done
@@ -128,10 +135,19 @@ out="$work/cluster runs/b"
 "$sting" study "$study" --slurm --shards 3 --sbatch-arg=--hold --out "$out" --quiet || fail "the held submission"
 array=$(job array "$out")
 merge=$(job merge "$out")
+"$sting" study "$study" --resume --slurm --out "$out" > "$work/early.txt" 2>&1
+[ $? -eq 2 ] && grep -q "array job $array of the earlier submission is still in Slurm's queue" "$work/early.txt" ||
+  { cat "$work/early.txt"; fail "a resume while the array waits was not refused"; }
 scancel "${array}_2" || fail "scancel ${array}_2"
-scontrol release "$array" || fail "scontrol release $array"
+scontrol release "$array" "$merge" || fail "scontrol release $array $merge"
 wait_gone "$array"
-[ "$(state "$merge")" = PENDING ] || fail "merge job $merge is $(state "$merge"), not waiting"
+reason=""
+for _ in $(seq 20); do
+  reason=$(squeue --noheader --format=%r --jobs="$merge")
+  [ "$reason" = DependencyNeverSatisfied ] && break
+  sleep 0.5
+done
+[ "$reason" = DependencyNeverSatisfied ] || fail "merge job $merge waits for '$reason', not for the failed array"
 [ ! -e "$out/results.csv" ] || fail "a merge ran although shard 2 was cancelled"
 sums=$(cat "$out/shards/1/cases.jsonl" "$out/shards/3/cases.jsonl" | sha256sum)
 "$sting" study "$study" --resume --slurm --sbatch-arg=--comment=resumed --out "$out" \

@@ -63,6 +63,7 @@ def check(root, page, errors):
                     elif open(path, encoding="utf-8").read().rstrip("\n") != "".join(shown[2]).rstrip("\n"):
                         errors.append(f"{page}:{shown[1]}: the block differs from {shown[0]}")
                     shown = None
+                previous = line
                 continue
             if line.strip():
                 previous = line

@@ -1,9 +1,11 @@
 #include "sting/app/slurm.h"
 
 #include <fmt/format.h>
+#include <pthread.h>
 
 #include <algorithm>
 #include <cctype>
+#include <csignal>
 #include <ctime>
 #include <filesystem>
 #include <set>
@@ -29,11 +31,11 @@ struct SlurmPaths {
   fs::path Shard(int k) const { return shards / std::to_string(k); }
 };
 
-// The value of an #SBATCH line: sbatch reads a double-quoted value as one
-// word, so a path with spaces is quoted (CheckSlurmPath refused the
-// characters that could not be).
+// The value of an #SBATCH line: sbatch splits it at blanks, reads ' and "
+// as quotes and # as the start of a comment, so a path holding any of them
+// is double-quoted (CheckSlurmPath refused what a quote cannot carry).
 std::string DirectiveValue(const std::string& s) {
-  return s.find_first_of(" \t") == std::string::npos ? s : "\"" + s + "\"";
+  return s.find_first_of(" \t'#") == std::string::npos ? s : "\"" + s + "\"";
 }
 
 // A path that goes into an #SBATCH line or a filename pattern: no double
@@ -46,6 +48,23 @@ void CheckSlurmPath(const std::string& path, const char* option) {
                                  EchoInput(path)));
 }
 
+// A path written into the scripts' comments and commands (quoted there): no
+// line break, which would end a comment.
+void CheckOneLine(const std::string& path, const char* what) {
+  if (path.find_first_of("\n\r") != std::string::npos)
+    throw InputError("", "--slurm", fmt::format("the {} '{}' holds a line break", what, EchoInput(path)));
+}
+
+// Options the scripts set themselves, which an --sbatch-arg may not change.
+bool SetByTheScripts(const std::string& arg) {
+  for (const char* own : {"--array", "--output", "--error", "--open-mode", "--dependency", "--parsable",
+                          "--wrap", "--job-name", "--signal"})
+    if (arg == own || arg.rfind(std::string(own) + "=", 0) == 0) return true;
+  for (const char* own : {"-a", "-o", "-e", "-d", "-J"})
+    if (arg.rfind(own, 0) == 0) return true;
+  return false;
+}
+
 void CheckSettings(const SlurmSettings& s) {
   if (!s.partition.empty() && s.partition.find_first_of(" \t\n\r\"'\\") != std::string::npos)
     throw InputError("", "--partition", fmt::format("'{}' is not a partition name", EchoInput(s.partition)));
@@ -56,11 +75,18 @@ void CheckSettings(const SlurmSettings& s) {
     throw InputError("", "--time",
                      fmt::format("'{}' is not a time limit: minutes, MM:SS, HH:MM:SS or D-HH:MM:SS",
                                  EchoInput(s.time)));
-  for (const std::string& arg : s.sbatch_args)
+  for (const std::string& arg : s.sbatch_args) {
     if (arg.size() < 2 || arg[0] != '-' || arg.find_first_of("\n\r") != std::string::npos)
       throw InputError("", "--sbatch-arg",
                        fmt::format("'{}' is not one sbatch option (such as --account=NAME or --mem=4G)",
                                    EchoInput(arg)));
+    if (SetByTheScripts(arg))
+      throw InputError("", "--sbatch-arg",
+                       fmt::format("'{}': the scripts set the array, the logs, the job names, the signal and "
+                                   "the merge's dependency themselves",
+                                   EchoInput(arg)));
+  }
+  if (!s.plot_dir.empty()) CheckSlurmPath(s.plot_dir, "--plot");
 }
 
 std::string StudyName(const Study& study) {
@@ -93,25 +119,43 @@ std::string CommandLine(const std::vector<std::string>& argv) {
   return line;
 }
 
-// Runs sbatch --parsable ...: the job id; InputError with sbatch's message.
-std::string Sbatch(const std::vector<std::string>& argv, const std::string& what) {
+// Runs sbatch --parsable ...: the job id; InputError with sbatch's message,
+// `*refused` set when sbatch refused the job (exit status not 0), so that
+// no job of it can be in the queue.
+std::string Sbatch(const std::vector<std::string>& argv, const std::string& what, bool* refused) {
   const ProcessResult r = RunProgram(argv);
+  *refused = !r.started || r.status != 0;
   if (!r.started) throw InputError("", "--slurm", fmt::format("sbatch could not be run: {}", r.error));
   const std::string message = Trim(r.err.empty() ? r.out : r.err);
   if (r.status != 0)
     throw InputError("", "--slurm",
                      fmt::format("sbatch refused {} (exit status {}): {}", what, r.status,
                                  message.empty() ? std::string("no message") : message));
-  // --parsable prints "ID" or "ID;CLUSTER".
-  const std::string id = Trim(Trim(r.out).substr(0, Trim(r.out).find(';')));
+  // --parsable prints "ID" or "ID;CLUSTER", last (a site's wrapper may
+  // print more before it).
+  const std::string out = Trim(r.out);
+  const std::string last = Trim(out.substr(out.find_last_of('\n') == std::string::npos ? 0 : out.find_last_of('\n') + 1));
+  const std::string id = Trim(last.substr(0, last.find(';')));
   if (id.empty() || id.find_first_not_of("0123456789") != std::string::npos)
-    throw InputError("", "--slurm", fmt::format("sbatch gave no job id for {}: '{}'", what, Trim(r.out)));
+    throw InputError("", "--slurm",
+                     fmt::format("sbatch accepted {} but printed no job id ('{}'): see squeue before submitting "
+                                 "again",
+                                 what, EchoInput(out)));
   return id;
 }
 
 struct QueueEntry {
   std::string array_job, id, state, reason;
 };
+
+// A job state after which the job runs no more (squeue --states=all lists
+// them for a while after the end).
+bool Finished(const std::string& state) {
+  for (const char* end : {"COMPLETED", "CANCELLED", "FAILED", "TIMEOUT", "NODE_FAIL", "PREEMPTED", "BOOT_FAIL",
+                          "DEADLINE", "OUT_OF_MEMORY", "REVOKED"})
+    if (state.rfind(end, 0) == 0) return true;
+  return false;
+}
 
 // The jobs among `ids` that Slurm's queue still holds (pending, running,
 // completing); an array's tasks each as an entry.
@@ -120,7 +164,10 @@ std::vector<QueueEntry> Queued(const std::vector<std::string>& ids) {
   for (const std::string& id : ids)
     if (!id.empty()) list += (list.empty() ? "" : ",") + id;
   if (list.empty()) return {};
-  const ProcessResult r = RunProgram({"squeue", "--noheader", "--format=%F|%i|%T|%r", "--jobs=" + list});
+  // Every state, the filtering here: a user's SQUEUE_STATES (or _USERS,
+  // _PARTITION, ...) would hide tasks that still run.
+  const ProcessResult r = RunProgram({"squeue", "--noheader", "--states=all", "--format=%F|%i|%T|%r", "--jobs=" + list},
+                                     true, {"SQUEUE_"});
   if (!r.started) throw InputError("", "--resume", fmt::format("squeue could not be run: {}", r.error));
   // Jobs that left the queue long ago are unknown to it.
   if (r.status != 0 && r.err.find("Invalid job id") != std::string::npos) return {};
@@ -138,7 +185,7 @@ std::vector<QueueEntry> Queued(const std::vector<std::string>& ids) {
     for (std::size_t bar; (bar = line.find('|', from)) != std::string::npos; from = bar + 1)
       fields.push_back(line.substr(from, bar - from));
     fields.push_back(line.substr(from));
-    if (fields.size() == 4) entries.push_back({fields[0], fields[1], fields[2], fields[3]});
+    if (fields.size() == 4 && !Finished(fields[2])) entries.push_back({fields[0], fields[1], fields[2], fields[3]});
   }
   return entries;
 }
@@ -162,6 +209,16 @@ struct JobsRecord {
   nlohmann::json submissions = nlohmann::json::array();
 };
 
+// A job id of a submission: null (not submitted) or a string of digits.
+std::string JobId(const nlohmann::json& submission, const char* key, const std::string& file, std::size_t i) {
+  const nlohmann::json& v = submission[key];
+  if (v.is_null()) return "";
+  if (!v.is_string() || v.get<std::string>().empty() ||
+      v.get<std::string>().find_first_not_of("0123456789") != std::string::npos)
+    throw InputError(file, fmt::format("/submissions/{}/{}", i, key), "not a job id (a string of digits) or null");
+  return v.get<std::string>();
+}
+
 JobsRecord ReadJobs(const fs::path& path) {
   const std::string file = path.string();
   const nlohmann::json j = ReadJsonFile(file);
@@ -172,6 +229,14 @@ JobsRecord ReadJobs(const fs::path& path) {
   if (!j.contains("submissions") || !j["submissions"].is_array())
     throw InputError(file, "/submissions", "missing or not an array");
   record.submissions = j["submissions"];
+  for (std::size_t i = 0; i < record.submissions.size(); ++i) {
+    nlohmann::json& entry = record.submissions[i];
+    if (!entry.is_object()) throw InputError(file, fmt::format("/submissions/{}", i), "not an object");
+    for (const char* key : {"array", "merge"}) {
+      if (!entry.contains(key)) entry[key] = nullptr;
+      JobId(entry, key, file, i);
+    }
+  }
   const nlohmann::json s = j.value("settings", nlohmann::json::object());
   if (!s.is_object()) throw InputError(file, "/settings", "not an object");
   try {
@@ -179,6 +244,7 @@ JobsRecord ReadJobs(const fs::path& path) {
     record.settings.time = s.value("time", "");
     record.settings.cpus_per_task = s.value("cpus_per_task", 0);
     record.settings.sbatch_args = s.value("sbatch_args", std::vector<std::string>{});
+    record.settings.plot_dir = s.value("plot", "");
   } catch (const nlohmann::json::exception&) {
     throw InputError(file, "/settings", "a setting of the wrong type");
   }
@@ -193,7 +259,8 @@ std::string JobsText(const std::string& study_file, const JobsRecord& r) {
        {{"partition", r.settings.partition},
         {"time", r.settings.time},
         {"cpus_per_task", r.settings.cpus_per_task},
-        {"sbatch_args", r.settings.sbatch_args}}},
+        {"sbatch_args", r.settings.sbatch_args},
+        {"plot", r.settings.plot_dir}}},
       {"submissions", r.submissions}};
   return j.dump(2) + "\n";
 }
@@ -238,32 +305,41 @@ void CheckNewFolder(const Study& study, const SlurmPaths& paths) {
   }
 }
 
-// The earlier submission's jobs: its array may have no task left in the
-// queue (they would run twice); its merge, if waiting, is cancelled.
+// The earlier submission's jobs. Its array may have no task left in the
+// queue (they would run twice), and its merge may be in the queue only
+// waiting for ever on an array that failed (DependencyNeverSatisfied),
+// when it is cancelled: a merge that runs or may still run is waited for.
 void SettleEarlierJobs(const JobsRecord& record, const SlurmPaths& paths, bool dry_run,
                        std::vector<std::string>* notes) {
   if (record.submissions.empty()) return;
-  const nlohmann::json& last = record.submissions.back();
-  const std::string array = last.value("array", nlohmann::json()).is_string() ? last["array"].get<std::string>() : "";
-  const std::string merge = last.value("merge", nlohmann::json()).is_string() ? last["merge"].get<std::string>() : "";
-  long array_tasks = 0;
-  bool merge_queued = false;
+  const std::string file = paths.jobs.string();
+  const std::size_t last_index = record.submissions.size() - 1;
+  const std::string array = JobId(record.submissions[last_index], "array", file, last_index);
+  const std::string merge = JobId(record.submissions[last_index], "merge", file, last_index);
   if (dry_run && FindProgram("squeue").empty()) {
     notes->push_back("squeue is not on PATH: whether the earlier jobs still run was not checked");
     return;
   }
-  for (const QueueEntry& e : Queued({array, merge})) {
+  long array_tasks = 0;
+  const QueueEntry* waiting_merge = nullptr;
+  const std::vector<QueueEntry> queued = Queued({array, merge});
+  for (const QueueEntry& e : queued) {
     if (!array.empty() && e.array_job == array) ++array_tasks;
-    if (!merge.empty() && e.id == merge) merge_queued = true;
+    if (!merge.empty() && e.id == merge) waiting_merge = &e;
   }
   if (array_tasks > 0)
-    throw InputError(paths.jobs.string(), "",
+    throw InputError(file, "",
                      fmt::format("array job {} of the earlier submission is still in Slurm's queue (squeue -j {}): "
                                  "wait for it to end, or scancel {}, then --resume --slurm",
                                  array, array, array));
-  if (!merge_queued) return;
+  if (waiting_merge == nullptr) return;
+  if (waiting_merge->state != "PENDING" || waiting_merge->reason != "DependencyNeverSatisfied")
+    throw InputError(file, "",
+                     fmt::format("merge job {} of the earlier submission is still in Slurm's queue ({}, {}): it "
+                                 "will run; wait for it to end (squeue -j {})",
+                                 merge, waiting_merge->state, waiting_merge->reason, merge));
   if (dry_run) {
-    notes->push_back(fmt::format("the earlier merge job {} is still waiting; a submission cancels it", merge));
+    notes->push_back(fmt::format("the earlier merge job {} waits for ever; a submission cancels it", merge));
     return;
   }
   const ProcessResult r = RunProgram({"scancel", merge});
@@ -275,6 +351,26 @@ void SettleEarlierJobs(const JobsRecord& record, const SlurmPaths& paths, bool d
     notes->push_back(fmt::format("could not cancel the earlier merge job {} ({}): scancel {}", merge,
                                  r.started ? Trim(r.err) : r.error, merge));
 }
+
+// Signals that would stop the program between a job's submission and its
+// record in jobs.json are held back until the record is written.
+class HoldSignals {
+ public:
+  HoldSignals() {
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    sigaddset(&set, SIGHUP);
+    pthread_sigmask(SIG_BLOCK, &set, &previous_);
+  }
+  ~HoldSignals() { pthread_sigmask(SIG_SETMASK, &previous_, nullptr); }
+  HoldSignals(const HoldSignals&) = delete;
+  HoldSignals& operator=(const HoldSignals&) = delete;
+
+ private:
+  sigset_t previous_;
+};
 
 }  // namespace
 
@@ -342,15 +438,15 @@ SlurmScripts SlurmScriptsFor(const Study& study, const SlurmOptions& o, int shar
       fmt::arg("shared", SharedDirectives(o.settings)), fmt::arg("program", q_program),
       fmt::arg("q_study", q_study), fmt::arg("q_shards", ShellQuote(paths.shards.string())),
       fmt::arg("q_out", ShellQuote(paths.out.string())),
-      fmt::arg("plot", o.plot_dir.empty() ? std::string() : " --plot " + ShellQuote(o.plot_dir)));
+      fmt::arg("plot", o.settings.plot_dir.empty() ? std::string() : " --plot " + ShellQuote(o.settings.plot_dir)));
   return s;
 }
 
 SlurmSubmission SubmitStudyToSlurm(const Study& study, const SlurmOptions& options) {
   const SlurmPaths paths(options.out_dir);
   CheckSlurmPath(options.out_dir, "--out");
-  if (!options.plot_dir.empty()) CheckSlurmPath(options.plot_dir, "--plot");
-  CheckSettings(options.settings);
+  CheckOneLine(options.study, "study file");
+  CheckOneLine(options.program, "program");
   const long cases = static_cast<long>(study.cases.size());
   SlurmOptions o = options;
   JobsRecord record;
@@ -361,6 +457,7 @@ SlurmSubmission SubmitStudyToSlurm(const Study& study, const SlurmOptions& optio
     if (record.shards > cases)
       throw InputError("", "--shards", fmt::format("{}: the study has {} cases, so at most {} shards",
                                                    record.shards, cases, cases));
+    if (fs::exists(paths.jobs)) record.submissions = ReadJobs(paths.jobs).submissions;  // (none: a dry run's)
   } else {
     if (!fs::exists(paths.jobs))
       throw InputError(paths.jobs.string(), "",
@@ -379,13 +476,21 @@ SlurmSubmission SubmitStudyToSlurm(const Study& study, const SlurmOptions& optio
     if (s.time.empty()) s.time = record.settings.time;
     if (s.cpus_per_task == 0) s.cpus_per_task = record.settings.cpus_per_task;
     if (s.sbatch_args.empty()) s.sbatch_args = record.settings.sbatch_args;
+    if (s.plot_dir.empty()) s.plot_dir = record.settings.plot_dir;
   }
-  record.settings = o.settings;
+  // (After the merge with jobs.json's settings, which are checked alike.)
+  CheckSettings(o.settings);
   result.shards = record.shards;
   if (!o.dry_run && FindProgram("sbatch").empty())
     throw InputError("", "--slurm",
                      "sbatch is not on PATH: Slurm's client commands (Debian package slurm-client) submit the "
                      "jobs; --dry-run writes the scripts without submitting");
+  // --resume after the merge: nothing to do, whatever is left of the shards.
+  if (options.resume && fs::exists(paths.out / "cases.jsonl") &&
+      static_cast<long>(ReadStudyRecords(study, paths.out.string(), "").size()) == cases) {
+    result.complete = true;
+    return result;
+  }
 
   // A folder made here goes again if sbatch refuses the array.
   const bool created = !fs::exists(paths.out);
@@ -395,6 +500,7 @@ SlurmSubmission SubmitStudyToSlurm(const Study& study, const SlurmOptions& optio
   if (ec || !fs::is_directory(paths.slurm))
     throw OutputError(fmt::format("{}: cannot create the folder", paths.slurm.string()));
   const FolderLock lock(paths.out.string());
+  if (!lock.warning().empty()) result.notes.push_back(lock.warning());
   if (options.resume) SettleEarlierJobs(record, paths, o.dry_run, &result.notes);
 
   // The shards to submit: all of them, or (--resume) those missing cases.
@@ -408,19 +514,19 @@ SlurmSubmission SubmitStudyToSlurm(const Study& study, const SlurmOptions& optio
     result.tasks.push_back(k);
     result.missing.push_back({k, have, expected});
   }
-  if (options.resume && result.tasks.empty() && fs::exists(paths.out / "cases.jsonl") &&
-      static_cast<long>(ReadStudyRecords(study, paths.out.string(), "").size()) == cases) {
-    result.complete = true;
-    return result;
-  }
 
+  // The scripts (sbatch reads them), the folder marked as this study's (a
+  // merge may go into it); jobs.json takes the new settings only with a job
+  // sbatch accepted (or in a dry run).
   const SlurmScripts scripts = SlurmScriptsFor(study, o, record.shards);
   result.array_script = paths.array.string();
   result.merge_script = paths.merge.string();
-  std::vector<std::pair<std::string, std::string>> files = {
-      {result.array_script, scripts.array}, {result.merge_script, scripts.merge}, {paths.jobs.string(), JobsText(options.study, record)}};
-  // The folder is this study's from now on (a merge may go into it).
-  if (!fs::exists(paths.out / "study.json")) files.emplace_back((paths.out / "study.json").string(), StudyHeader(study, "slurm"));
+  std::vector<std::pair<std::string, std::string>> files = {{result.array_script, scripts.array},
+                                                            {result.merge_script, scripts.merge}};
+  if (!fs::exists(paths.out / "study.json"))
+    files.emplace_back((paths.out / "study.json").string(), StudyHeader(study, "slurm"));
+  record.settings = o.settings;
+  if (o.dry_run || !fs::exists(paths.jobs)) files.emplace_back(paths.jobs.string(), JobsText(options.study, record));
   WriteFilesAtomically(files);
 
   std::vector<std::string> array_command = {"sbatch", "--parsable"};
@@ -429,21 +535,26 @@ SlurmSubmission SubmitStudyToSlurm(const Study& study, const SlurmOptions& optio
   array_command.push_back(result.array_script);
   result.merge_submitted = true;
   if (o.dry_run) {
-    // As a user would type them: the array's id into $jid, then the merge.
-    if (!result.tasks.empty()) result.commands.push_back("jid=$(" + CommandLine(array_command) + ")");
+    // As a user would type them: the array's id (without ";CLUSTER") into
+    // $jid, then the merge.
+    if (!result.tasks.empty())
+      result.commands.push_back("jid=$(" + CommandLine(array_command) + " | cut -d';' -f1)");
     result.commands.push_back(std::string("sbatch") + (result.tasks.empty() ? "" : " --dependency=afterok:$jid") +
                               " " + ShellQuote(result.merge_script));
     return result;
   }
-  // jobs.json records each job as soon as it is submitted.
+  // jobs.json records each job as soon as it is submitted: no signal comes
+  // in between.
+  const HoldSignals hold;
   record.submissions.push_back(
       {{"submitted", Now()}, {"tasks", ArrayRanges(result.tasks)}, {"array", nullptr}, {"merge", nullptr}});
   nlohmann::json& submission = record.submissions.back();
+  bool refused = false;
   if (!result.tasks.empty()) {
     try {
-      result.array_job = Sbatch(array_command, "the job array");
+      result.array_job = Sbatch(array_command, "the job array", &refused);
     } catch (const InputError&) {
-      if (created) fs::remove_all(paths.out, ec);
+      if (created && refused) fs::remove_all(paths.out, ec);
       throw;
     }
     result.commands.push_back(CommandLine(array_command));
@@ -454,7 +565,7 @@ SlurmSubmission SubmitStudyToSlurm(const Study& study, const SlurmOptions& optio
   if (!result.array_job.empty()) merge_command.push_back("--dependency=afterok:" + result.array_job);
   merge_command.push_back(result.merge_script);
   try {
-    result.merge_job = Sbatch(merge_command, "the merge job");
+    result.merge_job = Sbatch(merge_command, "the merge job", &refused);
   } catch (const InputError& e) {
     if (result.array_job.empty()) throw;
     throw InputError("", "--slurm",

@@ -28,13 +28,13 @@ struct SlurmSettings {
   std::string time;       // a time limit in Slurm's notation, "" the partition's
   int cpus_per_task = 0;  // 0 the cluster's default (one CPU)
   std::vector<std::string> sbatch_args;  // more #SBATCH lines, each one option
+  std::string plot_dir;   // the merge's --plot folder, absolute; "" none
 };
 
 struct SlurmOptions {
   std::string program;   // the sting program, an absolute path
   std::string study;     // the study file, an absolute path
   std::string out_dir;   // OUT, an absolute path
-  std::string plot_dir;  // the merge's --plot folder, absolute; "" none
   int shards = 0;        // 0: min(cases, kDefaultSlurmShards); on --resume, the submitted count
   SlurmSettings settings;
   bool resume = false;   // submit again the shards missing cases (and the merge)

@@ -6,7 +6,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <csignal>
+#include <string_view>
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
@@ -40,7 +43,10 @@ void ReadBoth(int out_fd, int err_fd, std::string* out, std::string* err) {
   while (open > 0) {
     if (::poll(fds, 2, -1) < 0) {
       if (errno == EINTR) continue;
-      break;
+      // (Closed, so that a child writing on does not block for ever.)
+      for (pollfd& f : fds)
+        if (f.fd >= 0) ::close(f.fd);
+      return;
     }
     for (int i = 0; i < 2; ++i) {
       if (fds[i].fd < 0 || fds[i].revents == 0) continue;
@@ -58,7 +64,8 @@ void ReadBoth(int out_fd, int err_fd, std::string* out, std::string* err) {
 
 }  // namespace
 
-ProcessResult RunProgram(const std::vector<std::string>& argv, bool capture) {
+ProcessResult RunProgram(const std::vector<std::string>& argv, bool capture,
+                         const std::vector<std::string>& unset_prefixes) {
   ProcessResult result;
   if (argv.empty()) {
     result.error = "no program given";
@@ -86,8 +93,24 @@ ProcessResult RunProgram(const std::vector<std::string>& argv, bool capture) {
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  std::vector<char*> env;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string_view entry(*e);
+    if (std::none_of(unset_prefixes.begin(), unset_prefixes.end(),
+                     [&](const std::string& prefix) { return entry.substr(0, prefix.size()) == prefix; }))
+      env.push_back(*e);
+  }
+  env.push_back(nullptr);
+  // The child starts with no signal blocked, whatever this thread blocks.
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  sigset_t none;
+  sigemptyset(&none);
+  posix_spawnattr_setsigmask(&attributes, &none);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK);
   pid_t pid = -1;
-  const int spawned = ::posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
+  const int spawned = ::posix_spawnp(&pid, args[0], &actions, &attributes, args.data(), env.data());
+  posix_spawnattr_destroy(&attributes);
   posix_spawn_file_actions_destroy(&actions);
   if (capture) {
     ::close(out_pipe[1]);
@@ -104,7 +127,12 @@ ProcessResult RunProgram(const std::vector<std::string>& argv, bool capture) {
   result.started = true;
   if (capture) ReadBoth(out_pipe[0], err_pipe[0], &result.out, &result.err);
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  pid_t waited = -1;
+  while ((waited = ::waitpid(pid, &status, 0)) < 0 && errno == EINTR) {
+  }
+  if (waited < 0) {
+    result.error = std::string("its exit status is lost: ") + std::strerror(errno);
+    return result;  // status -1
   }
   result.status = WIFEXITED(status) ? WEXITSTATUS(status) : WIFSIGNALED(status) ? 128 + WTERMSIG(status) : -1;
   return result;

@@ -21,8 +21,12 @@ struct ProcessResult {
 
 // Runs argv[0] (looked up in PATH) with the arguments argv[1..], standard
 // input from /dev/null, and waits for it. With `capture`, its standard
-// output and error are returned; without, they are discarded.
-ProcessResult RunProgram(const std::vector<std::string>& argv, bool capture = true);
+// output and error are returned; without, they are discarded. It gets this
+// process's environment without the variables whose names start with one
+// of `unset_prefixes` (SQUEUE_ to keep a user's squeue defaults out), and
+// every signal unblocked.
+ProcessResult RunProgram(const std::vector<std::string>& argv, bool capture = true,
+                         const std::vector<std::string>& unset_prefixes = {});
 
 // `s` as one word of a POSIX shell: in single quotes, a quote inside
 // written '\''. Words of letters, digits and -_./:=@%+, are left bare.
