@@ -151,6 +151,49 @@ TEST(Reference, TimoshenkoCantileverAgainstTheExactSolution) {
   }
 }
 
+TEST(Reference, TimoshenkoFrequenciesConvergeAsHSquaredAndExtrapolateToTheExactSolution) {
+  // The shear remark of `sting modes` extrapolates the Timoshenko element's
+  // frequencies with an error c h^2 (ReferenceOptions::extrapolate). That
+  // order, measured against the exact solution: each halving of the mesh
+  // divides the error of the higher modes by about 4. The extrapolated
+  // frequencies then meet the exact ones on a mesh several times coarser
+  // than plain refinement needs.
+  struct Case { double L, r, h; };
+  for (const Case c : {Case{0.3, 0.03, 0.0}, Case{1.2, 0.03, 0.012}}) {
+    Problem p = OneSection(Frustum(c.L, c.r, c.r, c.h));
+    const BeamModel model(p);
+    const Material& m = p.sections[0].material;
+    const double A = kPi * (c.r * c.r - c.h * c.h), I = kPi * (std::pow(c.r, 4) - std::pow(c.h, 4)) / 4;
+    const double kappa = CowperShearCoefficient(m.poisson_ratio, c.h / c.r);
+    const double G = m.youngs_modulus_Pa / (2 * (1 + m.poisson_ratio));
+    const auto exact = ExactTimoshenko(c.L, m.youngs_modulus_Pa * I, kappa * G * A,
+                                       m.density_kg_per_m3 * A, m.density_kg_per_m3 * I, 6);
+    const auto coarse = SolveFiniteElement(p, model, c.L / 32, 6, BeamTheory::kTimoshenko, 1e-11);
+    const auto fine = SolveFiniteElement(p, model, c.L / 64, 6, BeamTheory::kTimoshenko, 1e-11);
+    for (int k = 3; k < 6; ++k) {
+      const double ratio = Relative(2 * kPi * coarse.frequencies_Hz[k], exact[k]) /
+                           Relative(2 * kPi * fine.frequencies_Hz[k], exact[k]);
+      EXPECT_GT(ratio, 3.6) << k;
+      EXPECT_LT(ratio, 4.4) << k;
+    }
+    ReferenceOptions o;
+    o.count = 6;
+    o.theory = BeamTheory::kTimoshenko;
+    const ReferenceModes plain = ConvergedReference(p, model, o);
+    o.extrapolate = true;
+    const ReferenceModes extrapolated = ConvergedReference(p, model, o);
+    ASSERT_TRUE(plain.converged);
+    ASSERT_TRUE(extrapolated.converged);
+    EXPECT_TRUE(extrapolated.extrapolated);
+    EXPECT_LE(4 * extrapolated.solution.elements, plain.solution.elements);
+    for (int k = 0; k < 6; ++k)
+      EXPECT_LT(Relative(2 * kPi * extrapolated.solution.frequencies_Hz[k], exact[k]), 1e-6)
+          << k << " extrapolated " << 2 * kPi * extrapolated.solution.frequencies_Hz[k] << " exact " << exact[k]
+          << " on " << extrapolated.solution.elements << " elements (plain refinement: "
+          << plain.solution.elements << ")";
+  }
+}
+
 TEST(Reference, TaperedTimoshenkoConvergesAndStaysBelowRayleigh) {
   Problem p;
   p.sections = {Frustum(0.6, 0.02, 0.03, 0.008), Frustum(0.4, 0.03, 0.04, 0.008)};

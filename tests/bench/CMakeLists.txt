@@ -17,4 +17,6 @@ add_executable(bench_weibull bench_weibull.cc)
 target_link_libraries(bench_weibull PRIVATE sting::sting benchmark::benchmark sting_warnings)
 add_executable(bench_commands bench_commands.cc)
 target_link_libraries(bench_commands PRIVATE sting_commands benchmark::benchmark sting_warnings)
-target_compile_definitions(bench_commands PRIVATE STING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(bench_commands PRIVATE STING_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           STING_BINARY="$<TARGET_FILE:sting_cli>")
+add_dependencies(bench_commands sting_cli)

@@ -91,6 +91,27 @@ void BM_ReferenceThreeModes(benchmark::State& state) {
 }
 BENCHMARK(BM_ReferenceThreeModes)->Unit(benchmark::kMillisecond);
 
+// The shear remark of `sting modes` (six Timoshenko modes to 1e-6): plain
+// refinement (extrapolate 0) against the frequencies extrapolated from two
+// meshes (1), with the finer mesh's element count.
+void BM_ShearEstimateSixModes(benchmark::State& state) {
+  const Problem p = FiveSectionSting();
+  const BeamModel model(p);
+  ReferenceOptions o;
+  o.count = 6;
+  o.theory = BeamTheory::kTimoshenko;
+  o.extrapolate = state.range(0) != 0;
+  int elements = 0;
+  for (auto _ : state) {
+    const ReferenceModes r = ConvergedReference(p, model, o);
+    if (!r.converged) state.SkipWithError("the shear estimate did not converge");
+    elements = r.solution.elements;
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["elements"] = elements;
+}
+BENCHMARK(BM_ShearEstimateSixModes)->ArgName("extrapolate")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 }  // namespace sting
 

@@ -55,8 +55,12 @@ ModesReport ComputeModes(const Problem& problem, const BeamModel& model,
   ref.theory = settings.theory;
   report.reference = ConvergedReference(problem, model, ref);
   if (settings.shear && settings.theory != BeamTheory::kTimoshenko) {
+    // Its frequencies alone are used: extrapolated from two meshes (the
+    // Timoshenko element's frequencies converge as h^2), they reach the
+    // tolerance on meshes some 4 times coarser.
     ReferenceOptions shear = ref;
     shear.theory = BeamTheory::kTimoshenko;
+    shear.extrapolate = true;
     report.shear = ConvergedReference(problem, model, shear);
   }
   report.rayleigh = RayleighFrequency(problem, model);

@@ -442,16 +442,16 @@ SlurmScripts SlurmScriptsFor(const Study& study, const SlurmOptions& o, int shar
   return s;
 }
 
-SlurmSubmission SubmitStudyToSlurm(const Study& study, const SlurmOptions& options) {
-  const SlurmPaths paths(options.out_dir);
-  CheckSlurmPath(options.out_dir, "--out");
-  CheckOneLine(options.study, "study file");
-  CheckOneLine(options.program, "program");
+namespace {
+
+// The record a submission starts from: a new one (its shard count), or
+// with --resume the earlier one, whose settings fill in those not given
+// again (into o->settings).
+JobsRecord StartRecord(const Study& study, const SlurmPaths& paths, SlurmOptions* options) {
+  SlurmOptions& o = *options;
   const long cases = static_cast<long>(study.cases.size());
-  SlurmOptions o = options;
   JobsRecord record;
-  SlurmSubmission result;
-  if (!options.resume) {
+  if (!o.resume) {
     CheckNewFolder(study, paths);
     record.shards = o.shards > 0 ? o.shards : static_cast<int>(std::min<long>(cases, kDefaultSlurmShards));
     if (record.shards > cases)
@@ -478,6 +478,20 @@ SlurmSubmission SubmitStudyToSlurm(const Study& study, const SlurmOptions& optio
     if (s.sbatch_args.empty()) s.sbatch_args = record.settings.sbatch_args;
     if (s.plot_dir.empty()) s.plot_dir = record.settings.plot_dir;
   }
+  return record;
+}
+
+}  // namespace
+
+SlurmSubmission SubmitStudyToSlurm(const Study& study, const SlurmOptions& options) {
+  const SlurmPaths paths(options.out_dir);
+  CheckSlurmPath(options.out_dir, "--out");
+  CheckOneLine(options.study, "study file");
+  CheckOneLine(options.program, "program");
+  const long cases = static_cast<long>(study.cases.size());
+  SlurmOptions o = options;
+  JobsRecord record = StartRecord(study, paths, &o);
+  SlurmSubmission result;
   // (After the merge with jobs.json's settings, which are checked alike.)
   CheckSettings(o.settings);
   result.shards = record.shards;

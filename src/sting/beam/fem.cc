@@ -389,6 +389,30 @@ FiniteElementSolution SolveFiniteElement(const Problem& problem, const BeamModel
   return s;
 }
 
+namespace {
+
+// Richardson's extrapolation of the frequencies of a mesh of N elements
+// from one of N0 < N: with an error c h^p, f(h) = f* + c h^p, two meshes
+// give f* = f + (f - f0) / ((N / N0)^p - 1). The meshes here are close to
+// halvings (each interval between nodes divided into equal elements), so
+// N / N0 stands for h0 / h.
+std::vector<double> Extrapolated(const FiniteElementSolution& fine, const FiniteElementSolution& coarse, double p) {
+  const double factor = std::pow(static_cast<double>(fine.elements) / coarse.elements, p) - 1.0;
+  std::vector<double> f = fine.frequencies_Hz;
+  for (std::size_t k = 0; k < std::min(f.size(), coarse.frequencies_Hz.size()); ++k)
+    f[k] += (fine.frequencies_Hz[k] - coarse.frequencies_Hz[k]) / factor;
+  return f;
+}
+
+double LargestChange(const std::vector<double>& now, const std::vector<double>& before) {
+  double change = 0.0;
+  for (std::size_t k = 0; k < std::min(now.size(), before.size()); ++k)
+    change = std::max(change, std::fabs(now[k] - before[k]) / now[k]);
+  return change;
+}
+
+}  // namespace
+
 ReferenceModes ConvergedReference(const Problem& problem, const BeamModel& model,
                                   const ReferenceOptions& options) {
   ReferenceModes ref;
@@ -400,25 +424,31 @@ ReferenceModes ConvergedReference(const Problem& problem, const BeamModel& model
   ref.solution = previous;
   ref.relative_change = INFINITY;
   double last_change = INFINITY;
+  // The values compared from one mesh to the next: the frequencies, or
+  // their extrapolation from the mesh before.
+  std::vector<double> last_values = previous.frequencies_Hz;
   for (;;) {
     if (previous.elements * 2 > options.max_elements) break;
     h /= 2;
     std::string failure;
-    const FiniteElementSolution current =
+    FiniteElementSolution current =
         TrySolveFiniteElement(problem, model, h, options.count, options.theory, ritz, &failure);
     if (!failure.empty()) break;  // the finer mesh is beyond what round-off allows: keep the last
     ++ref.refinements;
-    double change = 0.0;
-    const std::size_t n = std::min(current.frequencies_Hz.size(), previous.frequencies_Hz.size());
-    for (std::size_t k = 0; k < n; ++k)
-      change = std::max(change, std::fabs(current.frequencies_Hz[k] - previous.frequencies_Hz[k]) /
-                                    current.frequencies_Hz[k]);
+    std::vector<double> values = current.frequencies_Hz;
+    if (options.extrapolate) values = Extrapolated(current, previous, options.extrapolation_order);
+    // (An extrapolation needs two meshes, its change three.)
+    const double change = options.extrapolate && ref.refinements < 2 ? INFINITY : LargestChange(values, last_values);
     // A change that grows again after two refinements is round-off in K
     // (it grows some 16-fold per halving), not discretisation: stop at the
     // best mesh rather than refine into noise.
     if (ref.refinements > 2 && change > last_change) break;
     ref.relative_change = change;
+    ref.extrapolated = options.extrapolate;
+    last_values = values;
+    current.frequencies_Hz.swap(values);
     ref.solution = current;
+    current.frequencies_Hz.swap(values);
     last_change = change;
     if (change < options.tolerance) {
       ref.converged = true;

@@ -86,6 +86,12 @@ struct ReferenceOptions {
   BeamTheory theory = BeamTheory::kRayleigh;
   int initial_elements = 8;   // over the whole length
   int max_elements = 8192;
+  // The frequencies only, extrapolated (Richardson) from the last two
+  // meshes, their error taken as c h^extrapolation_order; the tolerance
+  // applies to the change of the extrapolated values. The mode shapes stay
+  // those of the finest mesh.
+  bool extrapolate = false;
+  double extrapolation_order = 2.0;
 };
 
 struct ReferenceModes {
@@ -94,6 +100,7 @@ struct ReferenceModes {
   double relative_change = 0.0;  // largest, at the last refinement
   int refinements = 0;
   BeamTheory theory = BeamTheory::kRayleigh;
+  bool extrapolated = false;  // solution.frequencies_Hz extrapolated (ReferenceOptions)
 };
 
 ReferenceModes ConvergedReference(const Problem& problem, const BeamModel& model,
