@@ -199,7 +199,22 @@ sting_layer(optimize dynamics
   src/sting/optimize/sensitivities.cc
   src/sting/optimize/failure_constraint.cc
 )
-target_link_libraries(sting_optimize PRIVATE NLopt::nlopt PkgConfig::IPOPT)
+target_link_libraries(sting_optimize PRIVATE NLopt::nlopt ${CMAKE_DL_LIBS})
+# Ipopt as a module loaded when an optimisation asks for it
+# (optimize/ipopt_adapter.h), so that no command pays for loading Ipopt's
+# libraries at start: beside the program in the build folder, in
+# LIBDIR/sting when installed.
+add_library(sting_ipopt MODULE src/sting/optimize/ipopt_module.cc)
+target_include_directories(sting_ipopt PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(sting_ipopt PRIVATE PkgConfig::IPOPT sting_warnings)
+set_target_properties(sting_ipopt PROPERTIES PREFIX "" OUTPUT_NAME sting_ipopt
+  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR} CXX_VISIBILITY_PRESET hidden)
+file(RELATIVE_PATH STING_IPOPT_FROM_BINDIR ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/sting)
+target_compile_definitions(sting_optimize PRIVATE
+  STING_IPOPT_MODULE_BUILT="$<TARGET_FILE:sting_ipopt>"
+  STING_IPOPT_MODULE_FROM_BINDIR="${STING_IPOPT_FROM_BINDIR}"
+  STING_IPOPT_MODULE_INSTALLED="${CMAKE_INSTALL_FULL_LIBDIR}/sting/sting_ipopt.so")
+add_dependencies(sting_optimize sting_ipopt)
 
 sting_layer(identify optimize
   src/sting/identify/identify.cc
@@ -305,6 +320,8 @@ if(sting_python_module)
       "import sysconfig; print(sysconfig.get_path('platlib', 'posix_prefix', vars={'base': '', 'platbase': ''}).lstrip('/'))"
     OUTPUT_VARIABLE STING_PYTHON_SITE OUTPUT_STRIP_TRAILING_WHITESPACE)
   install(TARGETS sting_python LIBRARY DESTINATION ${STING_PYTHON_SITE}/sting)
+  # (Beside the extension, where its optimiser looks first.)
+  install(TARGETS sting_ipopt LIBRARY DESTINATION ${STING_PYTHON_SITE}/sting)
   install(FILES src/python/sting/__init__.py DESTINATION ${STING_PYTHON_SITE}/sting)
 endif()
 
@@ -312,6 +329,7 @@ endif()
 # material library and a CMake package, so that another project's
 # find_package(sting) gives sting::sting (tests/install builds one).
 install(TARGETS sting_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS sting_ipopt LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/sting)
 install(TARGETS sting_core sting_model sting_beam sting_aero sting_dynamics sting_optimize
                 sting_identify sting_study sting_io sting_app
         EXPORT stingTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
@@ -331,10 +349,6 @@ find_dependency(fmt CONFIG)
 find_dependency(Threads)
 find_dependency(Boost 1.74)
 find_dependency(NLopt CONFIG)
-find_dependency(PkgConfig)
-if(NOT TARGET PkgConfig::IPOPT)
-  pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
-endif()
 include("${CMAKE_CURRENT_LIST_DIR}/stingTargets.cmake")
 ]])
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/stingConfigVersion.cmake

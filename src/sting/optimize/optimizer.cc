@@ -1,24 +1,27 @@
 #include "sting/optimize/optimizer.h"
 
-#include <IpIpoptApplication.hpp>
-#include <exception>
-#include <IpTNLP.hpp>
+#include <dlfcn.h>
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <functional>
 #include <limits>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
-#include <functional>
 
 #include "sting/core/errors.h"
 #include "sting/core/parallel.h"
 #include "sting/core/random.h"
+#include "sting/optimize/ipopt_adapter.h"
 #include "sting/optimize/nlopt_solve.h"
 
 namespace sting {
@@ -153,124 +156,61 @@ SolveOutcome RunNlopt(ScaledProblem& sp, const Evaluation& e0, const OptimizerSe
 
 // ---- Ipopt ----------------------------------------------------------------
 
-class StingTnlp : public Ipopt::TNLP {
- public:
-  StingTnlp(ScaledProblem* sp, const Evaluation& e0, Eigen::VectorXd u0)
-      : sp_(sp), e0_(e0), u0_(std::move(u0)) {}
-  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
-                    Ipopt::Index& nnz_h_lag, IndexStyleEnum& index_style) override {
-    n = sp_->n();
-    m = static_cast<Ipopt::Index>(e0_.constraints.size());
-    nnz_jac_g = n * m;
-    nnz_h_lag = 0;
-    index_style = C_STYLE;
-    return true;
+// Where the module sting_ipopt.so may be (ipopt_adapter.h): $STING_IPOPT_MODULE;
+// beside the file this code was loaded from (the program in its build
+// folder, the Python extension in its package) and where an installed
+// program has it (BINDIR/../lib/sting under any prefix); the path it is
+// installed to under the configured prefix, and where it was built.
+std::vector<std::string> IpoptModuleCandidates() {
+  std::vector<std::string> candidates;
+  if (const char* env = std::getenv("STING_IPOPT_MODULE")) candidates.emplace_back(env);
+  std::filesystem::path self;
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&IpoptModuleCandidates), &info) != 0 && info.dli_fname != nullptr &&
+      std::string(info.dli_fname).find('/') != std::string::npos)
+    self = info.dli_fname;
+  std::error_code ec;
+  if (self.empty()) self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!self.empty()) {
+    const std::filesystem::path dir = std::filesystem::weakly_canonical(self, ec).parent_path();
+    candidates.push_back((dir / "sting_ipopt.so").string());
+    candidates.push_back((dir / STING_IPOPT_MODULE_FROM_BINDIR / "sting_ipopt.so").lexically_normal().string());
   }
-  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index m,
-                       Ipopt::Number* g_l, Ipopt::Number* g_u) override {
-    for (Ipopt::Index i = 0; i < n; ++i) x_l[i] = 0.0, x_u[i] = 1.0;
-    for (Ipopt::Index j = 0; j < m; ++j) {
-      g_l[j] = e0_.constraints[static_cast<std::size_t>(j)].equality ? 0.0 : -1e19;
-      g_u[j] = 0.0;
-    }
-    return true;
-  }
-  bool get_starting_point(Ipopt::Index n, bool, Ipopt::Number* x, bool, Ipopt::Number*,
-                          Ipopt::Number*, Ipopt::Index, bool, Ipopt::Number*) override {
-    for (Ipopt::Index i = 0; i < n; ++i) x[i] = u0_(i);
-    return true;
-  }
-  bool eval_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
-    return Guard([&] { f = sp_->At(x).objective; });
-  }
-  bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number* g) override {
-    return Guard([&] {
-      Eigen::VectorXd gr;
-      Eigen::MatrixXd J;
-      sp_->Grad(x, &gr, &J);
-      for (Ipopt::Index i = 0; i < n; ++i) g[i] = gr(i);
-    });
-  }
-  bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index m,
-              Ipopt::Number* g) override {
-    return Guard([&] {
-      const Evaluation& e = sp_->At(x);
-      for (Ipopt::Index j = 0; j < m; ++j) g[j] = e.constraints[static_cast<std::size_t>(j)].value;
-    });
-  }
-  bool eval_jac_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index m, Ipopt::Index,
-                  Ipopt::Index* row, Ipopt::Index* col, Ipopt::Number* values) override {
-    if (!values) {
-      for (Ipopt::Index j = 0; j < m; ++j)
-        for (Ipopt::Index i = 0; i < n; ++i) row[j * n + i] = j, col[j * n + i] = i;
-      return true;
-    }
-    return Guard([&] {
-      Eigen::VectorXd gr;
-      Eigen::MatrixXd J;
-      sp_->Grad(x, &gr, &J);
-      for (Ipopt::Index j = 0; j < m; ++j)
-        for (Ipopt::Index i = 0; i < n; ++i) values[j * n + i] = J(j, i);
-    });
-  }
-  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x,
-                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Index m,
-                         const Ipopt::Number*, const Ipopt::Number* lambda, Ipopt::Number,
-                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
-    u_.assign(x, x + n);
-    lambda_.assign(lambda, lambda + m);
-  }
-  const std::vector<double>& u() const { return u_; }
-  const std::vector<double>& lambda() const { return lambda_; }
-  const std::string& error() const { return error_; }
-  // Throws what a callback threw that was not an Error (a defect).
-  void RethrowDefect() const {
-    if (defect_) std::rethrow_exception(defect_);
-  }
+  candidates.emplace_back(STING_IPOPT_MODULE_INSTALLED);
+  candidates.emplace_back(STING_IPOPT_MODULE_BUILT);
+  std::vector<std::string> unique;
+  for (const std::string& c : candidates)
+    if (std::find(unique.begin(), unique.end(), c) == unique.end()) unique.push_back(c);
+  return unique;
+}
 
- private:
-  template <class F>
-  bool Guard(F&& f) {
-    try {
-      f();
-      return true;
-    } catch (const Error& ex) {
-      error_ = ex.what();
-      return false;
-    } catch (...) {
-      // A defect of the program: Ipopt stops, and it is thrown again after.
-      if (!defect_) defect_ = std::current_exception();
-      return false;
+// The module's entry point, loaded once; InputError naming the places
+// looked in when there is none.
+IpoptSolveFunction* LoadIpopt() {
+  static IpoptSolveFunction* solve = nullptr;
+  static std::string failure;
+  static std::once_flag once;
+  std::call_once(once, [] {
+    std::string tried;
+    for (const std::string& path : IpoptModuleCandidates()) {
+      if (::access(path.c_str(), R_OK) != 0) {
+        tried += (tried.empty() ? "" : ", ") + path;
+        continue;
+      }
+      void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+      if (handle == nullptr) {
+        tried += fmt::format("{}{} ({})", tried.empty() ? "" : ", ", path, dlerror());
+        continue;
+      }
+      solve = reinterpret_cast<IpoptSolveFunction*>(dlsym(handle, kIpoptEntryPoint));
+      if (solve != nullptr) return;
+      tried += fmt::format("{}{} (no {})", tried.empty() ? "" : ", ", path, kIpoptEntryPoint);
     }
-  }
-  ScaledProblem* sp_;
-  const Evaluation& e0_;
-  Eigen::VectorXd u0_;
-  std::vector<double> u_, lambda_;
-  std::string error_;
-  std::exception_ptr defect_;
-};
-
-std::string IpoptStatus(Ipopt::ApplicationReturnStatus s) {
-  using namespace Ipopt;
-  switch (s) {
-    case Solve_Succeeded: return "Solve_Succeeded";
-    case Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
-    case Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
-    case Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
-    case Diverging_Iterates: return "Diverging_Iterates";
-    case User_Requested_Stop: return "User_Requested_Stop";
-    case Feasible_Point_Found: return "Feasible_Point_Found";
-    case Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
-    case Restoration_Failed: return "Restoration_Failed";
-    case Error_In_Step_Computation: return "Error_In_Step_Computation";
-    case Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
-    case Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
-    case Invalid_Problem_Definition: return "Invalid_Problem_Definition";
-    case Invalid_Option: return "Invalid_Option";
-    case Invalid_Number_Detected: return "Invalid_Number_Detected";
-    default: return fmt::format("Ipopt_Status_{}", static_cast<int>(s));
-  }
+    failure = "Ipopt is not available: its module sting_ipopt.so is in none of " + tried +
+              " (set STING_IPOPT_MODULE to its path, or choose the library nlopt)";
+  });
+  if (solve == nullptr) throw InputError("", "/optimize/solver/library", failure);
+  return solve;
 }
 
 // Ipopt with the sequential MUMPS is not reentrant: one solve at a time.
@@ -281,31 +221,64 @@ std::mutex& IpoptMutex() {
 
 SolveOutcome RunIpopt(ScaledProblem& sp, const Evaluation& e0, const OptimizerSettings& s,
                       const Eigen::VectorXd& u0) {
+  IpoptSolveFunction* solve = LoadIpopt();
   std::lock_guard<std::mutex> lock(IpoptMutex());
-  Ipopt::SmartPtr<StingTnlp> nlp = new StingTnlp(&sp, e0, u0);
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  // Every callback keeps what it threw: an Error ends the solve with its
+  // message; anything else is a defect of the program, thrown again after.
+  std::string error;
+  std::exception_ptr defect;
+  auto guard = [&](auto&& f) {
+    try {
+      f();
+      return true;
+    } catch (const Error& ex) {
+      error = ex.what();
+    } catch (...) {
+      if (!defect) defect = std::current_exception();
+    }
+    return false;
+  };
+  const int n = sp.n();
+  IpoptNlp nlp;
+  nlp.n = n;
+  for (const auto& c : e0.constraints) nlp.equality.push_back(c.equality ? 1 : 0);
+  nlp.start.assign(u0.data(), u0.data() + n);
+  nlp.tolerance = s.tolerance;
+  nlp.max_iterations = s.max_evaluations;
+  nlp.objective = [&](const double* u, double* f) { return guard([&] { *f = sp.At(u).objective; }); };
+  nlp.objective_gradient = [&](const double* u, double* g) {
+    return guard([&] {
+      Eigen::VectorXd gr;
+      Eigen::MatrixXd J;
+      sp.Grad(u, &gr, &J);
+      for (int i = 0; i < n; ++i) g[i] = gr(i);
+    });
+  };
+  nlp.constraints = [&](const double* u, double* g) {
+    return guard([&] {
+      const Evaluation& e = sp.At(u);
+      for (std::size_t j = 0; j < e.constraints.size(); ++j) g[j] = e.constraints[j].value;
+    });
+  };
+  nlp.constraint_jacobian = [&](const double* u, double* values) {
+    return guard([&] {
+      Eigen::VectorXd gr;
+      Eigen::MatrixXd J;
+      sp.Grad(u, &gr, &J);
+      for (Eigen::Index j = 0; j < J.rows(); ++j)
+        for (int i = 0; i < n; ++i) values[j * n + i] = J(j, i);
+    });
+  };
+  IpoptOutcome result;
+  solve(nlp, &result);
+  if (defect) std::rethrow_exception(defect);
   SolveOutcome out;
-  // No options file: the block's settings alone (an ipopt.opt in the
-  // working folder would otherwise be read). The options are set after
-  // the initialisation, which resets them.
-  std::istringstream no_options;
-  Ipopt::ApplicationReturnStatus status = app->Initialize(no_options);
-  app->Options()->SetIntegerValue("print_level", 0);
-  app->Options()->SetStringValue("sb", "yes");
-  app->Options()->SetStringValue("hessian_approximation", "limited-memory");
-  app->Options()->SetNumericValue("tol", s.tolerance);
-  app->Options()->SetNumericValue("constr_viol_tol", 1e-9);
-  app->Options()->SetNumericValue("acceptable_constr_viol_tol", 1e-9);
-  app->Options()->SetNumericValue("acceptable_tol", std::max(s.tolerance, 1e-8));
-  app->Options()->SetIntegerValue("max_iter", std::max(1, s.max_evaluations));
-  if (status == Ipopt::Solve_Succeeded) status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
-  nlp->RethrowDefect();
-  out.end.status = IpoptStatus(status);
-  out.end.converged = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
-  out.end.error = nlp->error();
-  if (!nlp->u().empty()) {
-    out.x = sp.ToX(nlp->u().data());
-    out.multipliers = nlp->lambda();
+  out.end.status = result.status;
+  out.end.converged = result.converged;
+  out.end.error = error;
+  if (!result.u.empty()) {
+    out.x = sp.ToX(result.u.data());
+    out.multipliers = result.multipliers;
   } else {
     out.x = sp.ToX(u0.data());
   }
