@@ -66,13 +66,14 @@ void NameValues(CLI::App& app) {
 
 }  // namespace
 
-std::unique_ptr<CLI::App> MakeApp(std::function<int()>* runner) {
+std::unique_ptr<CLI::App> MakeApp(std::function<int()>* runner, const std::string& only) {
   auto app = std::make_unique<CLI::App>(
       "sting: statics, influence coefficients and dynamics of wind-tunnel "
       "stings (after AEDC-TR-76-41).");
   app->set_version_flag("--version", fmt::format("sting {} ({})", ProgramVersion(), ProgramCommit()));
   app->require_subcommand(1);
-  for (const Command& command : Commands()) command.setup(*app, runner);
+  for (const Command& command : Commands())
+    if (only.empty() || command.help.name == only) command.setup(*app, runner);
   NameValues(*app);
   return app;
 }
@@ -80,7 +81,14 @@ std::unique_ptr<CLI::App> MakeApp(std::function<int()>* runner) {
 int RunCommandLine(const std::vector<std::string>& args, ParseErrorHandler on_parse_error,
                    const std::string& program) {
   Runner runner;
-  const std::unique_ptr<CLI::App> app = MakeApp(&runner);
+  // A line that starts with a command's name needs that command alone
+  // (the others' options cost a start-up some 0.5 ms to build); any other
+  // (--help, --version, a mistyped name) the whole command line.
+  std::string only;
+  if (!args.empty())
+    for (const Command& command : Commands())
+      if (command.help.name == args.front()) only = args.front();
+  const std::unique_ptr<CLI::App> app = MakeApp(&runner, only);
   app->name(program);
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them last first
   try {

@@ -12,7 +12,8 @@ namespace sting::cli {
 
 // The whole command line: every command registered (commands.cc) on `app`;
 // the chosen one is stored in `runner` once the line is parsed.
-std::unique_ptr<CLI::App> MakeApp(std::function<int()>* runner);
+// With `only` a command's name, that command alone.
+std::unique_ptr<CLI::App> MakeApp(std::function<int()>* runner, const std::string& only = "");
 
 // Parses `args` (the command and its arguments, without the program's name)
 // and runs the command: returns its exit status (0, or 1 after a Fail on

@@ -122,6 +122,17 @@ std::vector<double> ExactTimoshenko(double L, double EI, double kGA, double rhoA
   return roots;
 }
 
+// The exact Timoshenko frequencies (rad/s) of the one-section tube p of
+// length L, radius r and hole radius h, with Cowper's shear coefficient.
+std::vector<double> ExactTimoshenkoTube(const Problem& p, double L, double r, double h, int count) {
+  const Material& m = p.sections[0].material;
+  const double A = kPi * (r * r - h * h), I = kPi * (std::pow(r, 4) - std::pow(h, 4)) / 4;
+  const double kappa = CowperShearCoefficient(m.poisson_ratio, h / r);
+  const double G = m.youngs_modulus_Pa / (2 * (1 + m.poisson_ratio));
+  return ExactTimoshenko(L, m.youngs_modulus_Pa * I, kappa * G * A, m.density_kg_per_m3 * A,
+                         m.density_kg_per_m3 * I, count);
+}
+
 TEST(Reference, TimoshenkoCantileverAgainstTheExactSolution) {
   // A short solid cantilever (L/r = 10) and a slender hollow one (L/r = 40,
   // r_hole / r = 0.4): shear lowers the first frequency by more than 1 % in
@@ -129,12 +140,7 @@ TEST(Reference, TimoshenkoCantileverAgainstTheExactSolution) {
   struct Case { double L, r, h; bool shear_matters; };
   for (const Case c : {Case{0.3, 0.03, 0.0, true}, Case{1.2, 0.03, 0.012, false}}) {
     Problem p = OneSection(Frustum(c.L, c.r, c.r, c.h));
-    const Material& m = p.sections[0].material;
-    const double A = kPi * (c.r * c.r - c.h * c.h), I = kPi * (std::pow(c.r, 4) - std::pow(c.h, 4)) / 4;
-    const double kappa = CowperShearCoefficient(m.poisson_ratio, c.h / c.r);
-    const double G = m.youngs_modulus_Pa / (2 * (1 + m.poisson_ratio));
-    const auto exact = ExactTimoshenko(c.L, m.youngs_modulus_Pa * I, kappa * G * A,
-                                       m.density_kg_per_m3 * A, m.density_kg_per_m3 * I, 3);
+    const auto exact = ExactTimoshenkoTube(p, c.L, c.r, c.h, 3);
     ReferenceOptions o;
     o.count = 3;
     o.theory = BeamTheory::kTimoshenko;
@@ -162,12 +168,7 @@ TEST(Reference, TimoshenkoFrequenciesConvergeAsHSquaredAndExtrapolateToTheExactS
   for (const Case c : {Case{0.3, 0.03, 0.0}, Case{1.2, 0.03, 0.012}}) {
     Problem p = OneSection(Frustum(c.L, c.r, c.r, c.h));
     const BeamModel model(p);
-    const Material& m = p.sections[0].material;
-    const double A = kPi * (c.r * c.r - c.h * c.h), I = kPi * (std::pow(c.r, 4) - std::pow(c.h, 4)) / 4;
-    const double kappa = CowperShearCoefficient(m.poisson_ratio, c.h / c.r);
-    const double G = m.youngs_modulus_Pa / (2 * (1 + m.poisson_ratio));
-    const auto exact = ExactTimoshenko(c.L, m.youngs_modulus_Pa * I, kappa * G * A,
-                                       m.density_kg_per_m3 * A, m.density_kg_per_m3 * I, 6);
+    const auto exact = ExactTimoshenkoTube(p, c.L, c.r, c.h, 6);
     const auto coarse = SolveFiniteElement(p, model, c.L / 32, 6, BeamTheory::kTimoshenko, 1e-11);
     const auto fine = SolveFiniteElement(p, model, c.L / 64, 6, BeamTheory::kTimoshenko, 1e-11);
     for (int k = 3; k < 6; ++k) {

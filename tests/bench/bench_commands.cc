@@ -7,6 +7,7 @@
 
 #include <sys/resource.h>
 
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -42,11 +43,14 @@ BENCHMARK(BM_CommandCheckHirt)->Unit(benchmark::kMicrosecond);
 // children, so that other load on the machine counts less than in wall
 // time. Arg 0 runs `sting --version` alone: what every command pays to
 // start.
+// STING_BENCH_BINARY names another build of the program to time (an older
+// one, for a comparison).
 void BM_ProcessFirstAnswer(benchmark::State& state) {
   const std::string problem = STING_SOURCE_DIR "/problems/hirt_composite.json";
-  std::vector<std::vector<std::string>> commands = {{STING_BINARY, "--version"}};
-  if (state.range(0) != 0)
-    commands = {{STING_BINARY, "static", problem}, {STING_BINARY, "modes", problem}};
+  const char* other = std::getenv("STING_BENCH_BINARY");
+  const std::string program = other != nullptr ? other : STING_BINARY;
+  std::vector<std::vector<std::string>> commands = {{program, "--version"}};
+  if (state.range(0) != 0) commands = {{program, "static", problem}, {program, "modes", problem}};
   for (auto _ : state) {
     rusage before{}, after{};
     getrusage(RUSAGE_CHILDREN, &before);
