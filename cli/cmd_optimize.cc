@@ -58,6 +58,12 @@ int RunOptimize(const OptimizeCommandOptions& options) {
     s.algorithm = options.algorithm;
     if (options.library.empty()) s.library = OptimizerLibrary::kNlopt;
   }
+  // Ipopt's module missing is said before any analysis, naming where Ipopt
+  // was asked for.
+  if (std::string why; s.library == OptimizerLibrary::kIpopt && !IpoptAvailable(&why)) {
+    if (options.library == "ipopt") throw InputError("", "--library", why);
+    throw InputError(problem.file, "/optimize/solver/library", why);
+  }
   if (options.starts > 0) s.multistart = options.starts - 1;
   if (options.jobs >= 0) s.threads = options.jobs;
   if (options.max_evaluations > 0) s.max_evaluations = options.max_evaluations;

@@ -88,6 +88,8 @@ int RunCommandLine(const std::vector<std::string>& args, ParseErrorHandler on_pa
   if (!args.empty())
     for (const Command& command : Commands())
       if (command.help.name == args.front()) only = args.front();
+  // (--version alone needs none: a name no command has.)
+  if (args.size() == 1 && args.front() == "--version") only = "--version";
   const std::unique_ptr<CLI::App> app = MakeApp(&runner, only);
   app->name(program);
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them last first

@@ -163,19 +163,29 @@ TEST(Reference, TimoshenkoFrequenciesConvergeAsHSquaredAndExtrapolateToTheExactS
   // order, measured against the exact solution: each halving of the mesh
   // divides the error of the higher modes by about 4. The extrapolated
   // frequencies then meet the exact ones on a mesh several times coarser
-  // than plain refinement needs.
-  struct Case { double L, r, h; };
-  for (const Case c : {Case{0.3, 0.03, 0.0}, Case{1.2, 0.03, 0.012}}) {
+  // than plain refinement needs; also for the same tube cut into two
+  // sections of 1/3 and 2/3 of its length, whose mesh is no simple halving.
+  struct Case { double L, r, h; bool split; };
+  for (const Case c : {Case{0.3, 0.03, 0.0, false}, Case{1.2, 0.03, 0.012, false}, Case{0.3, 0.03, 0.0, true}}) {
     Problem p = OneSection(Frustum(c.L, c.r, c.r, c.h));
-    const BeamModel model(p);
     const auto exact = ExactTimoshenkoTube(p, c.L, c.r, c.h, 6);
-    const auto coarse = SolveFiniteElement(p, model, c.L / 32, 6, BeamTheory::kTimoshenko, 1e-11);
-    const auto fine = SolveFiniteElement(p, model, c.L / 64, 6, BeamTheory::kTimoshenko, 1e-11);
-    for (int k = 3; k < 6; ++k) {
-      const double ratio = Relative(2 * kPi * coarse.frequencies_Hz[k], exact[k]) /
-                           Relative(2 * kPi * fine.frequencies_Hz[k], exact[k]);
-      EXPECT_GT(ratio, 3.6) << k;
-      EXPECT_LT(ratio, 4.4) << k;
+    if (c.split) {
+      const Section whole = p.sections[0];
+      p.sections = {whole, whole};
+      p.sections[0].length_m = c.L / 3;
+      p.sections[1].length_m = 2 * c.L / 3;
+    }
+    const BeamModel model(p);
+    ASSERT_NEAR(model.length(), c.L, 1e-15);
+    if (!c.split) {
+      const auto coarse = SolveFiniteElement(p, model, c.L / 32, 6, BeamTheory::kTimoshenko, 1e-11);
+      const auto fine = SolveFiniteElement(p, model, c.L / 64, 6, BeamTheory::kTimoshenko, 1e-11);
+      for (int k = 3; k < 6; ++k) {
+        const double ratio = Relative(2 * kPi * coarse.frequencies_Hz[k], exact[k]) /
+                             Relative(2 * kPi * fine.frequencies_Hz[k], exact[k]);
+        EXPECT_GT(ratio, 3.6) << k;
+        EXPECT_LT(ratio, 4.4) << k;
+      }
     }
     ReferenceOptions o;
     o.count = 6;
@@ -183,10 +193,15 @@ TEST(Reference, TimoshenkoFrequenciesConvergeAsHSquaredAndExtrapolateToTheExactS
     const ReferenceModes plain = ConvergedReference(p, model, o);
     o.extrapolate = true;
     const ReferenceModes extrapolated = ConvergedReference(p, model, o);
-    ASSERT_TRUE(plain.converged);
+    // (Plain refinement of the cut tube, whose meshes are not nested, stops
+    // short of 1e-6 when its change grows again; the extrapolation, on
+    // nested meshes, converges.)
+    if (!c.split) {
+      ASSERT_TRUE(plain.converged);
+      EXPECT_LE(4 * extrapolated.solution.elements, plain.solution.elements);
+    }
     ASSERT_TRUE(extrapolated.converged);
     EXPECT_TRUE(extrapolated.extrapolated);
-    EXPECT_LE(4 * extrapolated.solution.elements, plain.solution.elements);
     for (int k = 0; k < 6; ++k)
       EXPECT_LT(Relative(2 * kPi * extrapolated.solution.frequencies_Hz[k], exact[k]), 1e-6)
           << k << " extrapolated " << 2 * kPi * extrapolated.solution.frequencies_Hz[k] << " exact " << exact[k]

@@ -104,6 +104,32 @@ TEST(OptimizeCli, IpoptAndSlsqpAgree) {
   EXPECT_TRUE(ja["constraints"][0]["multiplier"].is_null());
 }
 
+TEST(OptimizeCli, IpoptsModuleMissingIsExitTwoBeforeAnyAnalysis) {
+  // Ipopt is a module loaded on demand; STING_IPOPT_MODULE, when set, is
+  // the only place looked in. Missing, it is bad input naming where Ipopt
+  // was asked for, and nothing is written.
+  ScratchDir dir;
+  const std::string problem = SourcePath("problems/hirt_sizing.json");
+  CliResult r = RunCommand("STING_IPOPT_MODULE=/nonexistent/sting_ipopt.so '" STING_BINARY "' optimize " + problem +
+                               " --library ipopt --json a.json",
+                           dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--library: Ipopt is not available: its module sting_ipopt.so is in none of "
+                       "/nonexistent/sting_ipopt.so (STING_IPOPT_MODULE)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "a.json"));
+  // A file that is no module of this interface is passed over alike.
+  WriteText(dir.path() / "fake.so", "not a shared object");
+  r = RunCommand("STING_IPOPT_MODULE=fake.so '" STING_BINARY "' optimize " + problem + " --library ipopt", dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("fake.so ("), std::string::npos) << r.err;
+  // NLopt needs no module.
+  r = RunCommand("STING_IPOPT_MODULE=/nonexistent/sting_ipopt.so '" STING_BINARY "' optimize " + problem + " --quiet",
+                 dir.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
 TEST(OptimizeCli, ImpossibleStressLimitExitsOneNamingIt) {
   ScratchDir dir;
   json p = json::parse(ReadText(SourcePath("problems/hirt_sizing.json")));

@@ -43,7 +43,10 @@ bool EffectivelyRigid(const BeamModel& model, const Joint& joint, bool rotationa
   return k > 1e12 * beam;
 }
 
-Mesh BuildMesh(const Problem& problem, const BeamModel& model, double h) {
+// Every interval between nodes (section ends, masses, joints) divided into
+// equal elements no longer than h, each of them then into `subdivide`
+// (a nested refinement: every element halves when subdivide doubles).
+Mesh BuildMesh(const Problem& problem, const BeamModel& model, double h, int subdivide = 1) {
   const double L = model.length();
   const double tol = StationTolerance(L);
   std::vector<double> points;
@@ -59,7 +62,7 @@ Mesh BuildMesh(const Problem& problem, const BeamModel& model, double h) {
   Mesh mesh;
   for (std::size_t i = 0; i + 1 < unique.size(); ++i) {
     const double a = unique[i], b = unique[i + 1];
-    const int n = std::max(1, static_cast<int>(std::ceil((b - a) / h - 1e-9)));
+    const int n = subdivide * std::max(1, static_cast<int>(std::ceil((b - a) / h - 1e-9)));
     for (int e = 0; e < n; ++e) mesh.x.push_back(a + (b - a) * e / n);
   }
   mesh.x.push_back(L);
@@ -286,8 +289,9 @@ namespace {
 // SolveFiniteElement, with why it failed in `failure` (empty when it did not).
 FiniteElementSolution TrySolveFiniteElement(const Problem& problem, const BeamModel& model,
                                             double h, int count, BeamTheory theory,
-                                            double ritz_tolerance, std::string* failure) {
-  const Mesh mesh = BuildMesh(problem, model, h);
+                                            double ritz_tolerance, std::string* failure,
+                                            int subdivide = 1) {
+  const Mesh mesh = BuildMesh(problem, model, h, subdivide);
   Triplets kt, mt;
   for (std::size_t i = 0; i + 1 < mesh.x.size(); ++i) {
     const int dof[4] = {mesh.dofs[i].w_root, mesh.dofs[i].s_root, mesh.dofs[i + 1].w_model,
@@ -391,13 +395,12 @@ FiniteElementSolution SolveFiniteElement(const Problem& problem, const BeamModel
 
 namespace {
 
-// Richardson's extrapolation of the frequencies of a mesh of N elements
-// from one of N0 < N: with an error c h^p, f(h) = f* + c h^p, two meshes
-// give f* = f + (f - f0) / ((N / N0)^p - 1). The meshes here are close to
-// halvings (each interval between nodes divided into equal elements), so
-// N / N0 stands for h0 / h.
+// Richardson's extrapolation of the frequencies of a mesh from the mesh
+// before it, each of whose elements it halves (nested meshes: BuildMesh's
+// `subdivide` doubled): with an error c h^p, f(h) = f* + c h^p, and
+// f* = f + (f - f0) / (2^p - 1).
 std::vector<double> Extrapolated(const FiniteElementSolution& fine, const FiniteElementSolution& coarse, double p) {
-  const double factor = std::pow(static_cast<double>(fine.elements) / coarse.elements, p) - 1.0;
+  const double factor = std::pow(2.0, p) - 1.0;
   std::vector<double> f = fine.frequencies_Hz;
   for (std::size_t k = 0; k < std::min(f.size(), coarse.frequencies_Hz.size()); ++k)
     f[k] += (fine.frequencies_Hz[k] - coarse.frequencies_Hz[k]) / factor;
@@ -427,22 +430,29 @@ ReferenceModes ConvergedReference(const Problem& problem, const BeamModel& model
   // The values compared from one mesh to the next: the frequencies, or
   // their extrapolation from the mesh before.
   std::vector<double> last_values = previous.frequencies_Hz;
+  // Extrapolation needs nested meshes: h stays, every element is halved.
+  int subdivide = 1;
   for (;;) {
     if (previous.elements * 2 > options.max_elements) break;
-    h /= 2;
+    if (options.extrapolate) {
+      subdivide *= 2;
+    } else {
+      h /= 2;
+    }
     std::string failure;
     FiniteElementSolution current =
-        TrySolveFiniteElement(problem, model, h, options.count, options.theory, ritz, &failure);
+        TrySolveFiniteElement(problem, model, h, options.count, options.theory, ritz, &failure, subdivide);
     if (!failure.empty()) break;  // the finer mesh is beyond what round-off allows: keep the last
     ++ref.refinements;
     std::vector<double> values = current.frequencies_Hz;
     if (options.extrapolate) values = Extrapolated(current, previous, options.extrapolation_order);
     // (An extrapolation needs two meshes, its change three.)
     const double change = options.extrapolate && ref.refinements < 2 ? INFINITY : LargestChange(values, last_values);
-    // A change that grows again after two refinements is round-off in K
-    // (it grows some 16-fold per halving), not discretisation: stop at the
-    // best mesh rather than refine into noise.
-    if (ref.refinements > 2 && change > last_change) break;
+    // A change that grows again after two changes is round-off in K (it
+    // grows some 16-fold per halving), not discretisation: stop at the best
+    // mesh rather than refine into noise. (Extrapolated, the first change
+    // comes one refinement later.)
+    if (ref.refinements > (options.extrapolate ? 3 : 2) && change > last_change) break;
     ref.relative_change = change;
     ref.extrapolated = options.extrapolate;
     last_values = values;

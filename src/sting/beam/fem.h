@@ -87,7 +87,8 @@ struct ReferenceOptions {
   int initial_elements = 8;   // over the whole length
   int max_elements = 8192;
   // The frequencies only, extrapolated (Richardson) from the last two
-  // meshes, their error taken as c h^extrapolation_order; the tolerance
+  // meshes, their error taken as c h^extrapolation_order; the meshes are
+  // then nested (each refinement halves every element) and the tolerance
   // applies to the change of the extrapolated values. The mode shapes stay
   // those of the finest mesh.
   bool extrapolate = false;

@@ -56,6 +56,18 @@ GaussRule Build(int n) {
   std::vector<std::vector<Real>> p_node(n);
   for (int i = 0; i < n; ++i) p_node[i] = Legendre(n + 2, t[i]);
 
+  // The antiderivatives at 1 and at each node, once (they do not depend on
+  // the node j of the sums below).
+  std::vector<Real> f1_one(n), f2_one(n);
+  std::vector<std::vector<Real>> f1_t(n, std::vector<Real>(n)), f2_t(n, std::vector<Real>(n));
+  for (int k = 0; k < n; ++k) {
+    f1_one[k] = f1(k, p_one, 1);
+    f2_one[k] = f2(k, p_one, 1);
+    for (int i = 0; i < n; ++i) {
+      f1_t[i][k] = f1(k, p_node[i], t[i]);
+      f2_t[i][k] = f2(k, p_node[i], t[i]);
+    }
+  }
   rule.nodes.resize(n);
   rule.weights.resize(n);
   rule.right_integral.assign(static_cast<std::size_t>(n) * n, 0.0);
@@ -67,10 +79,8 @@ GaussRule Build(int n) {
       Real ri = 0, rm = 0;
       for (int k = 0; k < n; ++k) {
         const Real coeff = (2 * k + 1) / Real(2) * w[j] * p_node[j][k];
-        const Real f1_one = f1(k, p_one, 1), f2_one = f2(k, p_one, 1);
-        const Real f1_t = f1(k, p_node[i], t[i]), f2_t = f2(k, p_node[i], t[i]);
-        ri += coeff * (f1_one - f1_t);
-        rm += coeff * ((1 - t[i]) * f1_one - f2_one + f2_t);
+        ri += coeff * (f1_one[k] - f1_t[i][k]);
+        rm += coeff * ((1 - t[i]) * f1_one[k] - f2_one[k] + f2_t[i][k]);
       }
       rule.right_integral[static_cast<std::size_t>(i) * n + j] =
           static_cast<double>(ri);

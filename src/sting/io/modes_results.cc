@@ -68,6 +68,8 @@ nlohmann::json ShearJson(const ModesReport& r) {
   return {{"frequencies_hz", r.shear->solution.frequencies_Hz},
           {"effect", NullableNumbers(effect)},
           {"elements", r.shear->solution.elements},
+          {"extrapolated", r.shear->extrapolated},
+          {"relative_change", r.shear->relative_change},
           {"converged", r.shear->converged}};
 }
 

@@ -33,8 +33,14 @@ struct IpoptOutcome {
   std::vector<double> u, multipliers;  // empty when Ipopt gave no solution
 };
 
-// The module's one entry point, by this name.
-inline constexpr const char* kIpoptEntryPoint = "sting_ipopt_solve";
+// The module's entry points, by these names: the solve, and the sizes of
+// the two structures as the module was compiled, which must equal this
+// program's (IpoptInterfaceSize) for the module to be used. The names
+// carry the interface's version: change it with the structures.
+inline constexpr const char* kIpoptEntryPoint = "sting_ipopt_solve_v1";
+inline constexpr const char* kIpoptSizesEntryPoint = "sting_ipopt_sizes_v1";
 using IpoptSolveFunction = void(const IpoptNlp& nlp, IpoptOutcome* outcome);
+using IpoptInterfaceSizes = unsigned long();
+inline unsigned long IpoptInterfaceSize() { return sizeof(IpoptNlp) * 1000 + sizeof(IpoptOutcome); }
 
 }  // namespace sting

@@ -94,8 +94,12 @@ std::string StatusName(Ipopt::ApplicationReturnStatus s) {
 }  // namespace
 }  // namespace sting
 
-extern "C" __attribute__((visibility("default"))) void sting_ipopt_solve(const sting::IpoptNlp& nlp,
-                                                                         sting::IpoptOutcome* outcome) {
+extern "C" __attribute__((visibility("default"))) unsigned long sting_ipopt_sizes_v1() {
+  return sting::IpoptInterfaceSize();
+}
+
+extern "C" __attribute__((visibility("default"))) void sting_ipopt_solve_v1(const sting::IpoptNlp& nlp,
+                                                                            sting::IpoptOutcome* outcome) {
   Ipopt::SmartPtr<sting::AdapterTnlp> tnlp = new sting::AdapterTnlp(nlp);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   // No options file: the block's settings alone (an ipopt.opt in the

@@ -10,7 +10,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <exception>
+#include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <mutex>
@@ -156,61 +158,85 @@ SolveOutcome RunNlopt(ScaledProblem& sp, const Evaluation& e0, const OptimizerSe
 
 // ---- Ipopt ----------------------------------------------------------------
 
-// Where the module sting_ipopt.so may be (ipopt_adapter.h): $STING_IPOPT_MODULE;
-// beside the file this code was loaded from (the program in its build
-// folder, the Python extension in its package) and where an installed
-// program has it (BINDIR/../lib/sting under any prefix); the path it is
-// installed to under the configured prefix, and where it was built.
-std::vector<std::string> IpoptModuleCandidates() {
-  std::vector<std::string> candidates;
-  if (const char* env = std::getenv("STING_IPOPT_MODULE")) candidates.emplace_back(env);
-  std::filesystem::path self;
-  Dl_info info{};
-  if (dladdr(reinterpret_cast<void*>(&IpoptModuleCandidates), &info) != 0 && info.dli_fname != nullptr &&
-      std::string(info.dli_fname).find('/') != std::string::npos)
-    self = info.dli_fname;
+// The file the code of this library was loaded from: the program, or the
+// Python extension (from /proc/self/maps, as dladdr names the program only
+// by its argv[0]).
+std::filesystem::path LoadedFrom() {
+  const auto address = reinterpret_cast<std::uintptr_t>(&LoadedFrom);
+  std::ifstream maps("/proc/self/maps");
+  for (std::string line; std::getline(maps, line);) {
+    std::istringstream fields(line);
+    std::string range, perms, offset, device, inode, path;
+    fields >> range >> perms >> offset >> device >> inode;
+    std::getline(fields >> std::ws, path);
+    const std::size_t dash = range.find('-');
+    if (dash == std::string::npos || path.empty() || path.front() != '/') continue;
+    const std::uintptr_t start = std::stoull(range.substr(0, dash), nullptr, 16);
+    const std::uintptr_t end = std::stoull(range.substr(dash + 1), nullptr, 16);
+    if (address >= start && address < end) return path;
+  }
   std::error_code ec;
-  if (self.empty()) self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return std::filesystem::read_symlink("/proc/self/exe", ec);
+}
+
+// Where the module sting_ipopt.so may be (ipopt_adapter.h): only
+// $STING_IPOPT_MODULE when it is set; else beside the file this code was
+// loaded from (the program in its build folder, the Python extension in its
+// package), where an installed program has it (BINDIR/../lib/sting under
+// any prefix), where it was built, and where it is installed under the
+// configured prefix.
+std::vector<std::string> IpoptModuleCandidates() {
+  if (const char* env = std::getenv("STING_IPOPT_MODULE")) return {env};
+  std::vector<std::string> candidates;
+  const std::filesystem::path self = LoadedFrom();
   if (!self.empty()) {
-    const std::filesystem::path dir = std::filesystem::weakly_canonical(self, ec).parent_path();
+    const std::filesystem::path dir = self.parent_path();
     candidates.push_back((dir / "sting_ipopt.so").string());
     candidates.push_back((dir / STING_IPOPT_MODULE_FROM_BINDIR / "sting_ipopt.so").lexically_normal().string());
   }
-  candidates.emplace_back(STING_IPOPT_MODULE_INSTALLED);
   candidates.emplace_back(STING_IPOPT_MODULE_BUILT);
+  candidates.emplace_back(STING_IPOPT_MODULE_INSTALLED);
   std::vector<std::string> unique;
   for (const std::string& c : candidates)
     if (std::find(unique.begin(), unique.end(), c) == unique.end()) unique.push_back(c);
   return unique;
 }
 
-// The module's entry point, loaded once; InputError naming the places
-// looked in when there is none.
-IpoptSolveFunction* LoadIpopt() {
+// The module's entry point, or "" and why not in `why`. A module of
+// another version of the interface (another build's) has no entry point
+// of this one's name and size check, and is passed over. Found once; a
+// failure is looked for again at the next call (STING_IPOPT_MODULE may
+// have been set meanwhile, from Python).
+IpoptSolveFunction* FindIpopt(std::string* why) {
+  static std::mutex mutex;
   static IpoptSolveFunction* solve = nullptr;
-  static std::string failure;
-  static std::once_flag once;
-  std::call_once(once, [] {
-    std::string tried;
-    for (const std::string& path : IpoptModuleCandidates()) {
-      if (::access(path.c_str(), R_OK) != 0) {
-        tried += (tried.empty() ? "" : ", ") + path;
-        continue;
-      }
-      void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-      if (handle == nullptr) {
-        tried += fmt::format("{}{} ({})", tried.empty() ? "" : ", ", path, dlerror());
-        continue;
-      }
-      solve = reinterpret_cast<IpoptSolveFunction*>(dlsym(handle, kIpoptEntryPoint));
-      if (solve != nullptr) return;
-      tried += fmt::format("{}{} (no {})", tried.empty() ? "" : ", ", path, kIpoptEntryPoint);
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (solve != nullptr) return solve;
+  std::string tried;
+  for (const std::string& path : IpoptModuleCandidates()) {
+    const std::string sep = tried.empty() ? "" : ", ";
+    if (::access(path.c_str(), R_OK) != 0) {
+      tried += sep + path;
+      continue;
     }
-    failure = "Ipopt is not available: its module sting_ipopt.so is in none of " + tried +
-              " (set STING_IPOPT_MODULE to its path, or choose the library nlopt)";
-  });
-  if (solve == nullptr) throw InputError("", "/optimize/solver/library", failure);
-  return solve;
+    void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (handle == nullptr) {
+      tried += fmt::format("{}{} ({})", sep, path, dlerror());
+      continue;
+    }
+    auto* found = reinterpret_cast<IpoptSolveFunction*>(dlsym(handle, kIpoptEntryPoint));
+    auto* sizes = reinterpret_cast<IpoptInterfaceSizes*>(dlsym(handle, kIpoptSizesEntryPoint));
+    if (found != nullptr && sizes != nullptr && sizes() == IpoptInterfaceSize()) {
+      solve = found;
+      return solve;
+    }
+    tried += fmt::format("{}{} (another version of the interface)", sep, path);
+    dlclose(handle);
+  }
+  *why = "Ipopt is not available: its module sting_ipopt.so is in none of " + tried +
+         (std::getenv("STING_IPOPT_MODULE") != nullptr ? " (STING_IPOPT_MODULE)" : " (set STING_IPOPT_MODULE to its path)") +
+         "; or choose the library nlopt";
+  return nullptr;
 }
 
 // Ipopt with the sequential MUMPS is not reentrant: one solve at a time.
@@ -221,7 +247,9 @@ std::mutex& IpoptMutex() {
 
 SolveOutcome RunIpopt(ScaledProblem& sp, const Evaluation& e0, const OptimizerSettings& s,
                       const Eigen::VectorXd& u0) {
-  IpoptSolveFunction* solve = LoadIpopt();
+  std::string why;
+  IpoptSolveFunction* solve = FindIpopt(&why);
+  if (solve == nullptr) throw InputError("", "/optimize/solver/library", why);
   std::lock_guard<std::mutex> lock(IpoptMutex());
   // Every callback keeps what it threw: an Error ends the solve with its
   // message; anything else is a defect of the program, thrown again after.
@@ -560,5 +588,7 @@ OptimizeResult Optimize(const Problem& problem) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }
+
+bool IpoptAvailable(std::string* why) { return FindIpopt(why) != nullptr; }
 
 }  // namespace sting

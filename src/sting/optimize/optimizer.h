@@ -77,6 +77,9 @@ struct OptimizeResult {
 // run.
 OptimizeResult Optimize(const Problem& problem);
 
+// Whether Ipopt's module can be loaded (ipopt_adapter.h); why not in `why`.
+bool IpoptAvailable(std::string* why);
+
 // One continuous solve for one material assignment (for tests and the
 // enumeration).
 CandidateResult SolveCandidate(const Problem& problem, const std::vector<int>& materials,
