@@ -261,11 +261,7 @@ int RunStudyCommand(const StudyCommandOptions& options) {
   const Study study = ReadStudyFile(options.study);
   if (options.case_problem >= 0) return WriteCaseProblem(study, options);
   std::string out = options.out;
-  if (out.empty()) {
-    std::string stem = fs::path(options.study).stem().string();
-    if (fs::path(stem).extension() == ".study") stem = fs::path(stem).stem().string();
-    out = stem + "_results";
-  }
+  if (out.empty()) out = StudyStem(options.study) + "_results";
 
   // What a run or a merge writes into its folder.
   const std::vector<std::string> contents = {"study.json", "cases.jsonl", "results.csv", "results.json"};

@@ -89,11 +89,11 @@ void CheckSettings(const SlurmSettings& s) {
   if (!s.plot_dir.empty()) CheckSlurmPath(s.plot_dir, "--plot");
 }
 
+// The jobs' name: the study's stem in letters, digits, '-' and '_'.
 std::string StudyName(const Study& study) {
-  std::string stem = fs::path(study.file).stem().string();
-  if (fs::path(stem).extension() == ".study") stem = fs::path(stem).stem().string();
   std::string name;
-  for (char c : stem) name += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
+  for (char c : StudyStem(study.file))
+    name += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
   return name;
 }
 
@@ -547,7 +547,6 @@ SlurmSubmission SubmitStudyToSlurm(const Study& study, const SlurmOptions& optio
   if (static_cast<int>(result.tasks.size()) < record.shards)
     array_command.push_back("--array=" + ArrayRanges(result.tasks));
   array_command.push_back(result.array_script);
-  result.merge_submitted = true;
   if (o.dry_run) {
     // As a user would type them: the array's id (without ";CLUSTER") into
     // $jid, then the merge.
@@ -571,7 +570,6 @@ SlurmSubmission SubmitStudyToSlurm(const Study& study, const SlurmOptions& optio
       if (created && refused) fs::remove_all(paths.out, ec);
       throw;
     }
-    result.commands.push_back(CommandLine(array_command));
     submission["array"] = result.array_job;
     WriteFileAtomically(paths.jobs.string(), JobsText(options.study, record));
   }
@@ -586,7 +584,6 @@ SlurmSubmission SubmitStudyToSlurm(const Study& study, const SlurmOptions& optio
                      fmt::format("{}; the array job {} runs: once it has ended, --resume --slurm submits the merge",
                                  e.message(), result.array_job));
   }
-  result.commands.push_back(CommandLine(merge_command));
   submission["merge"] = result.merge_job;
   WriteFileAtomically(paths.jobs.string(), JobsText(options.study, record));
   return result;

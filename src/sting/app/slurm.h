@@ -62,10 +62,9 @@ struct SlurmSubmission {
     long have = 0, cases = 0;
   };
   std::vector<Progress> missing;
-  bool merge_submitted = false; // (or, in a dry run, would be)
   std::string array_job, merge_job;  // the job ids, "" when not submitted
   std::string array_script, merge_script;
-  std::vector<std::string> commands;  // the sbatch commands run (in a dry run, to run)
+  std::vector<std::string> commands;  // a dry run's: the sbatch commands that submit the scripts
   std::vector<std::string> notes;     // e.g. an earlier merge job cancelled
   bool complete = false;  // --resume: every case is merged already; nothing submitted
 };

@@ -203,6 +203,12 @@ bool CheckSameStudy(const Study& study, const std::string& dir, const char* advi
   return true;
 }
 
+std::string StudyStem(const std::string& file) {
+  std::string stem = fs::path(file).stem().string();
+  if (fs::path(stem).extension() == ".study") stem = fs::path(stem).stem().string();
+  return stem;
+}
+
 std::string StudyHeader(const Study& study, const std::string& shard) {
   const nlohmann::json header = {{"definition", study.definition}, {"cases", study.cases.size()}, {"shard", shard}};
   return DumpJson(header, 1) + "\n";

@@ -131,4 +131,9 @@ bool CheckSameStudy(const Study& study, const std::string& dir, const char* advi
 // the shard ("K/N", or "merged").
 std::string StudyHeader(const Study& study, const std::string& shard);
 
+// A study file's name without its folder and its ".json" or ".study.json":
+// "lhs_radii" for examples/guide/lhs_radii.study.json (the default output
+// folder's stem, the Slurm jobs' name).
+std::string StudyStem(const std::string& file);
+
 }  // namespace sting
